@@ -1,0 +1,13 @@
+"""hydrosleigh: the hydrodynamic Chaplygin sleigh with circulation.
+
+A planar rigid body in an ideal fluid with circulation ``kappa`` around it and a fin that
+forbids sideways motion (Fedorov, Garcia-Naranjo, Vankerschaver, DCDS-A 33(9), 2013).
+"""
+
+from hydrosleigh._cite import cite
+from hydrosleigh.integrate import State, Trajectory, simulate
+from hydrosleigh.model import Sleigh
+
+__version__ = "0.1.0"
+
+__all__ = ["Sleigh", "State", "Trajectory", "__version__", "cite", "simulate"]

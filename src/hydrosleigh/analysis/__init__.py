@@ -1,0 +1,1 @@
+"""Analysis of the reduced system and of the motion on the plane (paper, sections 3 and 4)."""
