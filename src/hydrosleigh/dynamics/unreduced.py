@@ -25,7 +25,7 @@ def chaplygin_lamb_force(mu, xi, rho, kappa, alpha, beta):
               \\dot p_1 = \\omega p_2 - \\kappa\\rho v_2 + \\rho\\alpha\\omega,\\;
               \\dot p_2 = -\\omega p_1 + \\kappa\\rho v_1 + \\rho\\beta\\omega
     """
-    k, p1, p2 = mu
+    _, p1, p2 = mu
     omega, v1, v2 = xi
     return np.array(
         [
