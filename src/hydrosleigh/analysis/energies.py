@@ -1,0 +1,126 @@
+"""Critical energies, the regime of an energy level and the equilibria on it (section 3)."""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrosleigh.dynamics.reduced import energy, equilibrium_function
+from hydrosleigh.model.sleigh import Sleigh
+
+__all__ = [
+    "CRITICAL_RTOL",
+    "Equilibrium",
+    "Regime",
+    "equilibria",
+    "linearization",
+    "regime",
+    "state_energy",
+]
+
+CRITICAL_RTOL = 16 * np.finfo(float).eps
+"""An energy with ``|h - h0| <= CRITICAL_RTOL * h0`` is critical: the gap is rounding error.
+
+Any larger gap, even ``1e-12 * h0``, is solved by the exact sub- or supercritical formulas,
+which stay accurate there because they use ``h0 - h`` and never ``a - c`` by cancellation.
+"""
+
+
+class Regime(enum.Enum):
+    """Energy regime relative to the critical energy ``h0``."""
+
+    SUBCRITICAL = "subcritical"
+    CRITICAL = "critical"
+    SUPERCRITICAL = "supercritical"
+
+
+def state_energy(sleigh: Sleigh, omega: float, v1: float) -> float:
+    """Reduced energy ``H(omega, v1)``."""
+    return float(energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2))
+
+
+def regime(sleigh: Sleigh, h: float) -> Regime:
+    """Regime of the energy level ``h >= 0``: below, at or above ``h0`` (E:h_1h_2 context).
+
+    Without a line of equilibria (``Z = L1 = 0``, ``h0 = inf``) every level is subcritical.
+    """
+    if not (h >= 0.0 and math.isfinite(h)):
+        raise ValueError(f"h must be a finite energy >= 0, got {h}")
+    h0 = sleigh.h0
+    if abs(h - h0) <= CRITICAL_RTOL * h0:
+        return Regime.CRITICAL
+    return Regime.SUBCRITICAL if h < h0 else Regime.SUPERCRITICAL
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """A relative equilibrium on ``ell``: the contact point runs on a circle.
+
+    Attributes
+    ----------
+    omega, v1
+        The constant velocities.
+    stable
+        ``True`` for the attractor of the level (reached as ``t -> +inf``), ``False`` for the
+        repeller, ``None`` for the double equilibrium of the critical level.
+    radius
+        Signed radius ``v1 / omega`` (``inf`` for straight motion, ``omega = 0``).
+    """
+
+    omega: float
+    v1: float
+    stable: bool | None
+
+    @property
+    def radius(self) -> float:
+        """Signed radius ``v1/omega`` of the circle; its magnitude is the circle's radius."""
+        if self.omega == 0.0:
+            return math.copysign(math.inf, self.v1) if self.v1 != 0.0 else 0.0
+        return self.v1 / self.omega
+
+    @property
+    def direction(self) -> int:
+        """``+1`` anticlockwise (``omega > 0``, since ``theta' = omega``), ``-1`` clockwise,
+        ``0`` straight line."""
+        return int(np.sign(self.omega))
+
+
+def equilibria(sleigh: Sleigh, h: float) -> tuple[Equilibrium, ...]:
+    """Equilibria on the level ``H = h``: none below ``h0``, one at ``h0``, two above.
+
+    They are ``xi = sqrt(2h) (cos psi u + sin psi w)`` with ``cos psi = -rho alpha / c``
+    (see :class:`~hydrosleigh.analysis.exact.LevelFrame`); the stable one has ``sin psi > 0``.
+    """
+    from hydrosleigh.analysis.exact import LevelFrame
+
+    kind = regime(sleigh, h)
+    if kind is Regime.SUBCRITICAL or sleigh.E == 0.0:
+        return ()
+    frame = LevelFrame(sleigh, h)
+    if kind is Regime.CRITICAL:
+        cos_psi = -math.copysign(1.0, sleigh.rho_alpha) if sleigh.rho_alpha != 0 else 0.0
+        om, v = frame.point(cos_psi, 0.0)
+        return (Equilibrium(om, v, None),)
+    cos_psi = -sleigh.rho_alpha / frame.c
+    sin_psi = math.sqrt(max(0.0, 1.0 - cos_psi * cos_psi))
+    plus = frame.point(cos_psi, sin_psi)
+    minus = frame.point(cos_psi, -sin_psi)
+    return (Equilibrium(*plus, True), Equilibrium(*minus, False))
+
+
+def linearization(sleigh: Sleigh, omega: float, v1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Jacobian of the reduced field at ``(omega, v1)`` and its eigenvalues.
+
+    On ``ell`` the Jacobian is ``f n^T / D`` with ``n = (L1, Z)`` and
+    ``f = (L2 omega - M v1, J omega - L2 v1)``: one eigenvalue is 0 (along the line), the
+    other ``n . f / D`` is negative at the stable equilibrium.
+    """
+    J, M, L1, L2, Z, ra = sleigh.reduced_args
+    D = sleigh.D
+    s = float(equilibrium_function(omega, v1, L1, Z, ra))
+    f = np.array([L2 * omega - M * v1, J * omega - L2 * v1])
+    jac = (np.outer(f, [L1, Z]) + s * np.array([[L2, -M], [J, -L2]])) / D
+    return jac, np.linalg.eigvals(jac)
