@@ -6,8 +6,9 @@ forbids sideways motion (Fedorov, Garcia-Naranjo, Vankerschaver, DCDS-A 33(9), 2
 
 from hydrosleigh._cite import cite
 from hydrosleigh.integrate import State, Trajectory, simulate
+from hydrosleigh.io import load_config
 from hydrosleigh.model import Sleigh
 
 __version__ = "0.1.0"
 
-__all__ = ["Sleigh", "State", "Trajectory", "__version__", "cite", "simulate"]
+__all__ = ["Sleigh", "State", "Trajectory", "__version__", "cite", "load_config", "simulate"]

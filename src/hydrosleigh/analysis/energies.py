@@ -50,6 +50,8 @@ def regime(sleigh: Sleigh, h: float) -> Regime:
     if not (h >= 0.0 and math.isfinite(h)):
         raise ValueError(f"h must be a finite energy >= 0, got {h}")
     h0 = sleigh.h0
+    if math.isinf(h0):
+        return Regime.SUBCRITICAL
     if abs(h - h0) <= CRITICAL_RTOL * h0:
         return Regime.CRITICAL
     return Regime.SUBCRITICAL if h < h0 else Regime.SUPERCRITICAL
@@ -73,6 +75,10 @@ class Equilibrium:
     omega: float
     v1: float
     stable: bool | None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "omega", float(self.omega))
+        object.__setattr__(self, "v1", float(self.v1))
 
     @property
     def radius(self) -> float:

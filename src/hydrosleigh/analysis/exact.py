@@ -100,64 +100,48 @@ class ExactSolution:
     frame: LevelFrame
     psi0: float
     s0: float
+    consts: dict
 
     # ---- the angle on the level ----------------------------------------------------------
     def _phase(self, t):
         """``(cos psi, sin psi, psi - psi0, log|s|)`` at times ``t`` (exact, no cancellation)."""
         t = np.asarray(t, dtype=float)
-        f, a, c = self.frame, self.frame.a, self.frame.c
-        sd = f.sqrt_d
+        k = self.consts
         if self.kind in ("rest", "equilibrium", "uniform"):
             z = np.zeros_like(t)
             return math.cos(self.psi0) + z, math.sin(self.psi0) + z, z, np.log(abs(self.s0)) + z
-        if self.regime is Regime.SUBCRITICAL:  # tan(psi/2) = sigma k tan X, X = X0 + nu t
-            sig = math.copysign(1.0, a)
-            gap = 2.0 * self.sleigh.E * (self.sleigh.h0 - self.h) / self.sleigh.D  # a^2 - c^2
-            root = math.sqrt(gap) if math.isfinite(gap) else abs(a)
-            k = (abs(a) + sig * c) / root  # sqrt((a + c)/(a - c))
-            nu = root / (2.0 * sd)
-            x0 = math.atan2(sig * math.sin(self.psi0 / 2), k * math.cos(self.psi0 / 2))
-            X = x0 + nu * t
+        if self.regime is Regime.SUBCRITICAL:  # tan(psi/2) = sig k tan X, X = X0 + nu t
+            sig, kk, X = k["sig"], k["k"], k["X0"] + k["nu"] * t
             cx, sx = np.cos(X), np.sin(X)
-            den = cx * cx + k * k * sx * sx
-            cos_psi = (cx * cx - k * k * sx * sx) / den
-            sin_psi = 2.0 * sig * k * sx * cx / den
-
-            def g(cx, sx, den):
-                return np.arctan((k - 1.0) * sx * cx / (cx * cx + k * sx * sx))
-
-            g0 = g(math.cos(x0), math.sin(x0), None)
-            dpsi = 2.0 * sig * (nu * t + g(cx, sx, den) - g0)
-            log_s = math.log(abs(a + c)) - np.log(den)
-            return cos_psi, sin_psi, dpsi, log_s
+            den = cx * cx + kk * kk * sx * sx
+            cos_psi = (cx * cx - kk * kk * sx * sx) / den
+            sin_psi = 2.0 * sig * kk * sx * cx / den
+            g = np.arctan((kk - 1.0) * sx * cx / (cx * cx + kk * sx * sx))
+            dpsi = 2.0 * sig * (k["nu"] * t + g - k["g0"])
+            return cos_psi, sin_psi, dpsi, k["log_ac"] - np.log(den)
         if self.regime is Regime.CRITICAL:  # chi = psi - psi*, cot(chi/2) = w0 - a t / sqrt(D)
-            sig = math.copysign(1.0, a)
-            chi0 = (self.psi0 - (math.pi if sig > 0 else 0.0)) % (2.0 * math.pi)
-            w = 1.0 / math.tan(chi0 / 2.0) - a * t / sd
+            sig = k["sig"]
+            w = k["w0"] - self.frame.a * t / self.frame.sqrt_d
             cos_chi = (w * w - 1.0) / (w * w + 1.0)
             sin_chi = 2.0 * w / (w * w + 1.0)
-            chi = np.pi - 2.0 * np.arctan(w)
-            log_s = math.log(2.0 * abs(a)) - np.log1p(w * w)
-            return -sig * cos_chi, -sig * sin_chi, chi - chi0, log_s
-        # supercritical: tanh branch (s > 0) in tan(psi/2), the other in cot(psi/2)
-        gap = 2.0 * self.sleigh.E * (self.h - self.sleigh.h0) / self.sleigh.D  # c^2 - a^2
-        root = math.sqrt(gap)
-        kp = (c + a) / root  # sqrt((c + a)/(c - a))
-        mu = root / (2.0 * sd)
+            dpsi = 2.0 * (np.arctan(k["w0"]) - np.arctan(w))
+            return -sig * cos_chi, -sig * sin_chi, dpsi, k["log_2a"] - np.log1p(w * w)
+        # supercritical: q = tan(psi/2) = kp tanh(Y) on the branch s > 0,
+        # q = cot(psi/2) = tanh(Y) / kp on the branch s < 0, with Y = Y0 + mu t
+        Y = self.transition(t)
         if self.branch > 0:
-            Y = math.atanh(max(-1.0, min(1.0, math.tan(self.psi0 / 2) / kp))) + mu * t
-            q = kp * np.tanh(Y)  # tan(psi/2)
+            q = k["kp"] * np.tanh(Y)
             cos_psi, sin_psi = (1.0 - q * q) / (1.0 + q * q), 2.0 * q / (1.0 + q * q)
-            psi = 2.0 * np.arctan(q)
-            log_s = math.log(c + a) - 2.0 * _log_cosh(Y) - np.log1p(q * q)
-            return cos_psi, sin_psi, psi - self.psi0, log_s
-        psi0 = self.psi0 % (2.0 * math.pi)
-        Y = math.atanh(max(-1.0, min(1.0, kp / math.tan(psi0 / 2)))) + mu * t
-        q = np.tanh(Y) / kp  # cot(psi/2)
-        cos_psi, sin_psi = (q * q - 1.0) / (q * q + 1.0), 2.0 * q / (q * q + 1.0)
-        psi = np.pi - 2.0 * np.arctan(q)
-        log_s = math.log(c - a) - 2.0 * _log_cosh(Y) - np.log1p(q * q)
-        return cos_psi, sin_psi, psi - psi0, log_s
+            dpsi = 2.0 * (np.arctan(q) - k["atan_q0"])
+        else:
+            q = np.tanh(Y) / k["kp"]
+            cos_psi, sin_psi = (q * q - 1.0) / (q * q + 1.0), 2.0 * q / (q * q + 1.0)
+            dpsi = 2.0 * (k["atan_q0"] - np.arctan(q))
+        return cos_psi, sin_psi, dpsi, k["log_amp"] - 2.0 * _log_cosh(Y) - np.log1p(q * q)
+
+    def transition(self, t):
+        """``Y0 + mu t``: the heteroclinic's progress, from ``-inf`` (repeller) to ``+inf``."""
+        return self.consts["Y0"] + self.consts["mu"] * np.asarray(t, dtype=float)
 
     # ---- public evaluation -----------------------------------------------------------------
     def velocities(self, t) -> tuple[np.ndarray, np.ndarray]:
@@ -257,16 +241,19 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     if st.v2 != 0.0:
         raise ValueError(f"the reduced system needs v2 = 0, got v2={st.v2}")
     h = state_energy(sleigh, st.omega, st.v1)
-    J, M, L1, L2, Z, a = sleigh.reduced_args
-    s0 = float(equilibrium_function(st.omega, st.v1, L1, Z, a))
+    a = sleigh.rho_alpha
+    s0 = float(equilibrium_function(st.omega, st.v1, sleigh.L1, sleigh.Z, a))
     frame = LevelFrame(sleigh, h)
     kind_regime = regime(sleigh, h)
-    if h == 0.0:
-        kind = "rest"
-    elif sleigh.E == 0.0:
-        kind = "uniform" if a == 0.0 else "harmonic"
+    psi0 = frame.angle(st.omega, st.v1) if h > 0 else 0.0
+    if sleigh.E == 0.0 and a == 0.0:
+        kind = "uniform"
     elif s0 == 0.0:
         kind = "equilibrium"
+    elif h == 0.0:
+        kind = "rest"
+    elif sleigh.E == 0.0:
+        kind = "harmonic"
     else:
         kind = {
             Regime.SUBCRITICAL: "periodic",
@@ -276,8 +263,43 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     return ExactSolution(
         sleigh=sleigh, omega0=st.omega, v10=st.v1, theta0=st.theta, x0=st.x, y0=st.y, h=h,
         regime=kind_regime, kind=kind, branch=int(np.sign(s0)), frame=frame,
-        psi0=frame.angle(st.omega, st.v1) if h > 0 else 0.0, s0=s0,
+        psi0=psi0, s0=s0, consts=_constants(kind, kind_regime, frame, psi0, s0, sleigh, h),
     )  # fmt: skip
+
+
+def _constants(kind, reg, frame, psi0, s0, sleigh, h) -> dict:
+    """The regime's constants, computed once (see :meth:`ExactSolution._phase`)."""
+    if kind not in ("periodic", "homoclinic", "heteroclinic", "harmonic"):
+        return {}
+    a, c, sd = frame.a, frame.c, frame.sqrt_d
+    sig = math.copysign(1.0, a)
+    if reg is Regime.SUBCRITICAL:
+        gap = 2.0 * sleigh.E * (sleigh.h0 - h) / sleigh.D if sleigh.E > 0 else a * a  # a^2-c^2
+        root = math.sqrt(gap)
+        k = (abs(a) + sig * c) / root  # sqrt((a + c) / (a - c))
+        x0 = math.atan2(sig * math.sin(psi0 / 2), k * math.cos(psi0 / 2))
+        cx, sx = math.cos(x0), math.sin(x0)
+        g0 = math.atan((k - 1.0) * sx * cx / (cx * cx + k * sx * sx))
+        return {"sig": sig, "k": k, "nu": root / (2.0 * sd), "X0": x0, "g0": g0,
+                "log_ac": math.log(abs(a + c))}  # fmt: skip
+    if reg is Regime.CRITICAL:
+        chi0 = (psi0 - (math.pi if sig > 0 else 0.0)) % (2.0 * math.pi)
+        return {"sig": sig, "w0": 1.0 / math.tan(chi0 / 2.0), "log_2a": math.log(2.0 * abs(a))}
+    root = math.sqrt(2.0 * sleigh.E * (h - sleigh.h0) / sleigh.D)  # sqrt(c^2 - a^2)
+    kp = (c + a) / root  # sqrt((c + a) / (c - a))
+    if s0 > 0:
+        q0, ratio, amp = math.tan(psi0 / 2.0), None, c + a
+        ratio = q0 / kp
+    else:
+        q0, amp = 1.0 / math.tan((psi0 % (2.0 * math.pi)) / 2.0), c - a
+        ratio = kp * q0
+    # tanh(Y0) = ratio; near |ratio| = 1 use cosh(Y0)^2 = amp / (|s0| (1 + q0^2)) instead
+    if abs(ratio) < 0.5:
+        y0 = math.atanh(ratio)
+    else:
+        y0 = math.copysign(math.acosh(math.sqrt(amp / (abs(s0) * (1.0 + q0 * q0)))), ratio)
+    return {"kp": kp, "mu": root / (2.0 * sd), "Y0": y0, "atan_q0": math.atan(q0),
+            "log_amp": math.log(amp)}  # fmt: skip
 
 
 def exact_trajectory(sleigh: Sleigh, initial, t_span, *, t_eval=None, events=()):

@@ -14,12 +14,12 @@ import platform
 import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib import metadata
 from os import PathLike
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import scipy
 
 from hydrosleigh import _validate as check
 from hydrosleigh.integrate import State, Trajectory, simulate
@@ -294,6 +294,8 @@ def run_summary(config: Config, trajectory: Trajectory) -> dict[str, Any]:
     ``max |H(t) - H(0)| / H(0)`` (NaN if ``H(0) = 0``), the solver's statistics and the versions
     of the packages that produced them.
     """
+    from hydrosleigh import __version__
+
     s = config.sleigh
     energy = trajectory.energy
     h_initial = float(energy[0])
@@ -310,7 +312,9 @@ def run_summary(config: Config, trajectory: Trajectory) -> dict[str, Any]:
             **trajectory.stats,
         },
         "versions": {
+            "hydrosleigh": __version__,
             "python": platform.python_version(),
-            **{name: metadata.version(name) for name in ("hydrosleigh", "numpy", "scipy")},
+            "numpy": np.__version__,
+            "scipy": scipy.__version__,
         },
     }

@@ -12,8 +12,8 @@ import enum
 import json
 import math
 import os
+import secrets
 import shutil
-import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
@@ -38,12 +38,17 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
+def _sibling(path: Path, suffix: str) -> Path:
+    """An unused hidden name next to ``path`` (created with the umask's permissions, unlike
+    :mod:`tempfile`, which makes private files)."""
+    return path.with_name(f".{path.name}.{secrets.token_hex(6)}{suffix}")
+
+
 @contextlib.contextmanager
 def _temporary_sibling(path: Path) -> Iterator[Path]:
     """A temporary file next to ``path`` that replaces ``path`` if the block succeeds."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    tmp = Path(tmp)
+    tmp = _sibling(path, ".tmp")
+    tmp.touch(exist_ok=False)
     try:
         yield tmp
         fd = os.open(tmp, os.O_RDONLY)
@@ -82,8 +87,10 @@ def write_csv(path: str | os.PathLike[str], columns: Mapping[str, np.ndarray]) -
     if not data or any(d.ndim != 1 or d.shape != data[0].shape for d in data):
         raise ValueError("columns must be a non-empty mapping of equal-length 1-D arrays")
     with atomic_write(path) as f:
-        np.savetxt(f, np.column_stack(data), fmt="%.17g", delimiter=",", header=",".join(names),
-                   comments="")  # fmt: skip
+        np.savetxt(
+            f, np.column_stack(data), fmt="%.17g", delimiter=",", header=",".join(names),
+            comments="",
+        )  # fmt: skip
 
 
 def jsonable(obj: Any) -> Any:
@@ -147,16 +154,24 @@ def output_folder(path: str | os.PathLike[str], overwrite: bool = False) -> Iter
     if path.exists() and not path.is_dir():
         raise FileExistsError(f"output path {path} exists and is not a folder")
     if path.is_dir() and any(path.iterdir()) and not overwrite:
-        raise FileExistsError(f"output folder {path} exists and is not empty (use overwrite)")
+        raise FileExistsError(
+            f"output folder {path} exists and is not empty; "
+            "pass overwrite=True (--overwrite) to replace it"
+        )
     created = [p for p in (path.parent, *path.parent.parents) if not p.exists()]
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp"))
+    tmp = _sibling(path, ".tmp")
+    tmp.mkdir()
     try:
         yield tmp
         if path.is_dir():
-            old = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".old"))
+            old = _sibling(path, ".old")
             os.replace(path, old)
-            os.replace(tmp, path)
+            try:
+                os.replace(tmp, path)
+            except BaseException:
+                os.replace(old, path)
+                raise
             shutil.rmtree(old)
         else:
             os.replace(tmp, path)

@@ -1,0 +1,10 @@
+"""Figures (matplotlib only). Every function takes ``ax=None`` and returns the Axes."""
+
+from hydrosleigh.plotting.trajectory import (
+    outline_indices,
+    plot_path,
+    plot_velocities,
+    trajectory_figure,
+)
+
+__all__ = ["outline_indices", "plot_path", "plot_velocities", "trajectory_figure"]
