@@ -10,6 +10,7 @@ from hydrosleigh.analysis.energies import (
     equilibria,
     linearization,
     regime,
+    state_at_energy,
     state_energy,
 )
 from hydrosleigh.analysis.exact import ExactSolution, exact_solution
@@ -47,5 +48,6 @@ __all__ = [
     "period",
     "regime",
     "region",
+    "state_at_energy",
     "state_energy",
 ]

@@ -18,6 +18,7 @@ __all__ = [
     "equilibria",
     "linearization",
     "regime",
+    "state_at_energy",
     "state_energy",
 ]
 
@@ -40,6 +41,17 @@ class Regime(enum.Enum):
 def state_energy(sleigh: Sleigh, omega: float, v1: float) -> float:
     """Reduced energy ``H(omega, v1)``."""
     return float(energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2))
+
+
+def state_at_energy(sleigh: Sleigh, h: float, angle: float):
+    """The state with ``(omega, v1)`` along ``(cos angle, sin angle)`` and energy ``h``."""
+    from hydrosleigh.integrate.simulate import State
+
+    if not (h >= 0.0 and math.isfinite(h)):
+        raise ValueError(f"h must be a finite energy >= 0, got {h}")
+    d = np.array([math.cos(angle), math.sin(angle)])
+    scale = math.sqrt(h / state_energy(sleigh, d[0], d[1]))
+    return State(float(scale * d[0]), float(scale * d[1]))
 
 
 def regime(sleigh: Sleigh, h: float) -> Regime:

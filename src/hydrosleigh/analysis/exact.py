@@ -32,6 +32,10 @@ from hydrosleigh.model.sleigh import Sleigh
 __all__ = ["ExactSolution", "LevelFrame", "exact_solution", "exact_trajectory"]
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
+ON_LINE_RTOL = 16 * np.finfo(float).eps
+"""A state with ``|s| <= ON_LINE_RTOL * (|L1 omega| + |Z v1| + |rho alpha|)`` is on ``ell``."""
+MAX_PANELS = 50_000_000
+"""Largest number of Gauss-Legendre panels one quadrature may use."""
 
 
 class LevelFrame:
@@ -168,11 +172,21 @@ class ExactSolution:
             )
         P = s.M * s.L1 + s.L2 * s.Z
         log_s0 = math.log(abs(self.s0))
+        # rounding error of the primitive, whose coefficients grow like 1/E near Z = L1 = 0:
+        # past 1e-12 rad, integrate omega instead (Gauss-Legendre, rounding-level accurate)
+        eps = np.finfo(float).eps
+        bound = eps * (2 * np.pi * abs(P) * self.frame.sqrt_d + abs(s.Z) * s.D * (1 + abs(log_s0)))
+        if bound > 1e-12 * s.E:
+            theta = integrate_along(self, 0.0, t.ravel(), self._omega).real
+            return self.theta0 + theta.reshape(t.shape)
         return (
             self.theta0
             + (P / s.E) * (self.frame.sqrt_d * dpsi - s.rho_alpha * t)
             + (s.Z * s.D / s.E) * (log_s - log_s0)
         )
+
+    def _omega(self, t):
+        return self.velocities(t)[0].astype(complex)
 
     def rates(self) -> float:
         """An upper bound of the angular rates present (for choosing quadrature panels)."""
@@ -215,10 +229,18 @@ def integrate_along(sol: ExactSolution, t0: float, ts: np.ndarray, fn=None) -> n
     width = math.pi / (8.0 * sol.rates())
     lo, hi = min(t0, ts.min()), max(t0, ts.max())
     n = max(1, math.ceil((hi - lo) / width))
+    if n > MAX_PANELS:
+        raise ValueError(
+            f"the span [{lo}, {hi}] needs {n} quadrature panels (limit {MAX_PANELS}): "
+            "shorten it or use a scipy method"
+        )
     grid = np.unique(np.concatenate([np.linspace(lo, hi, n + 1), ts, [t0]]))
-    mid, half = 0.5 * (grid[1:] + grid[:-1]), 0.5 * (grid[1:] - grid[:-1])
-    nodes = mid[:, None] + half[:, None] * _GL_X[None, :]
-    panel = (fn(nodes.ravel()).reshape(nodes.shape) @ _GL_W) * half
+    panel = np.empty(grid.size - 1, dtype=complex)
+    for start in range(0, grid.size - 1, 1 << 16):  # bounded memory
+        g = grid[start : start + (1 << 16) + 1]
+        mid, half = 0.5 * (g[1:] + g[:-1]), 0.5 * (g[1:] - g[:-1])
+        nodes = mid[:, None] + half[:, None] * _GL_X[None, :]
+        panel[start : start + half.size] = (fn(nodes.ravel()).reshape(nodes.shape) @ _GL_W) * half
     cum = np.concatenate([[0.0], np.cumsum(panel)])
     at = cum[np.searchsorted(grid, ts)]
     return at - cum[np.searchsorted(grid, t0)]
@@ -248,7 +270,7 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     psi0 = frame.angle(st.omega, st.v1) if h > 0 else 0.0
     if sleigh.E == 0.0 and a == 0.0:
         kind = "uniform"
-    elif s0 == 0.0:
+    elif abs(s0) <= ON_LINE_RTOL * (abs(sleigh.L1 * st.omega) + abs(sleigh.Z * st.v1) + abs(a)):
         kind = "equilibrium"
     elif h == 0.0:
         kind = "rest"
@@ -275,23 +297,26 @@ def _constants(kind, reg, frame, psi0, s0, sleigh, h) -> dict:
     sig = math.copysign(1.0, a)
     if reg is Regime.SUBCRITICAL:
         gap = 2.0 * sleigh.E * (sleigh.h0 - h) / sleigh.D if sleigh.E > 0 else a * a  # a^2-c^2
-        root = math.sqrt(gap)
-        k = (abs(a) + sig * c) / root  # sqrt((a + c) / (a - c))
+        root, big = math.sqrt(gap), abs(a) + c
+        small = gap / big  # |a| - c without cancellation
+        k = (big if sig > 0 else small) / root  # sqrt((a + c) / (a - c))
         x0 = math.atan2(sig * math.sin(psi0 / 2), k * math.cos(psi0 / 2))
         cx, sx = math.cos(x0), math.sin(x0)
         g0 = math.atan((k - 1.0) * sx * cx / (cx * cx + k * sx * sx))
         return {"sig": sig, "k": k, "nu": root / (2.0 * sd), "X0": x0, "g0": g0,
-                "log_ac": math.log(abs(a + c))}  # fmt: skip
+                "log_ac": math.log(big if sig > 0 else small)}  # fmt: skip
     if reg is Regime.CRITICAL:
         chi0 = (psi0 - (math.pi if sig > 0 else 0.0)) % (2.0 * math.pi)
         return {"sig": sig, "w0": 1.0 / math.tan(chi0 / 2.0), "log_2a": math.log(2.0 * abs(a))}
-    root = math.sqrt(2.0 * sleigh.E * (h - sleigh.h0) / sleigh.D)  # sqrt(c^2 - a^2)
-    kp = (c + a) / root  # sqrt((c + a) / (c - a))
+    gap = 2.0 * sleigh.E * (h - sleigh.h0) / sleigh.D  # c^2 - a^2
+    root, big = math.sqrt(gap), c + abs(a)
+    c_plus_a, c_minus_a = (big, gap / big) if a >= 0 else (gap / big, big)
+    kp = c_plus_a / root  # sqrt((c + a) / (c - a))
     if s0 > 0:
-        q0, ratio, amp = math.tan(psi0 / 2.0), None, c + a
+        q0, amp = math.tan(psi0 / 2.0), c_plus_a
         ratio = q0 / kp
     else:
-        q0, amp = 1.0 / math.tan((psi0 % (2.0 * math.pi)) / 2.0), c - a
+        q0, amp = 1.0 / math.tan((psi0 % (2.0 * math.pi)) / 2.0), c_minus_a
         ratio = kp * q0
     # tanh(Y0) = ratio; near |ratio| = 1 use cosh(Y0)^2 = amp / (|s0| (1 + q0^2)) instead
     if abs(ratio) < 0.5:

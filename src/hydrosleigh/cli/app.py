@@ -47,9 +47,7 @@ System = enum.StrEnum("System", {name: name for name in SYSTEMS})
 
 ConfigArg = Annotated[
     Path | None,
-    typer.Argument(
-        metavar="CONFIG", help="TOML run configuration.", show_default=False, dir_okay=False
-    ),
+    typer.Argument(metavar="CONFIG", help="TOML run configuration.", show_default=False),
 ]
 ExampleOpt = Annotated[
     bool, typer.Option("--example", help="Use the built-in example configuration instead.")
@@ -74,7 +72,7 @@ def _reported() -> Iterator[None]:
 
 def _config(path: Path | None, example: bool) -> Config:
     if example == (path is not None):
-        _fail("give either a CONFIG file or --example")
+        raise ValueError("give either a CONFIG file or --example")
     return load_config_text(EXAMPLE) if example else load_config(path)
 
 

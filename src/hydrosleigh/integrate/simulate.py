@@ -157,8 +157,9 @@ def simulate(
         y0 = np.concatenate([sleigh.tensor @ xi, state.pose])
     event_fns = [_event(e, system, sleigh) if isinstance(e, str) else e for e in events]
     sol = solve_ivp(
-        rhs, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-        args=args, events=event_fns or None, dense_output=dense_output, max_step=max_step,
+        lambda t, y: rhs(t, y, *args), (t0, t1), y0, method=method, t_eval=t_eval,
+        rtol=rtol, atol=atol, events=event_fns or None, dense_output=dense_output,
+        max_step=max_step,
     )  # fmt: skip
     if sol.status < 0:
         raise RuntimeError(f"integration failed at t={sol.t[-1]}: {sol.message}")

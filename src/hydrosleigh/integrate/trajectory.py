@@ -71,9 +71,15 @@ class Trajectory:
 
     @property
     def energy(self) -> np.ndarray:
-        """Reduced energy ``H`` at the samples (E:Working_Hydro_Sleigh_Equations)."""
+        """Kinetic energy ``xi^T I xi / 2`` at the samples.
+
+        On ``v2 = 0`` it is the reduced energy ``H`` (E:Working_Hydro_Sleigh_Equations).
+        """
         s = self.sleigh
-        return energy(self.omega, self.v1, s.J, s.M, s.L2)
+        if self.v2 is None:
+            return energy(self.omega, self.v1, s.J, s.M, s.L2)
+        xi = np.vstack([self.omega, self.v1, self.v2])
+        return 0.5 * np.einsum("it,ij,jt->t", xi, s.tensor, xi)
 
     def evaluate(self, t) -> np.ndarray:
         """Dense output: rows ``(omega, v1, theta, x, y)`` at times ``t`` inside the span."""

@@ -1,0 +1,34 @@
+"""Parameter cases for the analysis tests: every sign of alpha, Z, L1, with L2 = 0 and != 0."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from hydrosleigh import Sleigh, simulate
+
+SIGN_CASES = list(itertools.product((1.0, -1.0), (1.0, -1.0), (1.0, -1.0), (0.0, 0.3)))
+"""``(sign alpha, sign Z, sign L1, L2)``."""
+
+
+def case_id(case) -> str:
+    sa, sz, sl, l2 = case
+    return f"a{'+' if sa > 0 else '-'}Z{'+' if sz > 0 else '-'}L1{'+' if sl > 0 else '-'}L2={l2}"
+
+
+def sleigh_for(case, J=2.5, M=1.2, L1=0.4, Z=0.6, alpha=0.9, rho=1.0) -> Sleigh:
+    """The reference magnitudes with the signs and L2 of ``case``."""
+    sa, sz, sl, l2 = case
+    return Sleigh(J=J, M=M, L1=sl * L1, L2=l2, Z=sz * Z, rho=rho, alpha=sa * alpha)
+
+
+def numerical(sleigh, state, t, **kw):
+    """DOP853 at rtol 1e-12 through the samples ``t`` (which start at 0)."""
+    return simulate(sleigh, state, (0.0, float(t[-1])), t_eval=t, rtol=1e-12, atol=1e-14, **kw)
+
+
+def tolerance_units(y, y_ref, rtol=1e-9, atol=1e-9) -> float:
+    """``max |y - y_ref| / (atol + rtol |y_ref|)``: <= 1 means agreement within tolerance."""
+    y, y_ref = np.asarray(y), np.asarray(y_ref)
+    return float(np.max(np.abs(y - y_ref) / (atol + rtol * np.abs(y_ref))))
