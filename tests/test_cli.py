@@ -141,7 +141,7 @@ def test_system_option_runs_the_constrained_equations(tmp_path):
 
 def test_a_system_that_needs_more_parameters_is_refused(tmp_path):
     out = tmp_path / "out"
-    result = run("simulate", "--example", "--out", out, "--system", "kirchhoff")
+    result = run("simulate", "--example", "--out", out, "--system", "constrained")
     assert_refused(result, "beta")
     assert not out.exists()
 

@@ -71,7 +71,7 @@ def _event(name: str, system: str, sleigh: Sleigh) -> Callable:
         def fn(t, y):
             return y[i]
     else:
-        Iinv = sleigh.full_args[0]
+        Iinv = _inverse_tensor(sleigh)
 
         def fn(t, y):
             return Iinv[i] @ y[:3]
@@ -146,13 +146,12 @@ def simulate(
     if system == "reduced":
         rhs, args = reduced_rhs, sleigh.reduced_args
         y0 = np.array([state.omega, state.v1, state.theta, state.x, state.y])
+    elif system == "kirchhoff":
+        rhs, args = kirchhoff_rhs, (_inverse_tensor(sleigh),)
     else:
-        full = sleigh.full_args
-        rhs, args = {
-            "constrained": (constrained_rhs, full),
-            "chaplygin-lamb": (chaplygin_lamb_rhs, full),
-            "kirchhoff": (kirchhoff_rhs, full[:1]),
-        }[system]
+        rhs = constrained_rhs if system == "constrained" else chaplygin_lamb_rhs
+        args = sleigh.full_args
+    if system != "reduced":
         xi = np.array([state.omega, state.v1, state.v2])
         y0 = np.concatenate([sleigh.tensor @ xi, state.pose])
     event_fns = [_event(e, system, sleigh) if isinstance(e, str) else e for e in events]
@@ -185,15 +184,24 @@ def simulate(
     )  # fmt: skip
 
 
+def _inverse_tensor(sleigh: Sleigh) -> np.ndarray:
+    if sleigh.tensor is None:
+        raise ValueError("the unreduced equations need N: give it to the Sleigh")
+    return np.linalg.inv(sleigh.tensor)
+
+
 def _velocity_rows(system: str, sleigh: Sleigh) -> Callable[[np.ndarray], np.ndarray]:
     """Map solver states to rows ``(omega, v1, theta, x, y[, v2, lambda])``."""
     if system == "reduced":
         return lambda y: y
-    Iinv, rho, kappa, alpha, beta = sleigh.full_args
+    Iinv = _inverse_tensor(sleigh)
+    forces = sleigh.full_args[1:] if system == "constrained" else None
 
     def rows(y):
         xi = Iinv @ y[:3]
-        lam = np.atleast_1d(fin_force(y[:3], Iinv, rho, kappa, alpha, beta))
-        return np.vstack([xi[0], xi[1], y[3], y[4], y[5], xi[2], lam])
+        out = [xi[0], xi[1], y[3], y[4], y[5], xi[2]]
+        if forces:
+            out.append(np.atleast_1d(fin_force(y[:3], Iinv, *forces)))
+        return np.vstack(out)
 
     return rows
