@@ -23,6 +23,7 @@ from hydrosleigh.analysis.planar import (
     limit_circles,
     monodromy,
     period,
+    zero_circulation_distance,
 )
 from hydrosleigh.analysis.regions import Region, region
 from hydrosleigh.analysis.summary import analyze
@@ -50,4 +51,5 @@ __all__ = [
     "region",
     "state_at_energy",
     "state_energy",
+    "zero_circulation_distance",
 ]

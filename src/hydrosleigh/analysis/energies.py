@@ -124,9 +124,15 @@ def equilibria(sleigh: Sleigh, h: float) -> tuple[Equilibrium, ...]:
         return (Equilibrium(om, v, None),)
     cos_psi = -sleigh.rho_alpha / frame.c
     sin_psi = math.sqrt(max(0.0, 1.0 - cos_psi * cos_psi))
-    plus = frame.point(cos_psi, sin_psi)
-    minus = frame.point(cos_psi, -sin_psi)
-    return (Equilibrium(*plus, True), Equilibrium(*minus, False))
+    pair = [frame.point(cos_psi, sin_psi), frame.point(cos_psi, -sin_psi)]
+    # on the levels h1, h2 one equilibrium lies on an axis: put it there exactly
+    for level, axis, other in ((sleigh.h1, 0, (sleigh.Z, 1)), (sleigh.h2, 1, (sleigh.L1, 0))):
+        if math.isfinite(level) and abs(h - level) <= CRITICAL_RTOL * level:
+            i = int(abs(pair[1][axis]) < abs(pair[0][axis]))
+            point = [0.0, 0.0]
+            point[other[1]] = -sleigh.rho_alpha / other[0]
+            pair[i] = tuple(point)
+    return (Equilibrium(*pair[0], True), Equilibrium(*pair[1], False))
 
 
 def linearization(sleigh: Sleigh, omega: float, v1: float) -> tuple[np.ndarray, np.ndarray]:

@@ -29,6 +29,7 @@ __all__ = [
     "limit_circles",
     "monodromy",
     "period",
+    "zero_circulation_distance",
 ]
 
 ROTATION_TOL = 1e-9
@@ -288,3 +289,26 @@ def _critical_displacements(sol: ExactSolution, eq):
         tail = complex(ar_c - ai_s, ar_s + ai_c)
         out.append(complex(inner) + sign * tail)
     return out[0], out[1], R
+
+
+def zero_circulation_distance(sleigh: Sleigh) -> float | None:
+    r"""Distance between the limit circles' centres for ``alpha = 0`` (E:distance_sqd), any L2.
+
+    .. math:: |\Delta C|^2 = \frac{2\pi D}{Z^2}\,\frac{\zeta}{c_1^2+\zeta^2}\,
+              \frac{\cosh\pi\zeta - \cos\pi c_1}{\sinh\pi\zeta}, \quad
+              \zeta = \frac{DZ}{E},\ c_1 = \frac{\sqrt D\,(M L_1 + L_2 Z)}{E}
+
+    It does not depend on the energy. ``None`` when ``Z = 0`` (the limit motions are
+    straight lines).
+    """
+    if sleigh.Z == 0.0:
+        return None
+    D, E, Z = sleigh.D, sleigh.E, sleigh.Z
+    zeta = D * Z / E
+    c1 = math.sqrt(D) * (sleigh.M * sleigh.L1 + sleigh.L2 * Z) / E
+    az = abs(zeta) * math.pi
+    # (cosh x - cos y)/sinh x for x = pi |zeta|, written to avoid overflow for large x
+    ratio = (1.0 + math.exp(-2 * az) - 2 * math.cos(math.pi * c1) * math.exp(-az)) / (
+        -math.expm1(-2 * az)
+    )
+    return math.sqrt(2.0 * math.pi * D / Z**2 * abs(zeta) / (c1 * c1 + zeta * zeta) * ratio)
