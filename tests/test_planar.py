@@ -46,9 +46,9 @@ def test_period_and_shift_match_integration(case, factor):
     assert m.period == pytest.approx(float(period(sleigh, factor * sleigh.h0)), rel=1e-12)
     assert measured_period(sleigh, state, m.period) == pytest.approx(m.period, rel=1e-9)
     end = simulate(sleigh, state, (0.0, m.period), t_eval=[m.period])
-    scale = max(1.0, abs(m.delta_theta), math.hypot(m.delta_x, m.delta_y))  # size of the motion
-    assert tolerance_units([m.delta_theta, m.delta_x, m.delta_y],
-                           [end.theta[0], end.x[0], end.y[0]], atol=1e-9 * scale) <= 1.0  # fmt: skip
+    scale = max(1.0, abs(m.delta_theta), math.hypot(m.delta_x, m.delta_y))  # motion's size
+    got = [m.delta_theta, m.delta_x, m.delta_y]
+    assert tolerance_units(got, [end.theta[0], end.x[0], end.y[0]], atol=1e-9 * scale) <= 1.0
     assert (end.omega[0], end.v1[0]) == pytest.approx((state.omega, state.v1), rel=1e-9, abs=1e-9)
 
 
@@ -143,11 +143,10 @@ def test_critical_limit_circles_have_equal_radii_and_match_long_integration(case
 
 @pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
 def test_zero_circulation_closed_form(case):
-    sa, sz, sl, l2 = case
     sleigh = sleigh_for(case, alpha=0.0)
     expected = zero_circulation_distance(sleigh)
     for h in (0.2, 3.0):  # independent of the energy
-        state = state_at_energy(sleigh, h, 0.4 + (sa > 0))
+        state = state_at_energy(sleigh, h, 0.4 + (case[0] > 0))
         lc = limit_circles(sleigh, state)
         assert lc.distance == pytest.approx(expected, rel=1e-10)
     mu = exact_solution(sleigh, state).consts["mu"]
