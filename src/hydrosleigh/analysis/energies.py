@@ -45,7 +45,7 @@ def state_energy(sleigh: Sleigh, omega: float, v1: float) -> float:
 
 def state_at_energy(sleigh: Sleigh, h: float, angle: float):
     """The state with ``(omega, v1)`` along ``(cos angle, sin angle)`` and energy ``h``."""
-    from hydrosleigh.integrate.simulate import State
+    from hydrosleigh.integrate.state import State
 
     if not (h >= 0.0 and math.isfinite(h)):
         raise ValueError(f"h must be a finite energy >= 0, got {h}")

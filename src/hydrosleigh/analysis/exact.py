@@ -240,7 +240,8 @@ def integrate_along(sol: ExactSolution, t0: float, ts: np.ndarray, fn=None) -> n
         g = grid[start : start + (1 << 16) + 1]
         mid, half = 0.5 * (g[1:] + g[:-1]), 0.5 * (g[1:] - g[:-1])
         nodes = mid[:, None] + half[:, None] * _GL_X[None, :]
-        panel[start : start + half.size] = (fn(nodes.ravel()).reshape(nodes.shape) @ _GL_W) * half
+        values = fn(nodes.ravel()).reshape(nodes.shape)
+        panel[start : start + half.size] = (values * _GL_W).sum(axis=1) * half  # no BLAS
     cum = np.concatenate([[0.0], np.cumsum(panel)])
     at = cum[np.searchsorted(grid, ts)]
     return at - cum[np.searchsorted(grid, t0)]
@@ -257,9 +258,9 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     Covers every case: ``h = 0`` (rest), a point on ``ell`` (relative equilibrium),
     ``alpha = 0``, ``Z = 0``, ``L1 = 0``, ``Z = L1 = 0`` (harmonic), and the three regimes.
     """
-    from hydrosleigh.integrate.simulate import _as_state
+    from hydrosleigh.integrate.state import as_state
 
-    st = _as_state(initial)
+    st = as_state(initial)
     if st.v2 != 0.0:
         raise ValueError(f"the reduced system needs v2 = 0, got v2={st.v2}")
     h = state_energy(sleigh, st.omega, st.v1)

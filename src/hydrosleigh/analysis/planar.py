@@ -18,7 +18,7 @@ from scipy.integrate import quad
 
 from hydrosleigh.analysis.energies import Regime, equilibria
 from hydrosleigh.analysis.exact import ExactSolution, exact_solution, integrate_along
-from hydrosleigh.integrate.simulate import State, _as_state
+from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = [
@@ -128,7 +128,7 @@ def monodromy(sleigh: Sleigh, initial: State | tuple) -> Monodromy:
 
     The pose of ``initial`` is ignored: the shift is measured from ``theta = x = y = 0``.
     """
-    st = _as_state(initial)
+    st = as_state(initial)
     sol = exact_solution(sleigh, State(st.omega, st.v1))
     if sol.regime is not Regime.SUBCRITICAL:
         raise ValueError(f"the monodromy needs h < h0; this state is {sol.regime.value}")
@@ -199,7 +199,7 @@ def limit_circles(sleigh: Sleigh, initial: State | tuple) -> LimitCircles:
     form (the paper's construction omits ``i rho'``: errata). At ``h = h0`` ``rho = R`` is
     constant and the oscillatory tails are done by QAWF (:func:`scipy.integrate.quad`).
     """
-    st = _as_state(initial)
+    st = as_state(initial)
     sol = exact_solution(sleigh, st)
     if sol.kind in ("equilibrium", "uniform") or (sol.kind == "rest" and sleigh.rho_alpha == 0):
         eq_r = _radius(st.omega, st.v1)

@@ -30,7 +30,7 @@ import numpy as np
 from hydrosleigh.analysis.energies import CRITICAL_RTOL, Regime, equilibria
 from hydrosleigh.analysis.exact import exact_solution
 from hydrosleigh.dynamics.reduced import equilibrium_function
-from hydrosleigh.integrate.simulate import State, _as_state
+from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = ["Region", "region"]
@@ -78,7 +78,7 @@ def _close(h: float, level: float) -> bool:
 
 def region(sleigh: Sleigh, initial: State | tuple) -> Region:
     """The region of the initial state and its descriptors (section 3.1)."""
-    st = _as_state(initial)
+    st = as_state(initial)
     sol = exact_solution(sleigh, State(st.omega, st.v1))
     h, reg = sol.h, sol.regime
     if sol.kind == "rest":

@@ -142,7 +142,7 @@ def analyze(
     json_output: Annotated[bool, typer.Option("--json", help="Print JSON instead.")] = False,
     example: ExampleOpt = False,
 ) -> None:
-    """Critical energies, regime and equilibria of a configuration's sleigh and state."""
+    """Critical energies, regime, region, monodromy or limit circles of a configuration."""
     from hydrosleigh.analysis.summary import analyze as analyze_sleigh
 
     with _reported():

@@ -30,6 +30,9 @@ def rotation(angle: float) -> np.ndarray:
 def body_inertia(mass: float, inertia: float, centre_of_mass=(0.0, 0.0)) -> np.ndarray:
     """Body inertia tensor (E:Inertia_Matrices_2D).
 
+    .. math:: \\mathbb I_B = \\begin{pmatrix} I + m(a^2+b^2) & -mb & ma\\\\ -mb & m & 0\\\\
+              ma & 0 & m\\end{pmatrix}
+
     Parameters
     ----------
     mass
@@ -38,9 +41,6 @@ def body_inertia(mass: float, inertia: float, centre_of_mass=(0.0, 0.0)) -> np.n
         Moment of inertia about the centre of mass.
     centre_of_mass
         Body coordinates ``(a, b)`` of the centre of mass.
-
-    .. math:: \\mathbb I_B = \\begin{pmatrix} I + m(a^2+b^2) & -mb & ma\\\\ -mb & m & 0\\\\
-              ma & 0 & m\\end{pmatrix}
     """
     a, b = (float(c) for c in centre_of_mass)
     m = float(mass)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -17,47 +16,14 @@ from hydrosleigh.dynamics.unreduced import (
     fin_force,
     kirchhoff_rhs,
 )
+from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
 
-__all__ = ["SYSTEMS", "State", "simulate"]
+__all__ = ["SYSTEMS", "simulate"]
 
 SYSTEMS = ("reduced", "constrained", "chaplygin-lamb", "kirchhoff")
 _SCIPY_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
-
-
-@dataclass(frozen=True)
-class State:
-    """Velocities and pose of the sleigh at one instant.
-
-    ``omega`` is the angular velocity, ``(v1, v2)`` the velocity of the contact point in the
-    fin frame, ``theta`` the heading and ``(x, y)`` the contact point in the space frame.
-    The constrained and reduced systems need ``v2 = 0``.
-    """
-
-    omega: float
-    v1: float
-    theta: float = 0.0
-    x: float = 0.0
-    y: float = 0.0
-    v2: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("omega", "v1", "theta", "x", "y", "v2"):
-            object.__setattr__(self, name, check.real(name, getattr(self, name)))
-
-    @property
-    def pose(self) -> np.ndarray:
-        """``(theta, x, y)``."""
-        return np.array([self.theta, self.x, self.y])
-
-
-def _as_state(initial) -> State:
-    if isinstance(initial, State):
-        return initial
-    if isinstance(initial, dict):
-        return State(**initial)
-    return State(*initial)
 
 
 def _event(name: str, system: str, sleigh: Sleigh) -> Callable:
@@ -126,7 +92,7 @@ def simulate(
         raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
     if method not in (*_SCIPY_METHODS, "exact"):
         raise ValueError(f"method must be one of {(*_SCIPY_METHODS, 'exact')}, got {method!r}")
-    state = _as_state(initial)
+    state = as_state(initial)
     t0, t1 = (check.real(f"t_span[{i}]", v) for i, v in enumerate(t_span))
     if t1 == t0:
         raise ValueError("t_span must have t_span[1] != t_span[0]")

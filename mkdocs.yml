@@ -1,0 +1,46 @@
+site_name: hydrosleigh
+site_description: The hydrodynamic Chaplygin sleigh with circulation
+docs_dir: docs
+strict: true
+
+theme:
+  name: material
+  features:
+    - content.code.copy
+    - navigation.sections
+
+nav:
+  - Home: index.md
+  - Theory: theory.md
+  - User guide: guide.md
+  - Command line: cli.md
+  - API: api.md
+  - Errata: errata.md
+
+not_in_nav: |
+  errata_section4.md
+
+markdown_extensions:
+  - admonition
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.highlight
+  - pymdownx.superfences
+
+# MathJax is loaded by the reader's browser; building the site needs no network.
+extra_javascript:
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            members_order: source

@@ -1,0 +1,46 @@
+"""The state of the sleigh at one instant: velocities in the fin frame and pose."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrosleigh import _validate as check
+
+__all__ = ["State", "as_state"]
+
+
+@dataclass(frozen=True)
+class State:
+    """Velocities and pose of the sleigh at one instant.
+
+    ``omega`` is the angular velocity, ``(v1, v2)`` the velocity of the contact point in the
+    fin frame, ``theta`` the heading and ``(x, y)`` the contact point in the space frame.
+    The constrained and reduced systems need ``v2 = 0``.
+    """
+
+    omega: float
+    v1: float
+    theta: float = 0.0
+    x: float = 0.0
+    y: float = 0.0
+    v2: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("omega", "v1", "theta", "x", "y", "v2"):
+            object.__setattr__(self, name, check.real(name, getattr(self, name)))
+
+    @property
+    def pose(self) -> np.ndarray:
+        """``(theta, x, y)``."""
+        return np.array([self.theta, self.x, self.y])
+
+
+def as_state(initial) -> State:
+    """A :class:`State` from a State, a dict of its fields or ``(omega, v1, theta, x, y)``."""
+    if isinstance(initial, State):
+        return initial
+    if isinstance(initial, dict):
+        return State(**initial)
+    return State(*initial)
