@@ -17,9 +17,6 @@ nav:
   - API: api.md
   - Errata: errata.md
 
-not_in_nav: |
-  errata_section4.md
-
 markdown_extensions:
   - admonition
   - toc:

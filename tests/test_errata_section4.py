@@ -2,7 +2,7 @@
 
 Each test asserts the correct statement and, where the paper is wrong, that the formula as
 printed (``tests/paper_printed.py``) misses the numerics by a clear margin. See
-``docs/errata_section4.md`` for the verdicts.
+``docs/errata.md`` (section 4) for the verdicts.
 """
 
 from __future__ import annotations

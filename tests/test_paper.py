@@ -115,3 +115,14 @@ def test_large_energy_tends_to_zero_circulation_distance():
         d = limit_circles(s, state_at_energy(s, factor * s.h0, 1.0)).distance
         gaps.append(abs(d - target) / target)
     assert gaps[1] < gaps[0] / 5 and gaps[1] < 1e-2
+
+
+@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
+def test_sign_of_delta_theta(case):
+    """Errata E23: Delta theta has the sign of -sign(rho alpha) (M L1 + L2 Z)."""
+    s = sleigh_for(case)
+    h = 0.5 * s.h0
+    T = float(period(s, h))
+    end = simulate(s, state_at_energy(s, h, 0.3), (0.0, T), t_eval=[T])
+    expected = -np.sign(s.rho_alpha) * np.sign(s.M * s.L1 + s.L2 * s.Z)
+    assert np.sign(end.theta[0]) == expected == np.sign(float(delta_theta(s, h)))
