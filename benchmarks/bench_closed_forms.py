@@ -22,6 +22,7 @@ import statistics
 import time
 
 import numpy as np
+from _timing import timed
 from scipy.integrate import solve_ivp
 
 from hydrosleigh import Sleigh, State
@@ -42,24 +43,6 @@ ARGS = SLEIGH.reduced_args
 
 
 # ---- helpers ---------------------------------------------------------------------------------
-def timed(fn, repeat: int, min_time: float = 0.05):
-    """Median wall time of one call of ``fn`` over ``repeat`` repeats, and its last result.
-
-    Fast calls are looped inside a repeat until it lasts ``min_time`` (like ``timeit``).
-    """
-    t0 = time.perf_counter()
-    result = fn()
-    first = time.perf_counter() - t0
-    number = max(1, math.ceil(min_time / max(first, 1e-9))) if first < min_time else 1
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            result = fn()
-        times.append((time.perf_counter() - t0) / number)
-    return statistics.median(times), result
-
-
 def rhs3(t, y):
     """``(omega, v1, theta)``: the reduced system and the heading (no x, y)."""
     d = reduced_rhs(t, y[:2], *ARGS)
@@ -110,7 +93,7 @@ def bench_period_delta_theta(n: int, repeat: int, rng) -> None:
     hs = h0 * np.linspace(1e-3, 0.99, n)
     angles = rng.uniform(-math.pi, math.pi, n)
 
-    t_cf, (T_cf, dth_cf) = timed(lambda: (period(SLEIGH, hs), delta_theta(SLEIGH, hs)), 7)
+    t_cf, _, (T_cf, dth_cf) = timed(lambda: (period(SLEIGH, hs), delta_theta(SLEIGH, hs)), 7)
 
     # numerics: every energy once; the N energies are split into `repeat` interleaved blocks
     # (same spread of energies in each), each block timed; median of the block rates
@@ -157,8 +140,8 @@ def bench_dense_grid(m: int, t_end: float, repeat: int) -> None:
         )  # fmt: skip
         return sol.y
 
-    t_cf, (om, v, th) = timed(closed, repeat)
-    t_num, y = timed(numeric, repeat)
+    t_cf, _, (om, v, th) = timed(closed, repeat)
+    t_num, _, y = timed(numeric, repeat)
     print(f"   closed form : {t_cf * 1e3:9.3f} ms  = {m / t_cf:10.4g} evaluations/s")
     print(f"   DOP853      : {t_num * 1e3:9.3f} ms  = {m / t_num:10.4g} evaluations/s")
     print(f"   speed ratio closed/numerical: {t_num / t_cf:.3g}")
@@ -189,9 +172,9 @@ def bench_monodromy(k: int, repeat: int, rng) -> None:
             out.append((T, float(delta_theta(SLEIGH, sol.h)), integrate_along(sol, 0.0, [T])[0]))
         return out
 
-    t_cf, mono = timed(closed, repeat)
-    t_shift, shifts = timed(closed_shift_only, repeat)
-    t_num, nums = timed(numeric, repeat)
+    t_cf, _, mono = timed(closed, repeat)
+    t_shift, _, shifts = timed(closed_shift_only, repeat)
+    t_num, _, nums = timed(numeric, repeat)
     shift_dev = max(
         abs(complex(m.delta_x, m.delta_y) - z) for m, (_, _, z) in zip(mono, shifts, strict=True)
     )
@@ -255,8 +238,8 @@ def bench_limit_circles(k: int, repeat: int, rng) -> None:
             out.append((abs(cp - cm), tp, tm))
         return out
 
-    t_cf, dist = timed(closed, repeat)
-    t_num, nums = timed(numeric, repeat)
+    t_cf, _, dist = timed(closed, repeat)
+    t_num, _, nums = timed(numeric, repeat)
     d_num = np.array([n[0] for n in nums])
     spans = [n[1] + n[2] for n in nums]
     print(f"   closed form : {t_cf / k * 1e3:8.3f} ms per case")

@@ -10,14 +10,12 @@ of each row and the energy drift of DOP853 (and of the closed form, for referenc
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import statistics
 import sys
-import time
 
 import numpy as np
 import scipy
+from _timing import timed
 
 from hydrosleigh import Sleigh, State, simulate
 from hydrosleigh.analysis import state_energy
@@ -25,21 +23,6 @@ from hydrosleigh.analysis import state_energy
 SLEIGH = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, rho=1.0, alpha=-0.9)
 INITIAL = State(0.0, 0.8)
 T_END, SAMPLES = 50.0, 2001
-
-
-def timed(fn, repeat: int, min_time: float = 0.05):
-    """Median wall time of one call of ``fn`` over ``repeat`` repeats, and its last result."""
-    t0 = time.perf_counter()
-    result = fn()
-    first = time.perf_counter() - t0
-    number = max(1, math.ceil(min_time / max(first, 1e-9))) if first < min_time else 1
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            result = fn()
-        times.append((time.perf_counter() - t0) / number)
-    return statistics.median(times), times, result
 
 
 def drift(traj) -> float:

@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 import hydrosleigh
 from hydrosleigh.cli import app
 from hydrosleigh.integrate import COLUMNS
-from hydrosleigh.io import EXAMPLE, load_config_text
+from hydrosleigh.io import EXAMPLE, load_config, load_config_text
 
 runner = CliRunner()
 
@@ -243,11 +243,54 @@ def test_analyze_refuses_bad_config_in_one_line(fake_analyze, tmp_path):
     assert fake_analyze == []
 
 
-def test_analyze_with_the_real_analysis():
-    pytest.importorskip("hydrosleigh.analysis.summary")
+ANALYZE_KEYS = {
+    "D", "E", "h", "h0", "h1", "h2", "regime", "region", "period", "delta_theta", "delta_x",
+    "delta_y", "planar_motion", "r_plus", "r_minus", "centre_distance", "same_direction",
+    "cusps",
+}  # fmt: skip
+
+
+def test_analyze_with_the_real_analysis_subcritical():
     result = run("analyze", "--example", "--json")
     assert result.exit_code == 0, result.output
-    assert isinstance(json.loads(result.stdout), dict)
+    out = json.loads(result.stdout)
+    assert ANALYZE_KEYS <= out.keys()
+    assert out["regime"] == "subcritical" and out["region"] == "I"
+    assert out["planar_motion"] in ("periodic", "unbounded", "annulus-periodic", "annulus-dense")
+    assert out["r_plus"] is None and out["centre_distance"] is None
+    # the period and the shift are what the integrator gives
+    config = load_config_text(EXAMPLE)
+    tr = hydrosleigh.simulate(config.sleigh, config.initial, (0.0, out["period"]),
+                              t_eval=[out["period"]])  # fmt: skip
+    assert (tr.theta[0], tr.x[0], tr.y[0]) == pytest.approx(
+        (out["delta_theta"], out["delta_x"], out["delta_y"]), rel=1e-9, abs=1e-9
+    )
+
+
+def test_analyze_with_the_real_analysis_supercritical(tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text(
+        EXAMPLE.replace("omega = 0.0", "omega = 0.3").replace("v1 = 0.8", "v1 = -2.0")
+    )
+    result = run("analyze", config, "--json")
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["regime"] == "supercritical" and out["region"] in (
+        "II",
+        "III",
+        "IV",
+        "V",
+        "VI",
+        "VII",
+    )
+    assert out["period"] is None and out["planar_motion"] is None
+    assert isinstance(out["cusps"], int) and isinstance(out["same_direction"], bool)
+    from hydrosleigh.analysis import limit_circles
+
+    loaded = load_config(config)
+    lc = limit_circles(loaded.sleigh, loaded.initial)
+    assert out["centre_distance"] == pytest.approx(lc.distance, rel=1e-12)
+    assert (out["r_plus"], out["r_minus"]) == pytest.approx((lc.r_plus, lc.r_minus))
 
 
 def test_cite_prints_the_bibtex():

@@ -482,3 +482,8 @@ def test_D_positive_for_every_spd_tensor(tensor):
     want = np.linalg.det(tensor) * np.linalg.inv(tensor)[2, 2]
     assert sl.D == pytest.approx(want, rel=1e-10)
     assert sl.D > 0
+
+
+def test_uniform_body_refuses_an_off_centre_centre_of_mass():
+    with pytest.raises(ValueError, match="centre_of_mass"):
+        Sleigh.ellipse(2.0, 1.0, density=1.0, centre_of_mass=(0.1, 0.0))

@@ -148,6 +148,8 @@ class Sleigh:
         if density is not None:
             if mass is not None or inertia is not None:
                 raise ValueError("give either density, or mass and inertia, not both")
+            if tuple(centre_of_mass) != (0.0, 0.0):
+                raise ValueError("centre_of_mass: a uniform body (density) has it at the centre")
             mass, inertia = uniform_ellipse_mass_properties(
                 A, B, check.positive("density", density)
             )
