@@ -250,6 +250,18 @@ ANALYZE_KEYS = {
 }  # fmt: skip
 
 
+def test_simulate_with_the_exact_method(tmp_path):
+    out = tmp_path / "out"
+    assert run("simulate", "--example", "--out", out, "--method", "exact").exit_code == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["integrator"]["method"] == "exact"
+    assert summary["energy"]["max_relative_drift"] < 1e-14
+    rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    config = load_config_text(EXAMPLE)
+    num = config.simulate()
+    assert np.max(np.abs(rows[:, 4] - num.x)) < 1e-9
+
+
 def test_analyze_with_the_real_analysis_subcritical():
     result = run("analyze", "--example", "--json")
     assert result.exit_code == 0, result.output

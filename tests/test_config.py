@@ -262,12 +262,12 @@ def test_run_summary_reports_drift_and_infinite_critical_energies():
     assert summary["versions"]["hydrosleigh"] == hydrosleigh.__version__
 
 
-def test_drift_of_a_sleigh_at_rest_is_not_a_number():
+def test_drift_of_a_sleigh_at_rest_is_undefined():
     doc = tensor_doc()
     doc["initial"] = {"omega": 0.0, "v1": 0.0}
     doc["run"] = {"t_final": 1.0, "samples": 3}
     config = load_config_text(to_toml(doc))
-    assert math.isnan(run_summary(config, config.simulate())["energy"]["max_relative_drift"])
+    assert run_summary(config, config.simulate())["energy"]["max_relative_drift"] is None
 
 
 def test_config_is_frozen():

@@ -19,7 +19,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from hydrosleigh.integrate import SYSTEMS
+from hydrosleigh.integrate import METHODS, SYSTEMS
 from hydrosleigh.io import (
     EXAMPLE,
     Config,
@@ -44,6 +44,7 @@ app = typer.Typer(
 )
 
 System = enum.StrEnum("System", {name: name for name in SYSTEMS})
+Method = enum.StrEnum("Method", {name: name for name in METHODS})
 
 ConfigArg = Annotated[
     Path | None,
@@ -93,13 +94,16 @@ def simulate(
         bool, typer.Option("--overwrite", help="Replace an existing non-empty output folder.")
     ] = False,
     system: Annotated[System, typer.Option(help="Equations to integrate.")] = System.reduced,
+    method: Annotated[
+        Method, typer.Option(help="A scipy solve_ivp method, or 'exact' (the closed form).")
+    ] = Method.DOP853,
     netcdf: Annotated[bool, typer.Option("--netcdf", help="Also write trajectory.nc.")] = False,
 ) -> None:
     """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json."""
     with _reported():
         cfg = _config(config, example)
         with output_folder(out, overwrite=overwrite) as folder:
-            trajectory = cfg.simulate(system=system.value)
+            trajectory = cfg.simulate(system=system.value, method=method.value)
             summary = run_summary(cfg, trajectory)
             write_csv(folder / "trajectory.csv", trajectory.columns())
             from hydrosleigh.plotting import trajectory_figure
@@ -110,12 +114,14 @@ def simulate(
             write_json(folder / "summary.json", summary)
     table = Table(title=f"hydrosleigh simulate → {out}", show_header=False)
     energy, run = summary["energy"], summary["integrator"]
+    drift = energy["max_relative_drift"]
+    drift = "undefined (H(0) = 0)" if drift is None else f"{drift:.3g}"
     for key, value in [
-        ("system", run["system"]),
+        ("system, method", f"{run['system']}, {run['method']}"),
         ("t", f"[{run['t_span'][0]:g}, {run['t_span'][1]:g}], {run['samples']} samples"),
         ("H(0)", f"{energy['initial']:.12g}"),
-        ("max |H(t) - H(0)| / H(0)", f"{energy['max_relative_drift']:.3g}"),
-        ("right-hand side evaluations", str(run["nfev"])),
+        ("max |H(t) - H(0)| / H(0)", drift),
+        ("right-hand side evaluations", str(run.get("nfev", "none (closed form)"))),
         ("files", ", ".join(sorted(p.name for p in Path(out).iterdir()))),
     ]:
         table.add_row(key, Text(value))

@@ -20,10 +20,12 @@ from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
 
-__all__ = ["SYSTEMS", "simulate"]
+__all__ = ["METHODS", "SYSTEMS", "simulate"]
 
 SYSTEMS = ("reduced", "constrained", "chaplygin-lamb", "kirchhoff")
 _SCIPY_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+METHODS = (*_SCIPY_METHODS, "exact")
+"""Solution methods: scipy's ``solve_ivp`` methods and the closed form."""
 
 
 def _event(name: str, system: str, sleigh: Sleigh) -> Callable:
@@ -90,8 +92,8 @@ def simulate(
     """
     if system not in SYSTEMS:
         raise ValueError(f"system must be one of {SYSTEMS}, got {system!r}")
-    if method not in (*_SCIPY_METHODS, "exact"):
-        raise ValueError(f"method must be one of {(*_SCIPY_METHODS, 'exact')}, got {method!r}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     state = as_state(initial)
     t0, t1 = (check.real(f"t_span[{i}]", v) for i, v in enumerate(t_span))
     if t1 == t0:

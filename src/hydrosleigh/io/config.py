@@ -9,7 +9,6 @@ names the table and key, e.g. ``"[run] t_final must be > 0, got -1.0"``.
 from __future__ import annotations
 
 import dataclasses
-import math
 import platform
 import tomllib
 from collections.abc import Callable
@@ -104,7 +103,7 @@ class Config:
     run: RunSettings = RunSettings()
     body: EllipseBody | None = None
 
-    def simulate(self, system: str = "reduced") -> Trajectory:
+    def simulate(self, system: str = "reduced", method: str = "DOP853") -> Trajectory:
         """Integrate over ``[0, t_final]``, sampled at ``samples`` evenly spaced times."""
         r = self.run
         return simulate(
@@ -112,6 +111,7 @@ class Config:
             self.initial,
             (0.0, r.t_final),
             system=system,
+            method=method,
             t_eval=np.linspace(0.0, r.t_final, r.samples),
             rtol=r.rtol,
             atol=r.atol,
@@ -291,15 +291,15 @@ def run_summary(config: Config, trajectory: Trajectory) -> dict[str, Any]:
 
     Parameters, the derived constants ``D, E, h0, h1, h2`` (E:h_1h_2; ``inf`` where they are
     infinite), the initial energy and the largest relative energy drift
-    ``max |H(t) - H(0)| / H(0)`` (NaN if ``H(0) = 0``), the solver's statistics and the versions
-    of the packages that produced them.
+    ``max |H(t) - H(0)| / H(0)`` (``None`` if ``H(0) = 0``), the solver's statistics and the
+    versions of the packages that produced them.
     """
     from hydrosleigh import __version__
 
     s = config.sleigh
     energy = trajectory.energy
     h_initial = float(energy[0])
-    drift = float(np.max(np.abs(energy - h_initial))) / h_initial if h_initial > 0 else math.nan
+    drift = float(np.max(np.abs(energy - h_initial))) / h_initial if h_initial > 0 else None
     return {
         "parameters": config.to_dict(),
         "derived": {name: getattr(s, name) for name in ("D", "E", "h0", "h1", "h2")},
