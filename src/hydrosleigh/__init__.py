@@ -6,9 +6,18 @@ forbids sideways motion (Fedorov, Garcia-Naranjo, Vankerschaver, DCDS-A 33(9), 2
 
 from hydrosleigh._cite import cite
 from hydrosleigh.integrate import State, Trajectory, simulate
-from hydrosleigh.io import load_config
 from hydrosleigh.model import Sleigh
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    """``load_config`` is loaded on first use, so the numerical core imports no file I/O."""
+    if name == "load_config":
+        from hydrosleigh.io import load_config
+
+        return load_config
+    raise AttributeError(f"module 'hydrosleigh' has no attribute {name!r}")
+
 
 __all__ = ["Sleigh", "State", "Trajectory", "__version__", "cite", "load_config", "simulate"]

@@ -8,7 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hydrosleigh.analysis.level import LevelFrame
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function
+from hydrosleigh.integrate.state import State
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = [
@@ -45,8 +47,6 @@ def state_energy(sleigh: Sleigh, omega: float, v1: float) -> float:
 
 def state_at_energy(sleigh: Sleigh, h: float, angle: float):
     """The state with ``(omega, v1)`` along ``(cos angle, sin angle)`` and energy ``h``."""
-    from hydrosleigh.integrate.state import State
-
     if not (h >= 0.0 and math.isfinite(h)):
         raise ValueError(f"h must be a finite energy >= 0, got {h}")
     d = np.array([math.cos(angle), math.sin(angle)])
@@ -110,10 +110,8 @@ def equilibria(sleigh: Sleigh, h: float) -> tuple[Equilibrium, ...]:
     """Equilibria on the level ``H = h``: none below ``h0``, one at ``h0``, two above.
 
     They are ``xi = sqrt(2h) (cos psi u + sin psi w)`` with ``cos psi = -rho alpha / c``
-    (see :class:`~hydrosleigh.analysis.exact.LevelFrame`); the stable one has ``sin psi > 0``.
+    (see :class:`~hydrosleigh.analysis.level.LevelFrame`); the stable one has ``sin psi > 0``.
     """
-    from hydrosleigh.analysis.exact import LevelFrame
-
     kind = regime(sleigh, h)
     if kind is Regime.SUBCRITICAL or sleigh.E == 0.0:
         return ()

@@ -26,48 +26,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydrosleigh.analysis.energies import Regime, regime, state_energy
+from hydrosleigh.analysis.level import LevelFrame
 from hydrosleigh.dynamics.reduced import equilibrium_function
+from hydrosleigh.integrate.state import as_state
+from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
 
-__all__ = ["ExactSolution", "LevelFrame", "exact_solution", "exact_trajectory"]
+__all__ = ["ExactSolution", "exact_solution", "exact_trajectory"]
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
 ON_LINE_RTOL = 16 * np.finfo(float).eps
 """A state with ``|s| <= ON_LINE_RTOL * (|L1 omega| + |Z v1| + |rho alpha|)`` is on ``ell``."""
 MAX_PANELS = 50_000_000
 """Largest number of Gauss-Legendre panels one quadrature may use."""
-
-
-class LevelFrame:
-    """The energy-orthonormal frame ``(u, w)`` of a level ``H = h`` and its constants."""
-
-    def __init__(self, sleigh: Sleigh, h: float) -> None:
-        J, M, L1, L2, Z, a = sleigh.reduced_args
-        D, E = sleigh.D, sleigh.E
-        self.a, self.D, self.sqrt_d = a, D, math.sqrt(D)
-        self.radius = math.sqrt(2.0 * h)
-        if E > 0.0:
-            m = math.sqrt(E / D)
-            self.u = np.array([M * L1 + L2 * Z, L2 * L1 + J * Z]) / (D * m)
-            self.w = np.array([-Z, L1]) / (self.sqrt_d * m)
-        else:  # no line of equilibria: any energy-orthonormal, positively oriented pair
-            self.u = np.array([1.0 / math.sqrt(J), 0.0])
-            self.w = np.array([L2, J]) / math.sqrt(J * D)
-        self.c = self.radius * math.sqrt(E / D)
-        self.ic = sleigh.restricted_tensor()
-
-    def point(self, cos_psi, sin_psi):
-        """``(omega, v1)`` at the angle ``psi`` on the level."""
-        r = self.radius
-        return (
-            r * (cos_psi * self.u[0] + sin_psi * self.w[0]),
-            r * (cos_psi * self.u[1] + sin_psi * self.w[1]),
-        )
-
-    def angle(self, omega: float, v1: float) -> float:
-        """The angle ``psi`` in ``(-pi, pi]`` of a point of the level."""
-        xi = self.ic @ np.array([omega, v1])
-        return math.atan2(self.w @ xi, self.u @ xi)
 
 
 @dataclass(frozen=True)
@@ -258,8 +229,6 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     Covers every case: ``h = 0`` (rest), a point on ``ell`` (relative equilibrium),
     ``alpha = 0``, ``Z = 0``, ``L1 = 0``, ``Z = L1 = 0`` (harmonic), and the three regimes.
     """
-    from hydrosleigh.integrate.state import as_state
-
     st = as_state(initial)
     if st.v2 != 0.0:
         raise ValueError(f"the reduced system needs v2 = 0, got v2={st.v2}")
@@ -330,8 +299,6 @@ def _constants(kind, reg, frame, psi0, s0, sleigh, h) -> dict:
 
 def exact_trajectory(sleigh: Sleigh, initial, t_span, *, t_eval=None, events=()):
     """``simulate(..., method="exact")``: the closed form sampled like a numerical solution."""
-    from hydrosleigh.integrate.trajectory import Trajectory
-
     if events:
         raise ValueError("events are not available with method='exact'; use a scipy method")
     sol = exact_solution(sleigh, initial)

@@ -95,6 +95,12 @@ class Trajectory:
         """The CSV columns ``t, omega, v1, theta, x, y`` as a dict of arrays."""
         return {name: getattr(self, name) for name in COLUMNS}
 
+    def to_csv(self, path) -> None:
+        """Write the columns ``t, omega, v1, theta, x, y`` to ``path`` (atomically)."""
+        from hydrosleigh.io.files import write_csv
+
+        write_csv(path, self.columns())
+
     def to_xarray(self):
         """An ``xarray.Dataset`` indexed by ``t`` (needs the ``data`` extra: xarray)."""
         try:
