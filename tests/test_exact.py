@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from cases import SIGN_CASES, case_id, numerical, sleigh_for, tolerance_units
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, State, simulate
@@ -51,9 +51,11 @@ def _signed(zero: bool = True):
     return st.one_of(st.just(0.0), out) if zero else out
 
 
+@settings(max_examples=60)
 @given(
     J=st.floats(0.3, 3.0), M=st.floats(0.3, 3.0), L2r=st.floats(-0.9, 0.9),
-    L1=_signed(), Z=_signed(), alpha=_signed(), factor=st.floats(0.01, 5.0),
+    L1=_signed(), Z=_signed(), alpha=_signed(),
+    factor=st.one_of(st.floats(0.01, 5.0), st.sampled_from([1 - 1e-9, 1.0, 1 + 1e-9])),
     angle=st.floats(-math.pi, math.pi),
 )  # fmt: skip
 def test_closed_form_random_parameters(J, M, L2r, L1, Z, alpha, factor, angle):

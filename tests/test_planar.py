@@ -178,3 +178,22 @@ def test_delta_theta_and_period_refuse_supercritical_energies():
         delta_theta(sleigh, 2 * sleigh.h0)
     with pytest.raises(ValueError, match="h0"):
         period(sleigh, -1.0)
+
+
+def test_coinciding_critical_energies():
+    """h0 = h1 (M L1 + L2 Z = 0) and h0 = h2 (L2 L1 + J Z = 0) are cases, not crashes."""
+    s = Sleigh(J=2.5, M=1.2, L1=0.15, L2=0.3, Z=-0.6, rho=1.0, alpha=-0.9)
+    assert s.h0 == pytest.approx(s.h1, rel=1e-14)
+    lc = limit_circles(s, state_at_energy(s, s.h0, 1.0))
+    assert math.isinf(lc.r_plus) and lc.distance is None  # the limit motion is straight
+    assert float(delta_theta(s, 0.5 * s.h0)) == 0.0  # and Delta theta vanishes for every h
+    s = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.3, Z=-0.048, rho=1.0, alpha=-0.9)
+    assert s.h0 == pytest.approx(s.h2, rel=1e-14)
+    state = state_at_energy(s, s.h0, 1.0)
+    lc = limit_circles(s, state)
+    assert lc.r_plus == lc.r_minus == 0.0  # spinning about the contact point at both ends
+    ends = []
+    for t in (4000.0, -4000.0):
+        tr = simulate(s, state, (0.0, t), t_eval=np.linspace(0.9 * t, t, 40001))
+        ends.append(np.mean(tr.x + 1j * tr.y))
+    assert lc.distance == pytest.approx(abs(ends[0] - ends[1]), rel=2e-4)
