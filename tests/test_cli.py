@@ -336,3 +336,17 @@ def test_console_script_lists_the_commands():
     assert proc.returncode == 0
     for command in ("simulate", "analyze", "cite"):
         assert command in proc.stdout
+
+
+def test_analyze_of_a_state_next_to_an_equilibrium_prints_no_traceback(tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text(
+        "[sleigh]\nJ = 1.0\nM = 1.0\nL1 = 0.0\nL2 = 0.0\nZ = 1.0\nrho = 1.0\nalpha = 0.0\n"
+        "[initial]\nomega = 1.0\nv1 = 1e-309\n"
+    )
+    result = run("analyze", config, "--json")
+    if result.exit_code == 0:
+        assert json.loads(result.stdout)["regime"] == "supercritical"
+    else:
+        assert result.exit_code == 2 and "Traceback" not in result.output
+        assert len(result.stderr.strip().splitlines()) == 1

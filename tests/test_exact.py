@@ -157,3 +157,76 @@ def test_simulate_exact_method_returns_the_same_type():
         simulate(sleigh, (0.1, 0.8), (0.0, 1.0), method="exact", events=["v1_zero"])
     with pytest.raises(ValueError, match="reduced"):
         simulate(sleigh, (0.1, 0.8), (0.0, 1.0), method="exact", system="constrained")
+
+
+@pytest.mark.parametrize("factor", [1 - 1e-14, 1 - 1e-12, 1.0, 1 + 1e-14, 1 + 1e-12])
+def test_heading_starts_at_theta0_and_matches_the_integral_of_omega(factor):
+    """Near h0 the primitive is checked against Gauss-Legendre quadrature of omega itself."""
+    from hydrosleigh.analysis.exact import integrate_along
+
+    sleigh = Sleigh(J=1.3, M=0.8, L1=0.7, L2=0.3, Z=-0.5, rho=1.0, alpha=-0.4)
+    t = np.linspace(-60.0, 60.0, 121)
+    for angle in np.linspace(-3.0, 3.0, 13):
+        base = state_at_energy(sleigh, factor * sleigh.h0, angle)
+        state = State(base.omega, base.v1, theta=0.7, x=-1.0, y=2.0)
+        sol = exact_solution(sleigh, state)
+        assert sol.heading(np.zeros(1))[0] == pytest.approx(0.7, abs=1e-15)
+        assert sol.contact_point(np.zeros(1)) == (pytest.approx(-1.0), pytest.approx(2.0))
+        by_quadrature = 0.7 + integrate_along(sol, 0.0, t, sol._omega).real
+        # 1e-9 relative to the size of the turn (the passage time through the fast excursion
+        # is conditioned like 1/s near h0, which limits both routes alike)
+        scale = np.max(np.abs(by_quadrature))
+        np.testing.assert_allclose(sol.heading(t), by_quadrature, rtol=0, atol=1e-9 * scale)
+
+
+def test_states_next_to_equilibria_are_finite():
+    """A subnormal distance to ell, and 1e-10 from the double equilibrium at h0."""
+    sleigh = Sleigh(J=1.0, M=1.0, L1=0.0, L2=0.0, Z=1.0, rho=1.0, alpha=0.0)
+    sol = exact_solution(sleigh, State(1.0, 1e-309))
+    assert np.all(np.isfinite(sol.evaluate(np.array([0.0, 1.0, 50.0]))))
+    sleigh = sleigh_for((-1.0, -1.0, 1.0, 0.3))
+    from hydrosleigh.analysis import equilibria
+
+    (star,) = equilibria(sleigh, sleigh.h0)
+    sol = exact_solution(sleigh, State(star.omega * (1 + 1e-10), star.v1))
+    assert sol.heading(np.zeros(1))[0] == pytest.approx(0.0, abs=1e-15)
+    assert np.all(np.isfinite(sol.evaluate(np.linspace(-100, 100, 11))))
+
+
+def _mpmath_reference(sleigh, state, t_end):
+    """25-digit Taylor integration (mpmath.odefun) of the reduced system with reconstruction."""
+    import mpmath as mp
+
+    mp.mp.dps = 25
+    J, M, L1, L2, Z, a = (mp.mpf(x) for x in sleigh.reduced_args)
+    D = J * M - L2**2
+
+    def f(t, y):
+        s = (L1 * y[0] + Z * y[1] + a) / D
+        return [s * (L2 * y[0] - M * y[1]), s * (J * y[0] - L2 * y[1]), y[0],
+                y[1] * mp.cos(y[2]), y[1] * mp.sin(y[2])]  # fmt: skip
+
+    sol = mp.odefun(f, 0, [mp.mpf(state.omega), mp.mpf(state.v1), 0, 0, 0])
+    return np.array([float(v) for v in sol(t_end)])
+
+
+NEAR = {"J": 1.3, "M": 0.8, "L1": 0.7, "L2": 0.3, "Z": -0.5}
+
+
+@pytest.mark.parametrize(
+    ("params", "factor", "angle", "t_end"),
+    [
+        ({**NEAR, "alpha": -0.4}, 1 - 1e-14, -3.0, 10.0),
+        ({**NEAR, "alpha": 0.4}, 1 - 1e-14, 1.0, 10.0),
+        ({**NEAR, "alpha": -0.4}, 1 + 1e-14, 2.0, 10.0),
+        ({"J": 1.7, "M": 0.14, "L1": -2.55, "L2": -0.42, "Z": 4.28, "alpha": 0.0}, 3.0, 2.2, 1.0),
+    ],
+)
+def test_closed_form_against_25_digit_integration(params, factor, angle, t_end):
+    """Beyond DOP853's reach: within 1e-14 of h0 the closed form is still right to ~1e-13."""
+    sleigh = Sleigh(rho=1.0, **params)
+    h = factor * sleigh.h0 if sleigh.h0 > 0 else factor
+    state = state_at_energy(sleigh, h, angle)
+    exact = exact_solution(sleigh, state).evaluate(np.array([t_end]))[:, 0]
+    reference = _mpmath_reference(sleigh, state, t_end)
+    np.testing.assert_allclose(exact, reference, rtol=0, atol=1e-12)

@@ -46,6 +46,8 @@ def spd(name: str, matrix) -> np.ndarray:
     if not np.all(np.isfinite(m)):
         raise ValueError(f"{name} must have finite entries")
     scale = max(float(np.max(np.abs(m))), np.finfo(float).tiny)
+    if scale > 1e150:
+        raise ValueError(f"{name} has entries too large to factor (|entry| <= 1e150)")
     if not np.allclose(m, m.T, rtol=0.0, atol=1e-12 * scale):
         raise ValueError(f"{name} must be symmetric")
     if np.linalg.eigvalsh(m)[0] <= 1e-14 * scale:

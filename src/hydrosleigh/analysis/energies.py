@@ -27,8 +27,9 @@ __all__ = [
 CRITICAL_RTOL = 16 * np.finfo(float).eps
 """An energy with ``|h - h0| <= CRITICAL_RTOL * h0`` is critical: the gap is rounding error.
 
-Any larger gap, even ``1e-12 * h0``, is solved by the exact sub- or supercritical formulas,
-which stay accurate there because they use ``h0 - h`` and never ``a - c`` by cancellation.
+Any larger gap, even ``1e-14 * h0``, is solved by the exact sub- or supercritical formulas,
+which stay accurate there: :func:`~hydrosleigh.analysis.exact_solution` computes the gap of its
+initial state in exact rational arithmetic.
 """
 
 
@@ -58,6 +59,8 @@ def regime(sleigh: Sleigh, h: float) -> Regime:
     """Regime of the energy level ``h >= 0``: below, at or above ``h0`` (E:h_1h_2 context).
 
     Without a line of equilibria (``Z = L1 = 0``, ``h0 = inf``) every level is subcritical.
+    With ``alpha = 0`` too every state is an equilibrium; then ``h0 = 0`` and levels
+    ``h > 0`` are reported supercritical.
     """
     if not (h >= 0.0 and math.isfinite(h)):
         raise ValueError(f"h must be a finite energy >= 0, got {h}")

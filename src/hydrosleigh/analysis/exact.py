@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
-from hydrosleigh.analysis.energies import Regime, regime, state_energy
+from hydrosleigh.analysis.energies import CRITICAL_RTOL, Regime, regime, state_energy
 from hydrosleigh.analysis.level import LevelFrame
-from hydrosleigh.dynamics.reduced import equilibrium_function
 from hydrosleigh.integrate.state import as_state
 from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
@@ -87,7 +87,7 @@ class ExactSolution:
             return math.cos(self.psi0) + z, math.sin(self.psi0) + z, z, np.log(abs(self.s0)) + z
         if self.regime is Regime.SUBCRITICAL:  # tan(psi/2) = sig k tan X, X = X0 + nu t
             sig, kk, X = k["sig"], k["k"], k["X0"] + k["nu"] * t
-            cx, sx = np.cos(X), np.sin(X)
+            cx, sx = (-np.sin(X), np.cos(X)) if k["shift"] else (np.cos(X), np.sin(X))
             den = cx * cx + kk * kk * sx * sx
             cos_psi = (cx * cx - kk * kk * sx * sx) / den
             sin_psi = 2.0 * sig * kk * sx * cx / den
@@ -113,6 +113,23 @@ class ExactSolution:
             cos_psi, sin_psi = (q * q - 1.0) / (q * q + 1.0), 2.0 * q / (q * q + 1.0)
             dpsi = 2.0 * (k["atan_q0"] - np.arctan(q))
         return cos_psi, sin_psi, dpsi, k["log_amp"] - 2.0 * _log_cosh(Y) - np.log1p(q * q)
+
+    @property
+    def period(self) -> float | None:
+        """Period ``pi / nu`` of the reduced motion (``h < h0``, E:Period); else ``None``."""
+        return math.pi / self.consts["nu"] if "nu" in self.consts else None
+
+    @property
+    def delta_theta(self) -> float | None:
+        """Heading increment over one period (E:Deltaphi, corrected); else ``None``."""
+        if self.period is None:
+            return None
+        s = self.sleigh
+        if s.E == 0.0:
+            return 0.0
+        sig = math.copysign(1.0, s.rho_alpha)
+        P = s.M * s.L1 + s.L2 * s.Z
+        return (P / s.E) * (2.0 * math.pi * sig * self.frame.sqrt_d - s.rho_alpha * self.period)
 
     def transition(self, t):
         """``Y0 + mu t``: the heteroclinic's progress, from ``-inf`` (repeller) to ``+inf``."""
@@ -142,7 +159,7 @@ class ExactSolution:
                 f.u[0] * (sin_psi - math.sin(self.psi0)) - f.w[0] * (cos_psi - math.cos(self.psi0))
             )
         P = s.M * s.L1 + s.L2 * s.Z
-        log_s0 = math.log(abs(self.s0))
+        log_s0 = float(self._phase(np.zeros(1))[3][0])  # the closed form's own s(0)
         # rounding error of the primitive, whose coefficients grow like 1/E near Z = L1 = 0:
         # past 1e-12 rad, integrate omega instead (Gauss-Legendre, rounding-level accurate)
         eps = np.finfo(float).eps
@@ -199,6 +216,8 @@ def integrate_along(sol: ExactSolution, t0: float, ts: np.ndarray, fn=None) -> n
         return np.zeros(0, dtype=complex)
     width = math.pi / (8.0 * sol.rates())
     lo, hi = min(t0, ts.min()), max(t0, ts.max())
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"the quadrature span [{lo}, {hi}] must be finite")
     n = max(1, math.ceil((hi - lo) / width))
     if n > MAX_PANELS:
         raise ValueError(
@@ -234,9 +253,14 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
         raise ValueError(f"the reduced system needs v2 = 0, got v2={st.v2}")
     h = state_energy(sleigh, st.omega, st.v1)
     a = sleigh.rho_alpha
-    s0 = float(equilibrium_function(st.omega, st.v1, sleigh.L1, sleigh.Z, a))
+    s0, gap = _exact_invariants(sleigh, st.omega, st.v1)
     frame = LevelFrame(sleigh, h)
-    kind_regime = regime(sleigh, h)
+    if math.isinf(sleigh.h0) or a == 0.0:
+        kind_regime = regime(sleigh, h)
+    elif abs(gap) <= CRITICAL_RTOL * a * a:  # |h - h0| <= CRITICAL_RTOL h0, exactly
+        kind_regime = Regime.CRITICAL
+    else:
+        kind_regime = Regime.SUBCRITICAL if gap > 0 else Regime.SUPERCRITICAL
     psi0 = frame.angle(st.omega, st.v1) if h > 0 else 0.0
     if sleigh.E == 0.0 and a == 0.0:
         kind = "uniform"
@@ -255,30 +279,57 @@ def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     return ExactSolution(
         sleigh=sleigh, omega0=st.omega, v10=st.v1, theta0=st.theta, x0=st.x, y0=st.y, h=h,
         regime=kind_regime, kind=kind, branch=int(np.sign(s0)), frame=frame,
-        psi0=psi0, s0=s0, consts=_constants(kind, kind_regime, frame, psi0, s0, sleigh, h),
+        psi0=psi0, s0=s0, consts=_constants(kind, kind_regime, frame, psi0, s0, gap),
     )  # fmt: skip
 
 
-def _constants(kind, reg, frame, psi0, s0, sleigh, h) -> dict:
+def _exact_invariants(sleigh: Sleigh, omega: float, v1: float) -> tuple[float, float]:
+    """``s0`` and ``a^2 - c^2 = 2 E (h0 - h) / D``, in exact rational arithmetic.
+
+    Both are differences of nearly equal numbers near ``ell`` and near ``h0``; computed from
+    the exact values of the floating-point inputs they are correct to rounding, so that
+    ``h`` even ``1e-14 h0`` from ``h0`` keeps its gap to ``h0`` to full precision.
+    """
+    J, M, L1, L2, Z, a = (Fraction(x) for x in sleigh.reduced_args)
+    w, v = Fraction(omega), Fraction(v1)
+    s0 = L1 * w + Z * v + a
+    D = J * M - L2 * L2
+    two_h = J * w * w + M * v * v - 2 * L2 * w * v
+    E = J * Z * Z + 2 * Z * L1 * L2 + M * L1 * L1
+    return float(s0), float(a * a - two_h * E / D)
+
+
+def _constants(kind, reg, frame, psi0, s0, gap) -> dict:
     """The regime's constants, computed once (see :meth:`ExactSolution._phase`)."""
     if kind not in ("periodic", "homoclinic", "heteroclinic", "harmonic"):
         return {}
     a, c, sd = frame.a, frame.c, frame.sqrt_d
     sig = math.copysign(1.0, a)
-    if reg is Regime.SUBCRITICAL:
-        gap = 2.0 * sleigh.E * (sleigh.h0 - h) / sleigh.D if sleigh.E > 0 else a * a  # a^2-c^2
+    if reg is Regime.SUBCRITICAL:  # gap = a^2 - c^2 > 0
         root, big = math.sqrt(gap), abs(a) + c
         small = gap / big  # |a| - c without cancellation
         k = (big if sig > 0 else small) / root  # sqrt((a + c) / (a - c))
-        x0 = math.atan2(sig * math.sin(psi0 / 2), k * math.cos(psi0 / 2))
-        cx, sx = math.cos(x0), math.sin(x0)
+        # tan X0 = sig tan(psi0/2) / k, needed mod pi only. The fast passage of the orbit is
+        # at X = 0 (k > 1) or X = pi/2 (k < 1): X is measured from there ("shift"), so that
+        # a start near the passage keeps its full relative precision
+        shift = k < 1.0
+        if shift:  # X0 - pi/2, from cot X0 = sig k cot(psi0/2), in [-pi/2, pi/2]
+            num, den = sig * k * math.cos(psi0 / 2), math.sin(psi0 / 2)
+            x0 = -math.atan2(math.copysign(num, num * den), abs(den))
+            cx, sx = -math.sin(x0), math.cos(x0)
+        else:
+            x0 = math.atan2(sig * math.sin(psi0 / 2), k * math.cos(psi0 / 2))
+            cx, sx = math.cos(x0), math.sin(x0)
         g0 = math.atan((k - 1.0) * sx * cx / (cx * cx + k * sx * sx))
-        return {"sig": sig, "k": k, "nu": root / (2.0 * sd), "X0": x0, "g0": g0,
-                "log_ac": math.log(big if sig > 0 else small)}  # fmt: skip
+        return {"sig": sig, "k": k, "nu": root / (2.0 * sd), "X0": x0, "shift": shift,
+                "g0": g0, "log_ac": math.log(big if sig > 0 else small)}  # fmt: skip
     if reg is Regime.CRITICAL:
         chi0 = (psi0 - (math.pi if sig > 0 else 0.0)) % (2.0 * math.pi)
-        return {"sig": sig, "w0": 1.0 / math.tan(chi0 / 2.0), "log_2a": math.log(2.0 * abs(a))}
-    gap = 2.0 * sleigh.E * (h - sleigh.h0) / sleigh.D  # c^2 - a^2
+        w0 = 1.0 / math.tan(chi0 / 2.0)
+        if abs(w0) > 2.0:  # near the double equilibrium: from s0 = 2a / (1 + w0^2), exact
+            w0 = math.copysign(math.sqrt(max(2.0 * a / s0 - 1.0, 0.0)), w0)
+        return {"sig": sig, "w0": w0, "log_2a": math.log(2.0 * abs(a))}
+    gap = -gap  # c^2 - a^2 > 0
     root, big = math.sqrt(gap), c + abs(a)
     c_plus_a, c_minus_a = (big, gap / big) if a >= 0 else (gap / big, big)
     kp = c_plus_a / root  # sqrt((c + a) / (c - a))
@@ -288,11 +339,14 @@ def _constants(kind, reg, frame, psi0, s0, sleigh, h) -> dict:
     else:
         q0, amp = 1.0 / math.tan((psi0 % (2.0 * math.pi)) / 2.0), c_minus_a
         ratio = kp * q0
-    # tanh(Y0) = ratio; near |ratio| = 1 use cosh(Y0)^2 = amp / (|s0| (1 + q0^2)) instead
+    # tanh(Y0) = ratio; near |ratio| = 1 use cosh(Y0)^2 = amp / (|s0| (1 + q0^2)) instead,
+    # in logarithms so that an s0 of any size (even subnormal) gives a finite Y0
     if abs(ratio) < 0.5:
         y0 = math.atanh(ratio)
     else:
-        y0 = math.copysign(math.acosh(math.sqrt(amp / (abs(s0) * (1.0 + q0 * q0)))), ratio)
+        half_log = 0.5 * (math.log(amp) - math.log(abs(s0)) - math.log1p(q0 * q0))
+        acosh = half_log + math.log1p(math.sqrt(-math.expm1(-2.0 * max(half_log, 0.0))))
+        y0 = math.copysign(acosh, ratio)
     return {"kp": kp, "mu": root / (2.0 * sd), "Y0": y0, "atan_q0": math.atan(q0),
             "log_amp": math.log(amp)}  # fmt: skip
 

@@ -79,6 +79,8 @@ def delta_theta(sleigh: Sleigh, h):
 
 
 def _check_subcritical(sleigh: Sleigh, h) -> None:
+    if sleigh.rho_alpha == 0.0 and sleigh.E == 0.0:
+        raise ValueError("alpha = Z = L1 = 0: every state is an equilibrium; no period")
     if sleigh.rho_alpha == 0.0:
         raise ValueError("alpha = 0: there is no subcritical regime (h0 = 0)")
     if np.any(~np.isfinite(h)) or np.any(h < 0) or np.any(h >= sleigh.h0):
@@ -134,8 +136,10 @@ def monodromy(sleigh: Sleigh, initial: State | tuple) -> Monodromy:
         raise ValueError(f"the monodromy needs h < h0; this state is {sol.regime.value}")
     if sol.kind == "uniform":
         raise ValueError("alpha = Z = L1 = 0: every state is an equilibrium; no period")
-    T = float(period(sleigh, sol.h))
-    dth = float(delta_theta(sleigh, sol.h))
+    if sol.kind == "rest":  # the limit h -> 0 of the periodic orbits
+        T, dth = float(period(sleigh, 0.0)), 0.0
+    else:
+        T, dth = sol.period, sol.delta_theta
     dz = complex(integrate_along(sol, 0.0, np.array([T]))[0])
     nu = dth / (2.0 * math.pi)
     frac = Fraction(nu).limit_denominator(MAX_DENOMINATOR)
@@ -250,7 +254,8 @@ def _super_displacements(sol: ExactSolution, plus, minus):
     def velocity(t):
         om, v = sol.velocities(t)
         y = sol.transition(t)
-        drho = (rp - rm) * 0.5 * mu / np.cosh(y) ** 2
+        e = np.exp(-2.0 * np.abs(y))
+        drho = (rp - rm) * 2.0 * mu * e / (1.0 + e) ** 2  # (rp - rm) mu sech(y)^2 / 2
         return (v - rho(t) * om + 1j * drho) * np.exp(1j * sol.heading(t))
 
     y0 = sol.consts["Y0"]

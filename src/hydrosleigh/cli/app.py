@@ -65,7 +65,7 @@ def _reported() -> Iterator[None]:
     """Turn refusals into one line on stderr: bad input exits 2, a failed integration 1."""
     try:
         yield
-    except (ValueError, OSError, ImportError) as exc:
+    except (ValueError, OSError, ImportError, ArithmeticError) as exc:
         _fail(str(exc))
     except RuntimeError as exc:
         _fail(str(exc), code=1)

@@ -75,6 +75,12 @@ class Sleigh:
                 ],
             )
         object.__setattr__(self, "tensor", tensor)
+        with np.errstate(over="ignore"):
+            derived = (self.D, self.E, self.rho_alpha**2 * max(self.J, self.M))
+        if not all(math.isfinite(v) for v in derived):
+            raise ValueError(
+                "J, M, L1, L2, Z, rho, alpha are too large: D, E or h0, h1, h2 overflow"
+            )
 
     # ---- constructors -------------------------------------------------------------------
     @classmethod
