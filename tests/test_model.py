@@ -487,3 +487,15 @@ def test_D_positive_for_every_spd_tensor(tensor):
 def test_uniform_body_refuses_an_off_centre_centre_of_mass():
     with pytest.raises(ValueError, match="centre_of_mass"):
         Sleigh.ellipse(2.0, 1.0, density=1.0, centre_of_mass=(0.1, 0.0))
+
+
+@pytest.mark.parametrize(
+    "params",
+    [
+        {"J": 1e308, "M": 1e308, "L1": 0.0, "L2": 0.0, "Z": 1.0, "rho": 1.0, "alpha": 1.0},
+        {"J": 1.0, "M": 1.0, "L1": 0.0, "L2": 0.0, "Z": 1.0, "rho": 1.0, "alpha": 1e200},
+    ],
+)
+def test_overflowing_parameters_are_refused(params):
+    with pytest.raises(ValueError, match="too large"):
+        Sleigh(**params)
