@@ -76,7 +76,7 @@ class Sleigh:
             )
         object.__setattr__(self, "tensor", tensor)
         with np.errstate(over="ignore"):
-            derived = (self.D, self.E, self.rho_alpha**2 * max(self.J, self.M))
+            derived = (self.D, self.E, self.rho_alpha * self.rho_alpha * max(self.J, self.M))
         if not all(math.isfinite(v) for v in derived):
             raise ValueError(
                 "J, M, L1, L2, Z, rho, alpha are too large: D, E or h0, h1, h2 overflow"
@@ -190,17 +190,17 @@ class Sleigh:
     @property
     def h0(self) -> float:
         """Critical energy ``(rho alpha)^2 D / (2E)``; ``inf`` when ``Z = L1 = 0``."""
-        return _ratio(0.5 * self.rho_alpha**2 * self.D, self.E)
+        return _ratio(0.5 * self.rho_alpha * self.rho_alpha * self.D, self.E)
 
     @property
     def h1(self) -> float:
         """Energy of the equilibrium with ``omega = 0`` (E:h_1h_2); ``inf`` when ``Z = 0``."""
-        return _ratio(0.5 * self.rho_alpha**2 * self.M, self.Z**2)
+        return _ratio(0.5 * self.rho_alpha * self.rho_alpha * self.M, self.Z**2)
 
     @property
     def h2(self) -> float:
         """Energy of the equilibrium with ``v1 = 0`` (E:h_1h_2); ``inf`` when ``L1 = 0``."""
-        return _ratio(0.5 * self.rho_alpha**2 * self.J, self.L1**2)
+        return _ratio(0.5 * self.rho_alpha * self.rho_alpha * self.J, self.L1**2)
 
     @property
     def reduced_args(self) -> tuple[float, float, float, float, float, float]:
