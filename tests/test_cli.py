@@ -94,6 +94,26 @@ def test_acceptance_energy_drift_below_1e_11_over_0_50(example_run):
     assert summary["energy"]["initial"] == pytest.approx(0.5 * 1.2 * 0.8**2, rel=1e-15)
 
 
+def test_acceptance_agrees_with_an_independent_integration(example_run):
+    """The issue: the example run agrees with an independent integration (Radau, a
+    right-hand side written out here from (E:Working_Hydro_Sleigh_Equations))."""
+    from scipy.integrate import solve_ivp
+
+    out, _ = example_run
+    J, M, L1, L2, Z, ra = 2.5, 1.2, 0.4, 0.2, -0.6, -0.9
+
+    def rhs(t, y):
+        w, v, th = y[0], y[1], y[2]
+        s = (L1 * w + Z * v + ra) / (J * M - L2 * L2)
+        return [s * (L2 * w - M * v), s * (J * w - L2 * v), w, v * np.cos(th), v * np.sin(th)]
+
+    data = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    ref = solve_ivp(rhs, (0.0, 50.0), [0.0, 0.8, 0.0, 0.0, 0.0], method="Radau",
+                    t_eval=data[:, 0], rtol=1e-12, atol=1e-13)  # fmt: skip
+    assert ref.success
+    assert np.max(np.abs(data[:, 1:] - ref.y.T)) < 1e-8
+
+
 def test_summary_contents(example_run):
     out, _ = example_run
     summary = json.loads((out / "summary.json").read_text())
