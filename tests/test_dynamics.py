@@ -413,7 +413,8 @@ def test_alpha_zero_reduced_field_is_quadratic_and_ell_through_origin():
     np.testing.assert_allclose(
         reduced_rhs(0, 2 * xi, *args), 4 * reduced_rhs(0, xi, *args), rtol=1e-15
     )
-    np.testing.assert_array_equal(reduced_rhs(0, np.zeros(2), *args), np.zeros(2))
+    assert equilibrium_function(0.0, 0.0, 0.4, -0.6, 0.0) == 0.0  # ell through the origin
+    assert equilibrium_function(0.0, 0.0, 0.4, -0.6, -0.9) != 0.0  # but not when alpha != 0
 
 
 @given(sl=sleighs(), om=st.floats(-2, 2))

@@ -2,7 +2,9 @@
 
 Each test asserts the correct statement and, where the paper is wrong, that the formula as
 printed (``tests/paper_printed.py``) misses the numerics by a clear margin. See
-``docs/errata.md`` (section 4) for the verdicts.
+``docs/errata.md`` (section 4) for the verdicts. These tests check the paper's printed
+formulas and the corrected ones, retyped here, against integration; the library's own
+implementations are tested in test_exact.py, test_planar.py and test_regions.py.
 """
 
 from __future__ import annotations

@@ -223,10 +223,10 @@ NEAR = {"J": 1.3, "M": 0.8, "L1": 0.7, "L2": 0.3, "Z": -0.5}
     ],
 )
 def test_closed_form_against_25_digit_integration(params, factor, angle, t_end):
-    """Beyond DOP853's reach: within 1e-14 of h0 the closed form is still right to ~1e-13."""
+    """Beyond DOP853's reach: within 1e-14 of h0 the closed form is right to ~1e-14."""
     sleigh = Sleigh(rho=1.0, **params)
     h = factor * sleigh.h0 if sleigh.h0 > 0 else factor
     state = state_at_energy(sleigh, h, angle)
     exact = exact_solution(sleigh, state).evaluate(np.array([t_end]))[:, 0]
     reference = _mpmath_reference(sleigh, state, t_end)
-    np.testing.assert_allclose(exact, reference, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(exact, reference, rtol=0, atol=2e-14)

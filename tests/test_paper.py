@@ -26,29 +26,28 @@ def test_critical_energies_order(case):
     assert s.h1 >= s.h0 and s.h2 >= s.h0
 
 
-@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
-def test_period_diverges_like_inverse_sqrt(case):
-    """Section 4: T -> inf as h -> h0-, as sqrt(2) pi D / sqrt(E (h0 - h))."""
-    s = sleigh_for(case)
-    gaps = s.h0 * np.logspace(-2, -8, 7)
-    h = s.h0 - gaps
-    T = period(s, h)
-    assert np.all(np.diff(T) > 0)
-    expected = math.sqrt(2) * math.pi * s.D / math.sqrt(s.E)  # rel. error of h0 - h: eps/gap
-    np.testing.assert_allclose(T * np.sqrt(s.h0 - h), expected, rtol=1e-12)
+@pytest.mark.parametrize("case", SIGN_CASES[::3], ids=case_id)
+def test_period_and_delta_theta_diverge_like_inverse_sqrt(case):
+    """Section 4: T -> inf and Delta theta = O((h0 - h)^(-1/2)) as h -> h0-, measured by
+    integration: T sqrt(h0 - h) and Delta theta sqrt(h0 - h) settle to constants."""
+    from test_planar import measured_period
 
-
-@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
-def test_delta_theta_grows_like_inverse_sqrt(case):
-    """Section 4: Delta theta = O((h0 - h)^(-1/2)); fitted log-log slope -1/2."""
     s = sleigh_for(case)
-    gaps = s.h0 * np.logspace(-6, -12, 13)
-    slope = np.polyfit(np.log(gaps), np.log(np.abs(delta_theta(s, s.h0 - gaps))), 1)[0]
-    assert slope == pytest.approx(-0.5, abs=1e-3)
-    state = state_at_energy(s, s.h0 * (1 - 1e-6), 1.0)
-    T = float(period(s, s.h0 * (1 - 1e-6)))
-    end = simulate(s, state, (0.0, T), t_eval=[T])  # the closed form is what integration gives
-    assert end.theta[0] == pytest.approx(float(delta_theta(s, s.h0 * (1 - 1e-6))), rel=1e-6)
+    gaps = s.h0 * np.array([1e-3, 1e-4, 1e-5])
+    T, dth = [], []
+    for gap in gaps:
+        state = state_at_energy(s, s.h0 - gap, 1.0)
+        T.append(measured_period(s, state, float(period(s, s.h0 - gap))))
+        dth.append(simulate(s, state, (0.0, T[-1]), t_eval=[T[-1]]).theta[0])
+    T, dth = np.array(T), np.array(dth)
+    assert np.all(np.diff(T) > 0) and np.all(np.diff(np.abs(dth)) > 0)
+    np.testing.assert_allclose(T * np.sqrt(gaps), math.sqrt(2) * math.pi * s.D / math.sqrt(s.E),
+                               rtol=1e-8)  # fmt: skip
+    scaled = dth * np.sqrt(gaps / s.h0)  # -> -2 pi sign(rho alpha) sqrt(D) P / E
+    steps = np.abs(np.diff(scaled))
+    assert steps[1] < 0.35 * steps[0]
+    slope = np.diff(np.log(np.abs(dth)))[-1] / np.diff(np.log(gaps))[-1]
+    assert slope == pytest.approx(-0.5, abs=0.01)
 
 
 @pytest.mark.parametrize("case", SIGN_CASES[::3], ids=case_id)

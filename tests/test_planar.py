@@ -124,6 +124,7 @@ def test_limit_circles_match_long_integration(case, factor):
         assert lc.distance == pytest.approx(abs(cp - cm), rel=1e-8)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", SIGN_CASES[::2], ids=case_id)
 def test_critical_limit_circles_have_equal_radii_and_match_long_integration(case):
     sleigh = sleigh_for(case)
@@ -137,6 +138,8 @@ def test_critical_limit_circles_have_equal_radii_and_match_long_integration(case
         tr = simulate(sleigh, state, (0.0, t), t_eval=ts)
         ends.append(np.mean(tr.x + 1j * tr.y + 1j * lc.r_plus * np.exp(1j * tr.theta)))
     assert lc.distance == pytest.approx(abs(ends[0] - ends[1]), rel=2e-4)
+    assert abs(complex(*lc.centre_plus) - ends[0]) < 2e-4 * lc.distance
+    assert abs(complex(*lc.centre_minus) - ends[1]) < 2e-4 * lc.distance
     other = limit_circles(sleigh, state_at_energy(sleigh, sleigh.h0, 0.7))
     assert other.distance == pytest.approx(lc.distance, rel=1e-9)  # one homoclinic orbit
 

@@ -46,7 +46,8 @@ def numerical_descriptors(sleigh, state):
         v1.append(tr.v1[::-1] if t < 0 else tr.v1[1:])
         ends.append(tr.omega[-1])
     v1 = np.concatenate(v1)
-    cusps = int(np.count_nonzero(np.diff(np.sign(v1)) != 0))
+    signs = np.sign(v1[v1 != 0.0])  # a sample exactly at a zero is not two sign changes
+    cusps = int(np.count_nonzero(np.diff(signs) != 0))
     return cusps, bool(np.sign(ends[0]) == np.sign(ends[1]))
 
 
@@ -89,9 +90,10 @@ def test_other_order_of_h1_h2_keeps_band_labels():
     assert s.h0 < s.h2 < s.h1
     labels = {region(s, st).label for st in states_on_level(s, 0.5 * (s.h2 + s.h1))}
     assert labels == {"IV", "V"}
-    for st in states_on_level(s, 0.5 * (s.h2 + s.h1)):
+    for st in states_on_level(s, 0.5 * (s.h2 + s.h1), n=8):
         r = region(s, st)
         assert r.same_direction and r.cusps == 1
+        assert numerical_descriptors(s, st) == (1, True)
 
 
 def test_boundaries_and_degenerate_cases():
@@ -112,6 +114,11 @@ def test_boundaries_and_degenerate_cases():
     # alpha = 0: h0 = h1 = h2 = 0, every level is in the last band
     zero = sleigh_for((1.0, -1.0, 1.0, 0.3), alpha=0.0)
     assert {region(zero, st).label for st in states_on_level(zero, 1.0)} == {"VI", "VII"}
+    for st in states_on_level(zero, 1.0, n=8):  # the convention: near is the side s < 0
+        r = region(zero, st)
+        assert r.side == ("near" if exact_solution(zero, st).s0 < 0 else "far")
+        assert r.label == ("VI" if r.side == "near" else "VII")
+        assert (r.cusps, r.same_direction) == numerical_descriptors(zero, st)
     # Z = L1 = 0: no line of equilibria, everything is region I
     harmonic = Sleigh(J=1.0, M=2.0, L1=0.0, L2=0.1, Z=0.0, rho=1.0, alpha=0.5)
     assert region(harmonic, State(3.0, 1.0)).label == "I"
