@@ -23,9 +23,15 @@ def sleigh_for(case, J=2.5, M=1.2, L1=0.4, Z=0.6, alpha=0.9, rho=1.0) -> Sleigh:
     return Sleigh(J=J, M=M, L1=sl * L1, L2=l2, Z=sz * Z, rho=rho, alpha=sa * alpha)
 
 
-def numerical(sleigh, state, t, **kw):
-    """DOP853 at rtol 1e-12 through the samples ``t`` (which start at 0)."""
-    return simulate(sleigh, state, (0.0, float(t[-1])), t_eval=t, rtol=1e-12, atol=1e-14, **kw)
+def numerical(sleigh, state, t, rtol=1e-12, atol=1e-14, **kw):
+    """DOP853 (default rtol 1e-12) through the samples ``t`` (which start at 0).
+
+    Steps are at most half a sample interval: DOP853's dense output between steps is not
+    error-controlled and can stray past 1e-9 on fast dynamics (checked against mpmath).
+    """
+    max_step = 0.5 * abs(float(t[-1] - t[0])) / max(len(t) - 1, 1)
+    return simulate(sleigh, state, (0.0, float(t[-1])), t_eval=t, rtol=rtol, atol=atol,
+                    max_step=max_step, **kw)  # fmt: skip
 
 
 def tolerance_units(y, y_ref, rtol=1e-9, atol=1e-9) -> float:

@@ -7,6 +7,8 @@ see them).
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
@@ -20,7 +22,8 @@ settings.register_profile(
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )
-settings.load_profile("hydrosleigh")
+settings.register_profile("ci", parent=settings.get_profile("hydrosleigh"), derandomize=True)
+settings.load_profile("ci" if os.environ.get("CI") else "hydrosleigh")  # CI: reproducible
 
 REFERENCE = {
     "J": 2.5,

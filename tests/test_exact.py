@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from cases import SIGN_CASES, case_id, numerical, sleigh_for, tolerance_units
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, State, simulate
@@ -17,10 +17,10 @@ NAMES = ("omega", "v1", "theta", "x", "y")
 ENERGY_FACTORS = (0.05, 0.6, 1 - 1e-9, 1.0, 1 + 1e-9, 1.3, 4.0)
 
 
-def _compare(sleigh, state, t_end=25.0, n=251):
+def _compare(sleigh, state, t_end=25.0, n=251, **tolerances):
     t = np.linspace(0.0, t_end, n)
     exact = exact_solution(sleigh, state).evaluate(t)
-    num = numerical(sleigh, state, t)
+    num = numerical(sleigh, state, t, **tolerances)
     return max(tolerance_units(exact[i], getattr(num, k)) for i, k in enumerate(NAMES))
 
 
@@ -61,7 +61,13 @@ def _signed(zero: bool = True):
 def test_closed_form_random_parameters(J, M, L2r, L1, Z, alpha, factor, angle):
     sleigh = Sleigh(J=J, M=M, L1=L1, L2=L2r * math.sqrt(J * M), Z=Z, rho=1.0, alpha=alpha)
     h = factor * sleigh.h0 if 0 < sleigh.h0 < math.inf else factor / 4
-    assert _compare(sleigh, state_at_energy(sleigh, h, angle), t_end=10.0, n=51) <= 1.0
+    state = state_at_energy(sleigh, h, angle)
+    # DOP853 cannot follow a start within ~1e-6 of an unstable equilibrium (its own local
+    # errors outgrow the offset); the closed form can (test_states_next_to_equilibria...)
+    s0 = sleigh.L1 * state.omega + sleigh.Z * state.v1 + sleigh.rho_alpha
+    size = (abs(sleigh.L1) + abs(sleigh.Z)) * (abs(state.omega) + abs(state.v1))
+    assume(abs(s0) > 1e-6 * (size + abs(sleigh.rho_alpha)))
+    assert _compare(sleigh, state, t_end=10.0, n=51) <= 1.0
 
 
 def test_near_degenerate_parameters_stay_accurate():

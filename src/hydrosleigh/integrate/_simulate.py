@@ -80,7 +80,9 @@ def simulate(
         A :func:`scipy.integrate.solve_ivp` method, or ``"exact"`` for the closed-form
         solution of the reduced system (:mod:`hydrosleigh.analysis.exact`).
     t_eval, rtol, atol, dense_output, max_step
-        As in :func:`scipy.integrate.solve_ivp`.
+        As in :func:`scipy.integrate.solve_ivp`. Samples between steps come from the
+        solver's dense output, whose error is not controlled by ``rtol``; on fast dynamics
+        a ``max_step`` of about the sample spacing keeps them as accurate as the steps.
     events
         Built-in names ``"v1_zero"`` (cusps of the contact point's path), ``"omega_zero"``,
         or callables ``f(t, y)`` on the solver's state with scipy's ``terminal`` and
