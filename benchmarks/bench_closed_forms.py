@@ -151,12 +151,17 @@ def bench_dense_grid(m: int, t_end: float, repeat: int) -> None:
     )
 
 
+def _states(lo: float, hi: float, k: int, rng) -> list:
+    """``k`` states with energies evenly in ``[lo, hi] h0`` at random angles."""
+    hs = SLEIGH.h0 * np.linspace(lo, hi, k)
+    angles = rng.uniform(-math.pi, math.pi, k)
+    return [state_at_energy(SLEIGH, float(h), float(a)) for h, a in zip(hs, angles, strict=True)]
+
+
 # ---- c. monodromy ----------------------------------------------------------------------------
 def bench_monodromy(k: int, repeat: int, rng) -> None:
     header(f"c. monodromy for {k} states with h in [0.05, 0.95] h0")
-    hs = SLEIGH.h0 * np.linspace(0.05, 0.95, k)
-    states = [state_at_energy(SLEIGH, float(h), float(a))
-              for h, a in zip(hs, rng.uniform(-math.pi, math.pi, k), strict=True)]  # fmt: skip
+    states = _states(0.05, 0.95, k, rng)
 
     def closed():
         return [monodromy(SLEIGH, s) for s in states]
@@ -222,9 +227,7 @@ def limit_centre(y0: np.ndarray, direction: float, chunk: float = 5.0, tol: floa
 
 def bench_limit_circles(k: int, repeat: int, rng) -> None:
     header(f"d. limit_circles distance for {k} states with h in [1.5, 6] h0")
-    hs = SLEIGH.h0 * np.linspace(1.5, 6.0, k)
-    states = [state_at_energy(SLEIGH, float(h), float(a))
-              for h, a in zip(hs, rng.uniform(-math.pi, math.pi, k), strict=True)]  # fmt: skip
+    states = _states(1.5, 6.0, k, rng)
 
     def closed():
         return [limit_circles(SLEIGH, s).distance for s in states]
