@@ -1,0 +1,273 @@
+"""The shift of the contact point over one period by one Gauss-Legendre rule (compiled).
+
+``Delta z = int_0^T v1 exp(i theta) dt`` over one period is the integral of an analytic
+function; one Gauss-Legendre rule of ``N`` nodes over the whole period converges like
+``rho^(-2N)``, ``rho`` the largest Bernstein ellipse of the interval free of singularities.
+
+**The angle.** In the canonical variables of :mod:`~hydrosleigh.analysis._closed_kernels`
+(``tan(psi~/2) = K tan X``, ``X`` uniform in time, passage at ``X = 0``) the integrand has
+poles at ``X = +-i atanh(1/K)``: near ``h0`` (``K`` large) the passage is a narrow spike in
+``X``, while in ``psi~`` the slow ghost is. The angle ``chi`` with ``tan chi = lambda tan X``,
+``1 <= lambda <= K``, shares the stretching: the poles move to ``chi = +-i atanh(lambda/K)``
+(passage) and ``chi = pi/2 +- i atanh(1/lambda)`` (ghost), and the heading, which winds over
+the ghost, turns up to ``lambda |omega|_max / nu`` radians per unit of ``chi``. In ``chi``
+
+.. math:: \\frac{dt}{d\\chi} = \\frac{\\lambda}{\\nu n_1}, \\quad
+          \\cos\\tilde\\psi = \\frac{c^2 - \\mu^2 s^2}{n_2}, \\quad
+          \\sin\\tilde\\psi = \\frac{2\\mu s c}{n_2}, \\quad
+          \\mathrm{den} = \\frac{\\lambda^2 n_2}{n_1},
+
+with ``c, s = cos chi, sin chi``, ``mu = K / lambda``, ``n1 = lambda^2 c^2 + s^2``,
+``n2 = c^2 + mu^2 s^2``, ``X = chi + gamma2`` and ``psi~/2 = chi + gamma1``,
+``gamma1 = atan((mu - 1) s c / (c^2 + mu s^2))``,
+``gamma2 = -atan((lambda - 1) s c / (lambda c^2 + s^2))``. For each of the stretches
+``lambda = K^(0, 1/8, 1/4, 3/8, 1/2)`` the kernel places the poles relative to the period
+``[chi0, chi0 + pi]`` that starts at the initial state, finds the ellipse that balances their
+distance against the growth of ``exp(i theta)`` inside it,
+
+.. math:: N = \\min_{\\rho' < \\rho_{pole}} \\frac{L + b(\\rho')\\,\\lambda |\\omega|_{max}/\\nu}
+          {2 \\ln \\rho'}, \\qquad b(\\rho') = \\frac{\\pi}{4}(\\rho' - 1/\\rho'),
+
+(``L = 40``, ``b`` the ellipse's half-height) and uses the stretch and the tabulated rule
+size (:data:`SIZES`) with the fewest nodes.
+
+**Small energies.** ``Delta z = O(h)`` while ``v1 = O(sqrt h)``: the rule integrates
+``v1 (exp(i (theta - theta0)) - 1)``, which is ``O(h)``, and adds the closed form of
+``int v1 dt`` (as :class:`~hydrosleigh.analysis.path.ContactPath` does), so ``Delta z`` keeps
+its relative precision at every energy.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+
+from hydrosleigh.analysis._closed_kernels import (
+    EPS,
+    EXC_G,
+    EXC_T,
+    KM1,
+    NU,
+    PERIODIC,
+    PLOG,
+    PX,
+    QX,
+    RU0,
+    RU1,
+    RW0,
+    RW1,
+    SIG,
+    X0,
+    K,
+)
+from hydrosleigh.analysis._fastmath import (
+    atan_ratio,
+    dd_add,
+    dd_mul,
+    expm1,
+    fma,
+    inline,
+    jit,
+    log1p,
+    sincos,
+    two_sum,
+    wide_vectors,
+)
+
+SIZES = np.array([16, 20, 24, 32, 40, 48, 64, 80, 96, 128, 160, 192, 256, 320, 384, 512])
+"""The Gauss-Legendre rule sizes (:func:`legendre_rule`); more nodes are panels of the last."""
+MAX_PANELS = 8
+"""Panels of the largest rule per period at most: beyond (for the reference sleigh about
+``1 - h/h0 < 1e-4``, where :data:`SHIFT_RTOL` has already sent it there) the row is left to
+:func:`~hydrosleigh.analysis.monodromy`."""
+SHIFT_RTOL = 1e-13
+"""A row is left to :func:`~hydrosleigh.analysis.monodromy` where the rounding of the phases,
+``eps (1 + |Delta theta|)`` times ``max |v1| T``, could exceed this fraction of ``|Delta z|``
+(the error measured stays below that bound; for the reference sleigh this is
+``1 - h/h0 < 3e-4``)."""
+DONE, NOT_DONE = 1, 0
+_DECAY = 40.0  # ln(1 / tolerance), with room
+_STRETCHES = (0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5)
+_SHRINK = (0.9, 0.7, 0.5, 0.3)  # ln rho' / ln rho_pole tried
+
+
+@jit
+def _legendre(n, xh, xl):
+    """``(P_n, P_(n-1))`` at ``xh + xl`` in double-double arithmetic (the recurrence)."""
+    ah, al, bh, bl = 1.0, 0.0, xh, xl
+    for k in range(2, n + 1):
+        th, tl = dd_mul(xh, xl, bh, bl)
+        th, tl = dd_mul(th, tl, 2.0 * k - 1.0, 0.0)
+        uh, ul = dd_mul(ah, al, k - 1.0, 0.0)
+        th, tl = dd_add(th, tl, -uh, -ul)
+        q = th / k
+        ah, al = bh, bl
+        bh, bl = two_sum(q, (fma(-q, float(k), th) + tl) / k)
+    return bh + bl, ah + al
+
+
+@jit
+def legendre_rule(n, x, w):
+    """The ``n``-point Gauss-Legendre rule on ``[0, 1]``: nodes ``x`` (ascending), weights ``w``.
+
+    Newton's method on ``P_n(cos theta)`` in the angle ``theta`` (from Tricomi's estimates),
+    ``P_n`` in double-double arithmetic at ``cos theta = 1 - 2 sin^2(theta/2)``, so that the
+    weights ``2 sin^2(theta) / (n P_(n-1))^2`` keep their relative precision at the ends too
+    (``numpy.polynomial.legendre.leggauss`` loses ``1e-12`` there at 64 nodes, scipy's
+    ``roots_legendre`` ``1e-10`` at 256).
+    """
+    for k in range((n + 1) // 2):
+        theta = math.pi * (4 * k + 3) / (4 * n + 2)  # the k-th root from x = 1
+        for _ in range(8):
+            half = math.sin(0.5 * theta)
+            xh, xl = two_sum(1.0, -2.0 * half * half)
+            p, q = _legendre(n, xh, xl)
+            theta += p * math.sin(theta) / (n * (q - (xh + xl) * p))  # dP_n/dtheta
+        half = math.sin(0.5 * theta)
+        xh, xl = two_sum(1.0, -2.0 * half * half)
+        q = _legendre(n, xh, xl)[1]
+        weight = math.sin(theta) ** 2 / (n * q) ** 2  # half of 2 sin^2 / (n P_(n-1))^2
+        x[n - 1 - k], w[n - 1 - k] = 0.5 * (2.0 - 2.0 * half * half), weight  # (1 + x) / 2
+        x[k], w[k] = half * half, weight
+    if n % 2:
+        x[n // 2] = 0.5
+
+
+@cache
+def rules() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """All the rules of :data:`SIZES` in one table: offsets, nodes and weights on ``[0, 1]``."""
+    offsets = np.concatenate([[0], np.cumsum(SIZES)])
+    nodes, weights = np.empty(offsets[-1]), np.empty(offsets[-1])
+    for size, start in zip(SIZES, offsets[:-1], strict=True):
+        legendre_rule(int(size), nodes[start : start + size], weights[start : start + size])
+    return offsets, nodes, weights
+
+
+@inline
+def _bernstein(re, im, start):
+    """``rho`` of the Bernstein ellipse of ``[start, start + pi]`` through ``re + i im``."""
+    x, y = (2.0 * (re - start) - math.pi) / math.pi, 2.0 * im / math.pi  # on [-1, 1]
+    a = 0.5 * (math.sqrt((x - 1.0) ** 2 + y * y) + math.sqrt((x + 1.0) ** 2 + y * y))
+    return a + math.sqrt(a * a - 1.0)  # from the semi-major axis a
+
+
+@inline
+def _stretch(log_k, f):
+    """``lambda = K^f``, ``lambda - 1`` and ``lambda^2 - 1`` without cancellation."""
+    lam1 = expm1(f * log_k)
+    return 1.0 + lam1, lam1, expm1(2.0 * f * log_k)
+
+
+@inline
+def _atanh(x):
+    return 0.5 * log1p(2.0 * x / (1.0 - x))
+
+
+@inline
+def _angle_mod_pi(y, x):
+    """The angle of ``(x, y)`` reduced to ``[0, pi)``."""
+    if y < 0.0 or (y == 0.0 and x < 0.0):
+        x, y = -x, -y
+    return atan_ratio(y, x) if x > 0.0 else math.pi - atan_ratio(y, -x)
+
+
+@inline
+def _nodes_needed(kk, lam, chi0, rate):
+    """Nodes the stretch ``lambda`` needs on ``[chi0, chi0 + pi]``, ``chi0`` in ``[0, pi)``:
+    the poles inside the period (the passage's at ``pi``, the ghost's at ``pi/2`` or
+    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``."""
+    rho = 1e300  # K = lambda = 1 (h = 0): no pole; the heading alone limits the ellipse
+    if kk > lam:
+        rho = min(rho, _bernstein(math.pi, _atanh(lam / kk), chi0))
+    if lam > 1.0:
+        ghost = 0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi
+        rho = min(rho, _bernstein(ghost, _atanh(1.0 / lam), chi0))
+    log_rho = log1p(rho - 1.0)
+    best = math.inf
+    for shrink in _SHRINK:
+        log_r = shrink * log_rho
+        e = expm1(log_r)  # r - 1
+        b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
+        best = min(best, (_DECAY + b * rate * lam) / (2.0 * log_r))
+    return best
+
+
+@inline
+def _integrand(args, u):
+    """``v1 (exp(i (theta - theta0)) - 1) dt/dchi`` at ``chi = chi0 + u``, and the phase
+    ``theta - theta0`` (``p0`` is ``p(chi0)``)."""
+    sig, (lam, lam1, lam2, mu, mu1, mu2, nu), ru1, rw1, px, plog, exc_t, exc_g, beta, chi0, p0 = (
+        args
+    )
+    sin_chi, cos_chi = sincos(chi0 + u)
+    cc, ss, sc = cos_chi * cos_chi, sin_chi * sin_chi, sin_chi * cos_chi
+    n1 = lam * lam * cc + ss
+    n2 = cc + mu * mu * ss
+    gamma1 = atan_ratio(mu1 * sc, cc + mu * ss)  # psi~/2 - chi
+    gamma2 = -atan_ratio(lam1 * sc, lam * cc + ss)  # X - chi
+    log_ratio = log1p((mu2 * ss - lam2 * cc) / n1)  # log(n2 / n1) = log(den) - 2 log(lambda)
+    p = px * (exc_t * gamma2 / nu + exc_g * (gamma1 - gamma2)) - plog * log_ratio
+    phase = beta * u + (p - p0)
+    half_s, half_c = sincos(0.5 * phase)
+    v = (ru1 * sig * (cc - mu * mu * ss) + rw1 * 2.0 * mu * sc) / n2 * lam / (nu * n1)
+    return -2.0 * v * half_s * half_s, 2.0 * v * half_s * half_c, phase, p
+
+
+@jit
+def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
+    """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
+    with the rules of :func:`rules`."""
+    wide_vectors()
+    h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
+    for i in range(kind.size):
+        status[i] = NOT_DONE
+        out_re[i], out_im[i] = np.nan, np.nan
+        if kind[i] != PERIODIC:
+            continue
+        c = C[i]
+        kk, nu = c[K], c[NU]
+        beta = c[PX] * c[EXC_T] / nu  # Delta theta / pi
+        rate = math.hypot(c[RU0], c[RW0]) / nu  # max |omega| on the level / nu
+        sx0, cx0 = sincos(c[X0])
+        log_k = log1p(c[KM1])
+        need, f_best, chi_best = math.inf, 0.0, 0.0
+        for f in _STRETCHES:
+            lam = _stretch(log_k, f)[0]
+            chi0 = _angle_mod_pi(lam * sx0, cx0)  # tan chi0 = lambda tan X0
+            n = _nodes_needed(kk, lam, chi0, rate)
+            if n < need:
+                need, f_best, chi_best = n, f, chi0
+        panels = max(1, math.ceil(need / SIZES[-1]))
+        if panels > MAX_PANELS:
+            continue
+        rule = np.searchsorted(SIZES, need / panels)
+        lam, lam1, lam2 = _stretch(log_k, f_best)
+        mu, mu1, mu2 = _stretch(log_k, 1.0 - f_best)
+        shape = (lam, lam1, lam2, mu, mu1, mu2, nu)
+        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
+                chi_best, 0.0)  # fmt: skip
+        p0 = _integrand(args, 0.0)[3]
+        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
+                chi_best, p0)  # fmt: skip
+        start, size = offsets[rule], offsets[rule + 1] - offsets[rule]
+        width = math.pi / panels
+        rule_nodes, rule_weights = nodes[start : start + size], weights[start : start + size]
+        acc_re, acc_im, turns = 0.0, 0.0, 0.0
+        for panel in range(panels):
+            for j in range(size):  # vectorised
+                u = width * (panel + rule_nodes[j])
+                h_re[j], h_im[j], phase[j], _ = _integrand(args, u)
+            for j in range(size):
+                acc_re += rule_weights[j] * h_re[j]
+                acc_im += rule_weights[j] * h_im[j]
+                turns = max(turns, abs(phase[j]))
+        drift = c[QX] * c[EXC_T] * math.pi / nu  # int_0^T v1 dt, in closed form
+        out_re[i] = drift + width * acc_re
+        out_im[i] = width * acc_im
+        # the rounding of the phases, eps |theta - theta0|, over the integrand's size
+        scale = math.hypot(c[RU1], c[RW1]) * math.pi / nu  # max |v1| T
+        if EPS * turns * scale > SHIFT_RTOL * math.hypot(out_re[i], out_im[i]):
+            continue
+        status[i] = DONE
