@@ -24,6 +24,7 @@ __all__ = [
     "LimitCircles",
     "Monodromy",
     "PlanarMotion",
+    "classify",
     "delta_theta",
     "limit_circles",
     "monodromy",
@@ -149,26 +150,40 @@ def monodromy(sleigh: Sleigh, initial: State | tuple) -> Monodromy:
     if sol.kind == "uniform":
         raise ValueError("alpha = Z = L1 = 0: every state is an equilibrium; no period")
     if sol.kind == "rest":  # the limit h -> 0 of the periodic orbits
-        T, dth, dz = float(period(sleigh, 0.0)), 0.0, 0j
+        T, dth, residue, dz = float(period(sleigh, 0.0)), 0.0, 0.0, 0j
     else:
-        T, dth, dz = sol.period, sol.delta_theta, sol.period_shift
-    nu = dth / (2.0 * math.pi)
+        T, dth, residue, dz = sol.period, sol.delta_theta, sol.delta_theta_residue, sol.period_shift
+    scale = T * max(abs(sol.omega0), abs(sol.v10), sol.frame.radius / math.sqrt(sleigh.M))
+    motion, rotation, q = classify(dth, residue, dz, scale)
+    if q is None:
+        return Monodromy(T, dth, dz.real, dz.imag, motion, rotation, None, None)
+    annulus = sol.path.distance_extrema(q)
+    return Monodromy(T, dth, dz.real, dz.imag, motion, rotation, (q.real, q.imag), annulus)
+
+
+def classify(
+    delta_theta: float, residue: float, dz: complex, scale: float
+) -> tuple[PlanarMotion, Fraction | None, complex | None]:
+    """The motion of Theorem 3.1, the rotation number and the fixed point ``Q`` of one period.
+
+    ``residue`` is ``Delta theta`` reduced modulo ``2 pi``, ``dz = Delta x + i Delta y`` and
+    ``scale`` the size of one period's path (``|dz|`` below ``1e-9`` of it counts as 0). ``Q``
+    is ``None`` for an integer rotation number.
+    """
+    nu = delta_theta / (2.0 * math.pi)
     frac = Fraction(nu).limit_denominator(MAX_DENOMINATOR)
     rotation = frac if abs(nu - float(frac)) <= ROTATION_TOL * abs(nu) else None
     if rotation is None or rotation.denominator != 1:
-        res = sol.delta_theta_residue  # Q = dz / (1 - exp(i dth)), with dth reduced exactly
+        turn = -2j * math.sin(0.5 * residue) * cmath.exp(0.5j * residue)  # exp(i res) - 1
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            q = complex(np.complex128(dz) / (-2j * math.sin(0.5 * res) * cmath.exp(0.5j * res)))
+            q = complex(np.complex128(dz) / turn)
         if not (math.isfinite(q.real) and math.isfinite(q.imag)):  # a rotation ~ 1e-300
             rotation = Fraction(round(nu))
-    scale = T * max(abs(sol.omega0), abs(sol.v10), sol.frame.radius / math.sqrt(sleigh.M))
     if rotation is not None and rotation.denominator == 1:
         moving = abs(dz) > 1e-9 * max(scale, 1e-300)
-        motion = PlanarMotion.UNBOUNDED if moving else PlanarMotion.PERIODIC
-        return Monodromy(T, dth, dz.real, dz.imag, motion, rotation, None, None)
+        return (PlanarMotion.UNBOUNDED if moving else PlanarMotion.PERIODIC), rotation, None
     motion = PlanarMotion.ANNULUS_DENSE if rotation is None else PlanarMotion.ANNULUS_PERIODIC
-    annulus = sol.path.distance_extrema(q)
-    return Monodromy(T, dth, dz.real, dz.imag, motion, rotation, (q.real, q.imag), annulus)
+    return motion, rotation, q
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,217 @@
+"""The closed forms for many states at once, compiled (numba, loaded on first use).
+
+The same results as :func:`~hydrosleigh.analysis.exact_solution`,
+:func:`~hydrosleigh.analysis.period`, :func:`~hydrosleigh.analysis.delta_theta` and
+:func:`~hydrosleigh.analysis.monodromy`, without a Python loop over the states: the invariants
+in double-double arithmetic, the motion through the kernels of
+:mod:`~hydrosleigh.analysis._fastmath`, which LLVM vectorises, and ``Delta x, Delta y`` by one
+Gauss-Legendre rule over the period (:mod:`~hydrosleigh.analysis._shift`).
+
+Every function takes ``params``: one :class:`~hydrosleigh.Sleigh`, or an ``(n, 6)`` array of
+``(J, M, L1, L2, Z, rho_alpha)`` (``Sleigh.reduced_args``), one parameter set per state, and
+the initial velocities ``omega, v1`` as 1-D arrays of one length ``n``.
+
+Rows the fast path cannot take to full precision go to the scalar analysis, and the result
+says which (``scalar``): the motion at times whose angle is beyond
+:data:`~hydrosleigh.analysis._fastmath.SINCOS_LIMIT` radians, and the shift of states so
+close to ``h0`` (for the reference sleigh ``1 - h/h0 < 3e-4``) that the rounding of the
+heading could reach ``1e-13`` of it.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from types import ModuleType
+from typing import NamedTuple
+
+import numpy as np
+
+from hydrosleigh.analysis.exact import exact_solution
+from hydrosleigh.analysis.planar import classify, monodromy
+from hydrosleigh.model.sleigh import Sleigh
+
+__all__ = [
+    "KINDS",
+    "MOTIONS",
+    "ClosedFormMotion",
+    "Invariants",
+    "Monodromies",
+    "invariants",
+    "monodromies",
+    "motion",
+]
+
+KINDS = ("rest", "equilibrium", "uniform", "harmonic", "periodic", "homoclinic", "heteroclinic")
+"""``ExactSolution.kind`` by code (:attr:`Invariants.kind`)."""
+REGIMES = ("subcritical", "critical", "supercritical")
+"""``Regime`` values by code (:attr:`Invariants.regime`)."""
+MOTIONS = ("periodic", "unbounded", "annulus-periodic", "annulus-dense")
+"""``PlanarMotion`` values by code (:attr:`Monodromies.motion`; ``-1``: no period)."""
+
+
+@cache
+def _kernels() -> tuple[ModuleType, ModuleType]:
+    from hydrosleigh.analysis import _closed_kernels, _shift  # loads numba
+
+    return _closed_kernels, _shift
+
+
+class Invariants(NamedTuple):
+    """Energy and classification of each state (:func:`invariants`)."""
+
+    h: np.ndarray
+    kind: np.ndarray
+    """Codes of :data:`KINDS`."""
+    regime: np.ndarray
+    """Codes of :data:`REGIMES`."""
+
+
+class ClosedFormMotion(NamedTuple):
+    """``omega, v1`` and ``theta - theta0`` of state ``i`` at time ``j`` (:func:`motion`)."""
+
+    omega: np.ndarray
+    v1: np.ndarray
+    turn: np.ndarray
+    scalar: np.ndarray
+    """Rows computed by :meth:`~hydrosleigh.analysis.ExactSolution.motion` instead."""
+
+
+class Monodromies(NamedTuple):
+    """The monodromy of each state (:func:`monodromies`); NaN, or code ``-1``, unless
+    ``h < h0``."""
+
+    period: np.ndarray
+    delta_theta: np.ndarray
+    delta_x: np.ndarray
+    delta_y: np.ndarray
+    motion: np.ndarray
+    """Codes of :data:`MOTIONS` (Theorem 3.1)."""
+    scalar: np.ndarray
+    """Rows whose shift came from :func:`~hydrosleigh.analysis.monodromy`."""
+
+
+def _as_params(params, n: int) -> np.ndarray:
+    """``params`` as a C-contiguous ``(1, 6)`` or ``(n, 6)`` float array, checked."""
+    if isinstance(params, Sleigh):
+        return np.array([params.reduced_args], dtype=float)
+    p = np.asarray(params)
+    if p.dtype.kind not in "fiu" or p.ndim != 2 or p.shape[1] != 6 or p.shape[0] not in (1, n):
+        raise TypeError(
+            "params must be a Sleigh or an (n, 6) real array of (J, M, L1, L2, Z, rho_alpha), "
+            f"n = {n} states; got {type(params).__name__} of shape {np.shape(params)}"
+        )
+    p = np.ascontiguousarray(p, dtype=float)
+    J, M, L2 = p[:, 0], p[:, 1], p[:, 3]
+    bad = ~np.isfinite(p).all(axis=1) | ~(J > 0) | ~(M > 0) | ~(J * M - L2 * L2 > 0)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"params row {row} = {p[row].tolist()} must be finite with J > 0, M > 0 and "
+            "J M - L2^2 > 0 (a positive definite reduced inertia)"
+        )
+    return p
+
+
+def _as_states(omega, v1) -> tuple[np.ndarray, np.ndarray]:
+    arrays = []
+    for name, value in (("omega", omega), ("v1", v1)):
+        a = np.asarray(value)
+        if a.dtype.kind not in "fiu" or a.ndim != 1:
+            raise TypeError(f"{name} must be a 1-D real array, got {a.dtype} of shape {a.shape}")
+        a = np.ascontiguousarray(a, dtype=float)
+        if not np.isfinite(a).all():
+            raise ValueError(f"{name} must be finite: index {int(np.argmin(np.isfinite(a)))}")
+        arrays.append(a)
+    if arrays[0].shape != arrays[1].shape:
+        raise ValueError(f"omega and v1 must have one length, got {omega.size} and {v1.size}")
+    return arrays[0], arrays[1]
+
+
+def _sleigh(p: np.ndarray, row: int) -> Sleigh:
+    J, M, L1, L2, Z, a = p[row if p.shape[0] > 1 else 0]
+    return Sleigh(J=J, M=M, L1=L1, L2=L2, Z=Z, rho=1.0, alpha=a)
+
+
+def _classified(params, omega, v1):
+    kernels, _ = _kernels()
+    omega, v1 = _as_states(omega, v1)
+    p = _as_params(params, omega.size)
+    n = omega.size
+    h, gap, s0 = np.empty(n), np.empty(n), np.empty(n)
+    kind, regime = np.empty(n, np.int64), np.empty(n, np.int64)
+    kernels.invariants_many(p, omega, v1, h, gap, s0, kind, regime)
+    return p, omega, v1, (h, gap, s0, kind, regime)
+
+
+def invariants(params, omega, v1) -> Invariants:
+    """Energy, kind of closed form and regime of each state (as :func:`exact_solution`)."""
+    _, _, _, (h, _, _, kind, regime) = _classified(params, omega, v1)
+    return Invariants(h, kind.astype(np.int8), regime.astype(np.int8))
+
+
+def _constants(p, omega, v1, inv) -> np.ndarray:
+    kernels, _ = _kernels()
+    h, gap, s0, kind, _ = inv
+    table = np.empty((omega.size, kernels.COLUMNS))
+    kernels.constants(p, omega, v1, kind, gap, s0, h, table)
+    return table
+
+
+def motion(params, omega, v1, t) -> ClosedFormMotion:
+    """``omega, v1, theta - theta0`` of every state at the times ``t`` (the exact solution).
+
+    ``t`` is 1-D (the same times for every state) or ``(n, m)`` (times per state), measured
+    from the initial instant; the results have shape ``(n, m)``.
+    """
+    kernels, _ = _kernels()
+    p, omega, v1, inv = _classified(params, omega, v1)
+    times = np.asarray(t)
+    if times.dtype.kind not in "fiu" or times.ndim not in (1, 2):
+        raise TypeError(f"t must be a 1-D or 2-D real array, got {times.dtype} {times.shape}")
+    times = np.ascontiguousarray(np.atleast_2d(times), dtype=float)
+    if times.shape[0] not in (1, omega.size):
+        raise ValueError(f"t must have one row per state ({omega.size}), got {times.shape}")
+    if not np.isfinite(times).all():
+        raise ValueError("t must be finite")
+    kind = inv[3]
+    shape = (omega.size, times.shape[1])
+    w, v, turn, bad = np.empty(shape), np.empty(shape), np.empty(shape), np.empty(omega.size, int)
+    kernels.motion(kind, _constants(p, omega, v1, inv), times, w, v, turn, bad)
+    scalar = bad > 0
+    for i in np.flatnonzero(scalar):
+        m = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
+        m = m.motion(times[0 if times.shape[0] == 1 else i])
+        w[i], v[i], turn[i] = m.omega, m.v1, m.turn
+    return ClosedFormMotion(w, v, turn, scalar)
+
+
+def monodromies(params, omega, v1) -> Monodromies:
+    """Period, ``Delta theta``, ``Delta x, Delta y`` and the planar motion of every state,
+    as :func:`~hydrosleigh.analysis.monodromy` (without the annulus)."""
+    kernels, shift = _kernels()
+    p, omega, v1, inv = _classified(params, omega, v1)
+    n = omega.size
+    period, turn = np.empty(n), np.empty(n)
+    kernels.period_turn(p, omega, v1, period, turn)
+    dx, dy, done = np.empty(n), np.empty(n), np.empty(n, np.int64)
+    shift.shift(inv[3], _constants(p, omega, v1, inv), dx, dy, done, *shift.rules())
+    kind = inv[3]
+    dz = np.where(kind == kernels.REST, 0.0, dx + 1j * dy)
+    scalar = np.isfinite(period) & (done != shift.DONE) & (kind != kernels.REST)
+    for i in np.flatnonzero(scalar):
+        m = monodromy(_sleigh(p, i), (omega[i], v1[i]))
+        dz[i] = complex(m.delta_x, m.delta_y)
+    dz[~np.isfinite(period)] = np.nan
+    h, M = inv[0], p[:, 1]
+    scale = period * np.maximum(np.maximum(abs(omega), abs(v1)), np.sqrt(2.0 * h / M))
+    motion = _planar_motion(period, turn, dz, scale)
+    return Monodromies(period, turn, dz.real.copy(), dz.imag.copy(), motion, scalar)
+
+
+def _planar_motion(period, turn, dz, scale) -> np.ndarray:
+    """Codes of :data:`MOTIONS` by :func:`~hydrosleigh.analysis.planar.classify`."""
+    codes = np.full(period.size, -1, np.int8)
+    residue = np.remainder(turn + np.pi, 2.0 * np.pi) - np.pi
+    for i in np.flatnonzero(np.isfinite(period)):
+        codes[i] = MOTIONS.index(classify(turn[i], residue[i], dz[i], scale[i])[0].value)
+    return codes
