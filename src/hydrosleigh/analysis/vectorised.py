@@ -39,6 +39,7 @@ __all__ = [
     "invariants",
     "monodromies",
     "motion",
+    "period_delta_theta",
 ]
 
 KINDS = ("rest", "equilibrium", "uniform", "harmonic", "periodic", "homoclinic", "heteroclinic")
@@ -185,14 +186,24 @@ def motion(params, omega, v1, t) -> ClosedFormMotion:
     return ClosedFormMotion(w, v, turn, scalar)
 
 
+def period_delta_theta(params, omega, v1) -> tuple[np.ndarray, np.ndarray]:
+    """Period (E:Period) and ``Delta theta`` (E:Deltaphi) of every state; NaN unless
+    ``h < h0`` (and NaN on the line of equilibria, whose states do not move)."""
+    kernels, _ = _kernels()
+    omega, v1 = _as_states(omega, v1)
+    p = _as_params(params, omega.size)
+    period, turn = np.empty(omega.size), np.empty(omega.size)
+    kernels.period_turn(p, omega, v1, period, turn)
+    return period, turn
+
+
 def monodromies(params, omega, v1) -> Monodromies:
     """Period, ``Delta theta``, ``Delta x, Delta y`` and the planar motion of every state,
     as :func:`~hydrosleigh.analysis.monodromy` (without the annulus)."""
     kernels, shift = _kernels()
     p, omega, v1, inv = _classified(params, omega, v1)
     n = omega.size
-    period, turn = np.empty(n), np.empty(n)
-    kernels.period_turn(p, omega, v1, period, turn)
+    period, turn = period_delta_theta(p, omega, v1)
     dx, dy, done = np.empty(n), np.empty(n), np.empty(n, np.int64)
     shift.shift(inv[3], _constants(p, omega, v1, inv), dx, dy, done, *shift.rules())
     kind = inv[3]
