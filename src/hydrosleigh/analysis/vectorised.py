@@ -220,9 +220,14 @@ def monodromies(params, omega, v1) -> Monodromies:
 
 
 def _planar_motion(period, turn, dz, scale) -> np.ndarray:
-    """Codes of :data:`MOTIONS` by :func:`~hydrosleigh.analysis.planar.classify`."""
-    codes = np.full(period.size, -1, np.int8)
+    """Codes of :data:`MOTIONS` (Theorem 3.1): compiled, and by
+    :func:`~hydrosleigh.analysis.planar.classify` where floating point could decide otherwise
+    (:mod:`~hydrosleigh.analysis._rotation`)."""
+    from hydrosleigh.analysis import _rotation
+
+    codes = np.empty(period.size, np.int8)
+    _rotation.planar_motion(period, turn, dz.real.copy(), dz.imag.copy(), scale, codes)
     residue = np.remainder(turn + np.pi, 2.0 * np.pi) - np.pi
-    for i in np.flatnonzero(np.isfinite(period)):
+    for i in np.flatnonzero(codes == _rotation.UNDECIDED):
         codes[i] = MOTIONS.index(classify(turn[i], residue[i], dz[i], scale[i])[0].value)
     return codes
