@@ -65,6 +65,15 @@ COLUMNS = COMMON + 10
 
 
 @inline
+def sum_of_products(a, b, c, d):
+    """``a b + c d`` to rounding (a double-double sum), and exactly 0 where floating point,
+    ``fl(a b) + fl(c d)`` as the scalar analysis evaluates it, gives 0 (``P = 0``: h0 = h1)."""
+    ph, pl = two_prod(a, b)
+    qh, ql = two_prod(c, d)
+    return 0.0 if ph == -qh else dd_add(ph, pl, qh, ql)[0]
+
+
+@inline
 def design(J, M, L1, L2, Z, a):
     """The constants of one parameter set: the parameters, ``D`` and ``E`` as
     :class:`~hydrosleigh.Sleigh` computes them, and ``E / D`` and ``a^2`` as double-doubles."""
@@ -155,7 +164,7 @@ def invariants_many(p, omega, v1, h, gap, s0, kind, regime):
 def _period_turn(d, omega, v1):
     h, gap, _, kind, regime = invariants(d, omega, v1)
     _, M, L1, L2, Z, a, D, E = d[:8]
-    P = M * L1 + L2 * Z
+    P = sum_of_products(M, L1, L2, Z)
     root = math.sqrt(gap)
     inv = 1.0 / (root * (root + abs(a)))
     sd = math.sqrt(D)
@@ -185,9 +194,8 @@ def frame(J, M, L1, L2, Z, D, E):
     if E > 0.0:
         m = math.sqrt(E / D)
         sd = math.sqrt(D)
-        return (
-            (M * L1 + L2 * Z) / (D * m), (L2 * L1 + J * Z) / (D * m), -Z / (sd * m), L1 / (sd * m)
-        )  # fmt: skip
+        u0, u1 = sum_of_products(M, L1, L2, Z) / (D * m), sum_of_products(L2, L1, J, Z) / (D * m)
+        return u0, u1, -Z / (sd * m), L1 / (sd * m)
     root = math.sqrt(J * D)
     return 1.0 / math.sqrt(J), 0.0, L2 / root, J / root
 
@@ -209,8 +217,8 @@ def constants(p, omega, v1, kind, gap, s0, h, C):
         c[OMEGA0], c[V10], c[S0], c[SD], c[A] = w, v, s0[i], sd, a
         c[RU0], c[RU1], c[RW0], c[RW1] = rh * u0, rh * u1, rh * w0, rh * w1
         if E > 0.0:
-            c[PX], c[PLOG] = (M * L1 + L2 * Z) / E, Z * D / E
-            c[QX], c[QLOG] = (L1 * L2 + Z * J) / E, -L1 * D / E
+            c[PX], c[PLOG] = sum_of_products(M, L1, L2, Z) / E, Z * D / E
+            c[QX], c[QLOG] = sum_of_products(L1, L2, Z, J) / E, -L1 * D / E
         k = kind[i]
         if k < HARMONIC:
             continue
@@ -232,8 +240,8 @@ def constants(p, omega, v1, kind, gap, s0, h, C):
             cpt = sig * cos0  # cos psi~0
             if cpt >= 0.0:  # (cos, sin) of psi~0 / 2, up to sign (X0 matters modulo pi)
                 hc, hs = 1.0 + cpt, sin0
-            else:
-                hc, hs = sin0, 1.0 - cpt
+            else:  # hc >= 0: X0 in [-pi/2, pi/2], its full precision near the passage X = 0
+                hc, hs = math.copysign(sin0, 1.0), math.copysign(1.0 - cpt, sin0)
             x0 = math.atan2(hs, kk * hc)
             nrm = math.hypot(kk * hc, hs)
             cx, sx = kk * hc / nrm, hs / nrm
