@@ -124,7 +124,8 @@ def _as_states(omega, v1) -> tuple[np.ndarray, np.ndarray]:
             raise ValueError(f"{name} must be finite: index {int(np.argmin(np.isfinite(a)))}")
         arrays.append(a)
     if arrays[0].shape != arrays[1].shape:
-        raise ValueError(f"omega and v1 must have one length, got {omega.size} and {v1.size}")
+        sizes = f"{arrays[0].size} and {arrays[1].size}"
+        raise ValueError(f"omega and v1 must have one length, got {sizes}")
     return arrays[0], arrays[1]
 
 
@@ -141,6 +142,9 @@ def _classified(params, omega, v1):
     h, gap, s0 = np.empty(n), np.empty(n), np.empty(n)
     kind, regime = np.empty(n, np.int64), np.empty(n, np.int64)
     kernels.invariants_many(p, omega, v1, h, gap, s0, kind, regime)
+    if not np.isfinite(gap).all():  # 2h E/D overflows, and the closed forms with it
+        i = int(np.argmin(np.isfinite(gap)))
+        raise ValueError(f"omega and v1 at index {i} are too large: the energy overflows")
     return p, omega, v1, (h, gap, s0, kind, regime)
 
 
