@@ -78,8 +78,12 @@ def test_values_match_analysis_called_point_by_point():
                 assert float(point[name]) == want[name]
             for name in ("period", "delta_theta", "delta_x", "delta_y", "r_plus", "r_minus",
                          "centre_distance"):  # fmt: skip
-                got = float(point[name])
-                assert (math.isnan(got) and want[name] is None) or got == want[name]
+                got = float(point[name])  # compiled closed forms: the same to rounding
+                scale = abs(complex(want["delta_x"] or 0.0, want["delta_y"] or 0.0))
+                tol = 1e-12 * scale if name in ("delta_x", "delta_y") else 1e-15  # of |dz|
+                assert (math.isnan(got) and want[name] is None) or got == pytest.approx(
+                    want[name], rel=1e-13, abs=tol
+                )
             flags = QUANTITIES["region"].flags
             label = want["region"] or "none"
             assert flags[int(point.region)] == label

@@ -216,7 +216,7 @@ def monodromies(params, omega, v1) -> Monodromies:
     for i in np.flatnonzero(scalar):
         m = monodromy(_sleigh(p, i), (omega[i], v1[i]))
         dz[i] = complex(m.delta_x, m.delta_y)
-    dz[~np.isfinite(period)] = np.nan
+    dz[~np.isfinite(period)] = complex(np.nan, np.nan)
     h, M = inv[0], p[:, 1]
     scale = period * np.maximum(np.maximum(abs(omega), abs(v1)), np.sqrt(2.0 * h / M))
     motion = _planar_motion(period, turn, dz, scale)

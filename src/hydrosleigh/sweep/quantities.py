@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrosleigh.analysis import LABELS, analyze, region
+from hydrosleigh.analysis import LABELS, analyze, region, vectorised
 from hydrosleigh.dynamics.reduced import energy
 from hydrosleigh.integrate.state import State
 from hydrosleigh.model import Sleigh
@@ -191,11 +191,38 @@ def _state(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndar
     return {n: np.asarray(values[n], dtype=float) for n in names}
 
 
+VECTORISED = ("period", "delta_theta", "delta_x", "delta_y", "planar_motion")
+"""The ``analysis`` quantities of :func:`~hydrosleigh.analysis.vectorised.monodromies`."""
+
+
+def _analysis(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndarray]:
+    """:data:`VECTORISED` from the compiled closed forms, the rest by ``analyze`` per point."""
+    fast = [n for n in names if n in VECTORISED]
+    out = _per_point(analyze)(sleigh, omega, v1, [n for n in names if n not in VECTORISED])
+    out.update({n: np.full(omega.shape, QUANTITIES[n].fill, QUANTITIES[n].dtype) for n in fast})
+    rows = np.flatnonzero(np.isfinite(omega))
+    if not fast or rows.size == 0:
+        return out
+    w, v = omega[rows], v1[rows]
+    m = vectorised.monodromies(sleigh, w, v)
+    values = {"period": m.period, "delta_theta": m.delta_theta, "delta_x": m.delta_x,
+              "delta_y": m.delta_y, "planar_motion": m.motion + 1}  # fmt: skip
+    # a relative equilibrium has no period: a circle, or a straight line (as ``analyze``)
+    kind = vectorised.invariants(sleigh, w, v).kind
+    still = np.isin(kind, [vectorised.KINDS.index(k) for k in ("equilibrium", "uniform")])
+    straight = (w == 0.0) & (v != 0.0)
+    motion = np.where(straight, _MOTIONS.index("unbounded"), _MOTIONS.index("periodic"))
+    values["planar_motion"] = np.where(still, motion, values["planar_motion"])
+    for n in fast:
+        out[n][rows] = values[n]
+    return out
+
+
 EVALUATORS: dict[str, Callable] = {
     "sleigh": _constants,
     "state": _state,
     "region": _per_point(_region_record),
-    "analysis": _per_point(analyze),
+    "analysis": _analysis,
 }
 """``group -> evaluator(sleigh, omega, v1, names) -> {name: array}``: the states of one
 design (NaN where undefined) in, one array per requested name out."""
