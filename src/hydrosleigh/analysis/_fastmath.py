@@ -16,8 +16,18 @@ distributable; also in FreeBSD and musl) with the branches turned into selects:
   ``s = f / (2 + f)``. With :func:`log1p`'s two-sum it gives ``log1p`` to full relative
   precision.
 
-Measured against numpy (``tests/test_fastmath.py``): within ``1e-15`` relative (``1e-15``
-absolute for ``|result| < 1``... see the tests for the exact claims).
+Measured (``tests/test_fastmath.py``; worst over 10^6-10^7 random points per range against
+long double and mpmath, in ulps of the correctly rounded result): :func:`sincos` 0.78 for
+``|x| <= SINCOS_LIMIT`` (correctly rounded at the floats nearest ``k pi/2``, where the result
+is down to ``6e-19``); :func:`atan` 0.82 for any float; :func:`atan_ratio` 1.45 for ``x = 0``
+or ``2^-1000 <= x <= 2^1021``; :func:`log` 0.84 and :func:`log_sum` 1.32 for positive normal
+arguments; :func:`log1p` 1.18 for ``x > -1``; :func:`expm1` 1.80 for any ``x`` (``-1`` below
+``-37``, ``inf`` above ``log(DBL_MAX)``); :func:`tanh` 2.58 for any ``x``. So every result is
+within ``1e-15`` *relative* of numpy's (worst ``4.9e-16``, tanh), with numpy's signed zeros,
+infinities and nan where the domain allows them. :func:`two_sum` and :func:`two_prod` are exact
+(``|a b| >= 2^-969``); :func:`dd_add` errs by at most ``3 u^2 (|a| + |b|)`` (``u = 2^-53``;
+relative for operands of one sign, not under cancellation), :func:`dd_mul` by ``5 u^2 |a b|``
+(measured ``3.8 u^2``).
 
 This module imports numba: load it only from compiled code paths.
 """
@@ -180,7 +190,8 @@ def sincos(x):
     odd = (q == 1.0) | (q == 3.0)
     s = cos_r if odd else sin_r
     c = sin_r if odd else cos_r
-    return (-s if q >= 2.0 else s), (-c if (q == 1.0) | (q == 2.0) else c)
+    s = -s if q >= 2.0 else s
+    return (x if x == 0.0 else s), (-c if (q == 1.0) | (q == 2.0) else c)  # sin(-0) = -0
 
 
 @inline
@@ -201,7 +212,8 @@ def log_sum(hi, lo):
     bits = as_bits(hi) + (_ONE_BITS - _SQRT_HALF_BITS)
     k = (bits >> 52) - 1023
     m = from_bits((bits & _MANTISSA) + _SQRT_HALF_BITS)  # in [sqrt2/2, sqrt2)
-    scale = from_bits((1023 - k) << 52)  # 2^-k
+    scale = from_bits((1023 - min(k, 1022)) << 52)  # 2^-k; 2^-1022 for the top binades,
+    # where hi + lo > 2^1022, the result is about 709 and lo scale < 2^-51 is below its ulp
     f = (m - 1.0) + lo * scale  # m - 1 is exact
     dk = float(k)
     s = f / (2.0 + f)
@@ -222,7 +234,7 @@ def log(x):
 def log1p(x):
     """``log(1 + x)`` for ``x > -1`` with ``1 + x`` normal, to full relative precision."""
     hi, lo = two_sum(1.0, x)
-    return log_sum(hi, lo)
+    return x if x == 0.0 else log_sum(hi, lo)  # log1p(-0) = -0
 
 
 @inline
@@ -254,26 +266,28 @@ def dd_mul(ah, al, bh, bl):
 def expm1(x):
     """``exp(x) - 1`` to full relative precision (Taylor polynomial on ``|r| <= ln2/2``).
 
-    ``x`` is clamped to ``[-60, 709]``: below, ``exp(x) - 1`` is ``-1`` to rounding.
+    ``x`` is clamped to ``[-60, 710]``: below, ``exp(x) - 1`` is ``-1`` to rounding; above
+    ``log(DBL_MAX) = 709.78...`` the result overflows to ``inf``.
     """
-    x = min(max(x, -60.0), 709.0)
-    k = rint(x * _INV_LN2)
-    r = fma(-k, _LN2, x)  # exact, as in sincos
+    y = min(max(x, -60.0), 710.0)
+    k = rint(y * _INV_LN2)
+    r = fma(-k, _LN2, y)  # exact, as in sincos
     r = fma(-k, _LN2_TAIL, r)
     p = _EXP[13]
     for j in range(12, 1, -1):
         p = fma(p, r, _EXP[j])
     em1 = fma(r * r, p, r)  # exp(r) - 1
-    scale = from_bits((int(k) + 1023) << 52)  # 2^k
-    return fma(scale, em1, scale - 1.0)
+    top = k > 1023.0  # 2^1024 overflows: scale by 2^1023, then double
+    scale = from_bits((int(k) + (1022 if top else 1023)) << 52)  # 2^k
+    em1 = fma(scale, em1, scale - 1.0)
+    return x if x == 0.0 else (2.0 * em1 if top else em1)  # expm1(-0) = -0
 
 
 @inline
 def tanh(x):
     """``tanh(x)`` from :func:`expm1`, to full relative precision."""
     e = expm1(-2.0 * abs(x))
-    y = -e / (2.0 + e)
-    return -y if x < 0.0 else y
+    return math.copysign(e / (2.0 + e), x)  # |tanh x| = -e / (2 + e) with e <= 0
 
 
 @inline
@@ -284,7 +298,8 @@ def _pick(cut, v0, v1, v2, v3, v4):
 
 @inline
 def atan_ratio(y, x):
-    """``atan(y / x)`` for ``x >= 0`` (not both 0), with one division (fdlibm s_atan.c)."""
+    """``atan(y / x)`` for ``x = 0 < |y|`` or ``2^-1000 <= x <= 2^1021``, with one division
+    (fdlibm s_atan.c); beyond, ``2 x + |y|`` may overflow or the cuts lose bits."""
     a = abs(y)
     # the intervals of a / x: [0, 7/16), [7/16, 11/16), [11/16, 19/16), [19/16, 39/16), beyond
     cut = a < 0.4375 * x, a < 0.6875 * x, a < 1.1875 * x, a < 2.4375 * x
@@ -297,5 +312,4 @@ def atan_ratio(y, x):
     w = z * z
     s1 = z * (_AT[0] + w * (_AT[2] + w * (_AT[4] + w * (_AT[6] + w * (_AT[8] + w * _AT[10])))))
     s2 = w * (_AT[1] + w * (_AT[3] + w * (_AT[5] + w * (_AT[7] + w * _AT[9]))))
-    r = hi - ((t * (s1 + s2) - lo) - t)
-    return -r if y < 0.0 else r
+    return math.copysign(hi - ((t * (s1 + s2) - lo) - t), y)
