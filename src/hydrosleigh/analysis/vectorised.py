@@ -231,7 +231,8 @@ def _planar_motion(period, turn, dz, scale) -> np.ndarray:
 
     codes = np.empty(period.size, np.int8)
     _rotation.planar_motion(period, turn, dz.real.copy(), dz.imag.copy(), scale, codes)
-    residue = np.remainder(turn + np.pi, 2.0 * np.pi) - np.pi
+    wrapped = np.remainder(turn + np.pi, 2.0 * np.pi) - np.pi  # turn + pi would drop turn < eps
+    residue = np.where(abs(turn) < np.pi, turn, wrapped)
     for i in np.flatnonzero(codes == _rotation.UNDECIDED):
         codes[i] = MOTIONS.index(classify(turn[i], residue[i], dz[i], scale[i])[0].value)
     return codes
