@@ -184,7 +184,7 @@ def _nodes_needed(kk, lam, chi0, rate):
     if lam > 1.0:
         ghost = 0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi
         rho = min(rho, _bernstein(ghost, _atanh(1.0 / lam), chi0))
-    log_rho = log1p(rho - 1.0)
+    log_rho = min(log1p(rho - 1.0), 4.0 * _DECAY)  # no pole (K = 1 in floating point): capped
     best = math.inf
     for shrink in _SHRINK:
         log_r = shrink * log_rho
@@ -239,9 +239,9 @@ def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
             n = _nodes_needed(kk, lam, chi0, rate)
             if n < need:
                 need, f_best, chi_best = n, f, chi0
-        panels = max(1, math.ceil(need / SIZES[-1]))
-        if panels > MAX_PANELS:
+        if not need <= MAX_PANELS * SIZES[-1]:  # (and NaN): no rule reads past the table
             continue
+        panels = max(1, math.ceil(need / SIZES[-1]))
         rule = np.searchsorted(SIZES, need / panels)
         lam, lam1, lam2 = _stretch(log_k, f_best)
         mu, mu1, mu2 = _stretch(log_k, 1.0 - f_best)
