@@ -85,8 +85,10 @@ MAX_PANELS = 8
 SHIFT_RTOL = 1e-13
 """A row is left to :func:`~hydrosleigh.analysis.monodromy` where the rounding of the phases,
 ``eps (1 + |Delta theta|)`` times ``max |v1| T``, could exceed this fraction of ``|Delta z|``
-(the error measured stays below that bound; for the reference sleigh this is
-``1 - h/h0 < 3e-4``)."""
+(for the reference sleigh ``1 - h/h0 < 3e-4``). Measured against ``monodromy`` and mpmath
+(``tests/test_vectorised.py``): within ``1e-13`` of ``|Delta z|``, except where
+``Delta theta = 0`` (``M L1 + L2 Z = 0``), where the test does not send rows near ``h0`` back
+and the error grows to ``3.4e-13`` at ``1 - h/h0 ~ 1e-5``; the tests allow ``1e-12``."""
 DONE, NOT_DONE = 1, 0
 _DECAY = 40.0  # ln(1 / tolerance), with room
 _STRETCHES = (0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5)

@@ -103,12 +103,16 @@ def _as_params(params, n: int) -> np.ndarray:
         )
     p = np.ascontiguousarray(p, dtype=float)
     J, M, L2 = p[:, 0], p[:, 1], p[:, 3]
-    bad = ~np.isfinite(p).all(axis=1) | ~(J > 0) | ~(M > 0) | ~(J * M - L2 * L2 > 0)
+    L1, Z = p[:, 2], p[:, 4]
+    with np.errstate(over="ignore", invalid="ignore"):
+        D, E = J * M - L2 * L2, J * Z * Z + 2.0 * Z * L1 * L2 + M * L1 * L1
+        bad = ~np.isfinite(p).all(axis=1) | ~(J > 0) | ~(M > 0) | ~(D > 0)
+        bad |= ~np.isfinite(D) | ~np.isfinite(E)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
         raise ValueError(
             f"params row {row} = {p[row].tolist()} must be finite with J > 0, M > 0 and "
-            "J M - L2^2 > 0 (a positive definite reduced inertia)"
+            "J M - L2^2 > 0 (a positive definite reduced inertia), D and E finite"
         )
     return p
 
