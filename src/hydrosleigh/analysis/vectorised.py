@@ -34,8 +34,10 @@ __all__ = [
     "KINDS",
     "MOTIONS",
     "ClosedFormMotion",
+    "ContactPoints",
     "Invariants",
     "Monodromies",
+    "contact_points",
     "invariants",
     "monodromies",
     "motion",
@@ -240,3 +242,47 @@ def _planar_motion(period, turn, dz, scale) -> np.ndarray:
     for i in np.flatnonzero(codes == _rotation.UNDECIDED):
         codes[i] = MOTIONS.index(classify(turn[i], residue[i], dz[i], scale[i])[0].value)
     return codes
+
+
+class ContactPoints(NamedTuple):
+    """``x, y`` of the contact point of state ``i`` at time ``j`` (:func:`contact_points`),
+    from the initial pose ``theta = x = y = 0``."""
+
+    x: np.ndarray
+    y: np.ndarray
+    scalar: np.ndarray
+    """Rows computed by :meth:`~hydrosleigh.analysis.ExactSolution.contact_point` instead."""
+
+
+def _as_times(t, n: int) -> np.ndarray:
+    """``t`` as a C-contiguous ``(1, m)`` or ``(n, m)`` float array of finite times."""
+    times = np.asarray(t)
+    if times.dtype.kind not in "fiu" or times.ndim not in (1, 2):
+        raise TypeError(f"t must be a 1-D or 2-D real array, got {times.dtype} {times.shape}")
+    times = np.ascontiguousarray(np.atleast_2d(times), dtype=float)
+    if times.shape[0] not in (1, n):
+        raise ValueError(f"t must have one row per state ({n}), got {times.shape}")
+    if not np.isfinite(times).all():
+        raise ValueError("t must be finite")
+    return times
+
+
+def contact_points(params, omega, v1, t) -> ContactPoints:
+    """The contact point ``(x, y)`` of every state at the times ``t`` (:func:`motion`'s ``t``,
+    here sorted and ``>= 0``), from ``theta = x = y = 0``: the integral of
+    ``v1 exp(i theta)`` along the exact solution (E:Reconstruction) by Chebyshev panels
+    (:mod:`~hydrosleigh.analysis._contact`)."""
+    from hydrosleigh.analysis import _contact  # loads numba
+
+    p, omega, v1, inv = _classified(params, omega, v1)
+    times = _as_times(t, omega.size)
+    if (times < 0).any() or (np.diff(times, axis=1) < 0).any():
+        raise ValueError("t must be sorted (non-decreasing along each row) and >= 0")
+    shape = (omega.size, times.shape[1])
+    x, y, status = np.empty(shape), np.empty(shape), np.empty(omega.size, np.int64)
+    _contact.contact_points(inv[3], _constants(p, omega, v1, inv), times, x, y, status)
+    scalar = status != _contact.DONE
+    for i in np.flatnonzero(scalar):
+        sol = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
+        x[i], y[i] = sol.contact_point(times[0 if times.shape[0] == 1 else i])
+    return ContactPoints(x, y, scalar)
