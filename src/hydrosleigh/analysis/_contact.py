@@ -67,21 +67,13 @@ _COS = np.cos(np.pi * np.outer(np.arange(NODES), np.arange(NODES) + 0.5) / NODES
 
 
 @inline
-def _clenshaw(br, bi, u, x, y, zr, zi, start, stop, w):
-    """``x, y[k] = z + sum_q b_q T_q(u[k])`` for ``k`` in ``start .. stop - 1``: Clenshaw's
-    recurrence run over all the times at once (``w``: four rows of scratch), so that the
-    loop over the times vectorises."""
-    for k in range(start, stop):
-        w[0, k], w[1, k], w[2, k], w[3, k] = 0.0, 0.0, 0.0, 0.0
+def _series(b, u):
+    """``sum_q b[q] T_q(u)``, ``q = 0 .. NODES`` (Clenshaw; the loop over ``q`` has a fixed
+    length, so that LLVM unrolls it and vectorises the caller's loop over the times)."""
+    b1, b2 = 0.0, 0.0
     for q in range(NODES, 0, -1):
-        cr, ci = br[q], bi[q]
-        for k in range(start, stop):
-            two_u = 2.0 * u[k]
-            r, i = two_u * w[0, k] - w[1, k] + cr, two_u * w[2, k] - w[3, k] + ci
-            w[1, k], w[0, k], w[3, k], w[2, k] = w[0, k], r, w[2, k], i
-    for k in range(start, stop):
-        x[k] = zr + (u[k] * w[0, k] - w[1, k] + br[0])
-        y[k] = zi + (u[k] * w[2, k] - w[3, k] + bi[0])
+        b1, b2 = 2.0 * u * b1 - b2 + b[q], b1
+    return u * b1 - b2 + b[0]
 
 
 @inline
@@ -103,7 +95,7 @@ def _antiderivative(c, b, h):
 
 def _path(point_fn, args_fn):
     @inline
-    def run(c, t, x, y, scale, horizon, f, cr, ci, br, bi, u, w):
+    def run(c, t, x, y, scale, horizon, f, cr, ci, br, bi):
         """Fill ``x, y`` at the sorted times ``t >= 0``; ``False`` if the state is given up."""
         args = args_fn(c)
         zr, zi, a, h, j, m = 0.0, 0.0, 0.0, horizon, 0, t.size
@@ -140,9 +132,10 @@ def _path(point_fn, args_fn):
             end = a + h
             stop = j
             while stop < m and t[stop] <= end:
-                u[stop] = max(-1.0, min(1.0, 2.0 * (t[stop] - a) / h - 1.0))
                 stop += 1
-            _clenshaw(br, bi, u, x, y, zr, zi, j, stop, w)
+            for k in range(j, stop):  # vectorised
+                u = max(-1.0, min(1.0, 2.0 * (t[k] - a) / h - 1.0))
+                x[k], y[k] = zr + _series(br, u), zi + _series(bi, u)
             j = stop
             zr, zi, a = zr + end_r, zi + end_i, end
             if tail < 1e-3 * PANEL_RTOL * scale:
@@ -166,7 +159,6 @@ def contact_points(kind, C, t, x, y, status):
     f = np.empty(2 * NODES)
     cr, ci = np.zeros(NODES + 2), np.zeros(NODES + 2)
     br, bi = np.empty(NODES + 1), np.empty(NODES + 1)
-    u, w = np.empty(t.shape[1]), np.empty((4, t.shape[1]))
     for i in range(kind.size):
         ti = t[0] if shared else t[i]
         c = C[i]
@@ -179,13 +171,13 @@ def contact_points(kind, C, t, x, y, status):
             rate = max(rate, c[MU])
         horizon = 1.0 / max(rate, 1e-300)
         if k == PERIODIC:
-            ok = _periodic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, u, w)
+            ok = _periodic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
         elif k == HETEROCLINIC:
-            ok = _heteroclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, u, w)
+            ok = _heteroclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
         elif k == HOMOCLINIC:
-            ok = _homoclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, u, w)
+            ok = _homoclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
         elif k == HARMONIC:
-            ok = _harmonic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, u, w)
+            ok = _harmonic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
         else:
-            ok = _still_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, u, w)
+            ok = _still_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
         status[i] = DONE if ok else NOT_DONE
