@@ -132,3 +132,21 @@ def test_empty_input():
     assert got.x.shape == (0, TIMES.size)
     got = vec.contact_points(sleigh, np.array([0.1]), np.array([0.2]), np.empty(0))
     assert got.x.shape == (1, 0)
+
+
+def test_scalar_path_without_a_resolved_window_regression():
+    """Half a period within a few spans of the passage: the scalar path once took the
+    guiding-centre window over the whole period (its error bound saw two grid points), and
+    was 2e8 off here; the two methods and DOP853 now agree."""
+    J, M = 1.5060504013266962, 1.1126539744168567
+    sleigh = Sleigh(J=J, M=M, L1=0.69921875, L2=-0.6 * math.sqrt(J * M), Z=0.0, rho=1.0,
+                    alpha=0.8)  # fmt: skip
+    state = state_at_energy(sleigh, 0.5 * sleigh.h0, -1.3059331465536628)
+    sol = exact_solution(sleigh, (state.omega, state.v1, 0.0, 0.0, 0.0))
+    t = np.linspace(0.0, sol.period, 401)
+    x, y = sol.contact_point(t)
+    got = vec.contact_points(sleigh, np.array([state.omega]), np.array([state.v1]), t)
+    tr = numerical(sleigh, (state.omega, state.v1, 0.0, 0.0, 0.0), t)
+    assert np.abs(x + 1j * y - (got.x[0] + 1j * got.y[0])).max() <= 1e-13
+    assert tolerance_units(x, tr.x, rtol=1e-9, atol=1e-9) <= 1.0
+    assert tolerance_units(y, tr.y, rtol=1e-9, atol=1e-9) <= 1.0

@@ -272,6 +272,18 @@ class ContactPath:
         scale = np.maximum(self.scale, derivs[0])
         return bounds, scale
 
+    def _resolved_bounds(self, times: np.ndarray, taus: np.ndarray):
+        """:meth:`_drift_bounds` over one period's half. Where half a period is within one
+        span of the passage the grid is its two ends; a bound that is 0 there (the integrand
+        vanishing at both ends, e.g. for ``Z = 0``) is summed again over 9 points."""
+        bounds, scale = self._drift_bounds(times, taus, False)
+        if taus.size > 2 or np.all(bounds[:, 0] > 0.0):
+            return bounds, scale
+        fine = np.linspace(0.0, taus[-1], 9)
+        resolved = self._drift_bounds(times[0] + (times[-1] - times[0]) * fine / taus[-1], fine,
+                                      False)[0][:, [0, -1]]  # fmt: skip
+        return np.where(bounds == 0.0, resolved, bounds), scale
+
     def _window_start(self, bounds, scale, counts, share: float):
         """``{n: (j, panels before j)}``: the first grid point from which the window holds."""
         out = {}
@@ -334,8 +346,8 @@ class ContactPath:
         cf, cb = self._panel_counts(fwd), self._panel_counts(bwd)
         jf, jb, n = taus.size - 1, taus.size - 1, 0
         if sol.kind == "periodic":
-            starts_f = self._window_start(*self._drift_bounds(fwd, taus, False), cf, 0.5)
-            starts_b = self._window_start(*self._drift_bounds(bwd, taus, False), cb, 0.5)
+            starts_f = self._window_start(*self._resolved_bounds(fwd, taus), cf, 0.5)
+            starts_b = self._window_start(*self._resolved_bounds(bwd, taus), cb, 0.5)
             best = cf.sum() + cb.sum()
             for m in sorted(set(starts_f) & set(starts_b)):
                 (ja, pa), (jz, pz) = starts_f[m], starts_b[m]
@@ -352,6 +364,8 @@ class ContactPath:
         lo, hi = self.edges[0], self.edges[-1]
         n = np.floor((t - lo) / T)
         tau = t - n * T
+        if 0 not in self.windows:  # one cell covers the period: at huge t rounding can put
+            tau = np.clip(tau, lo, hi)  # tau outside it, by a few ulp(t)
         local = np.empty(t.shape, dtype=complex)
         inside = tau <= hi
         local[inside] = self._zeta_region(tau[inside])
