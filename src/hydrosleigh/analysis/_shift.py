@@ -42,7 +42,10 @@ from __future__ import annotations
 import math
 from functools import cache
 
+import numba
 import numpy as np
+from numba import prange
+from numba.extending import intrinsic
 
 from hydrosleigh.analysis._closed_kernels import (
     EPS,
@@ -63,6 +66,8 @@ from hydrosleigh.analysis._closed_kernels import (
     K,
 )
 from hydrosleigh.analysis._fastmath import (
+    OPTIONS,
+    _llvm_call,
     atan_ratio,
     dd_add,
     dd_mul,
@@ -90,9 +95,13 @@ SHIFT_RTOL = 1e-13
 ``Delta theta = 0`` (``M L1 + L2 Z = 0``), where the test does not send rows near ``h0`` back
 and the error grows to ``3.4e-13`` at ``1 - h/h0 ~ 1e-5``; the tests allow ``1e-12``."""
 DONE, NOT_DONE = 1, 0
+BLOCK = 256
+"""Rows a thread takes at a time."""
 _DECAY = 40.0  # ln(1 / tolerance), with room
 _STRETCHES = (0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5)
 _SHRINK = (0.9, 0.7, 0.5, 0.3)  # ln rho' / ln rho_pole tried
+
+parallel = numba.njit(**OPTIONS, parallel=True)
 
 
 @jit
@@ -147,12 +156,18 @@ def rules() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return offsets, nodes, weights
 
 
+@intrinsic
+def _sqrt(typingctx, x):
+    """``sqrt`` as ``llvm.sqrt`` (numba calls the C library's, which LLVM does not vectorise)."""
+    return _llvm_call("sqrt", 1)(typingctx, x)
+
+
 @inline
 def _bernstein(re, im, start):
     """``rho`` of the Bernstein ellipse of ``[start, start + pi]`` through ``re + i im``."""
     x, y = (2.0 * (re - start) - math.pi) / math.pi, 2.0 * im / math.pi  # on [-1, 1]
-    a = 0.5 * (math.sqrt((x - 1.0) ** 2 + y * y) + math.sqrt((x + 1.0) ** 2 + y * y))
-    return a + math.sqrt(a * a - 1.0)  # from the semi-major axis a
+    a = 0.5 * (_sqrt((x - 1.0) * (x - 1.0) + y * y) + _sqrt((x + 1.0) * (x + 1.0) + y * y))
+    return a + _sqrt(a * a - 1.0)  # from the semi-major axis a
 
 
 @inline
@@ -170,30 +185,38 @@ def _atanh(x):
 @inline
 def _angle_mod_pi(y, x):
     """The angle of ``(x, y)`` reduced to ``[0, pi)``."""
-    if y < 0.0 or (y == 0.0 and x < 0.0):
-        x, y = -x, -y
-    return atan_ratio(y, x) if x > 0.0 else math.pi - atan_ratio(y, -x)
+    flip = (y < 0.0) | ((y == 0.0) & (x < 0.0))
+    x, y = (-x, -y) if flip else (x, y)
+    angle = atan_ratio(y, abs(x))
+    return angle if x > 0.0 else math.pi - angle
+
+
+@inline
+def _nodes_for(log_rho, shrink, growth):
+    """Nodes on the ellipse ``ln rho' = shrink ln rho`` for the heading's ``growth``."""
+    log_r = shrink * log_rho
+    e = expm1(log_r)  # r - 1
+    b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
+    return (_DECAY + b * growth) / (2.0 * log_r)
 
 
 @inline
 def _nodes_needed(kk, lam, chi0, rate):
     """Nodes the stretch ``lambda`` needs on ``[chi0, chi0 + pi]``, ``chi0`` in ``[0, pi)``:
     the poles inside the period (the passage's at ``pi``, the ghost's at ``pi/2`` or
-    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``."""
+    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``. Branch-free: both poles
+    are computed, and selected."""
+    passage = _bernstein(math.pi, _atanh(lam / kk), chi0)
+    ghost = _bernstein(0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi,
+                       _atanh(1.0 / lam), chi0)  # fmt: skip
     rho = 1e300  # K = lambda = 1 (h = 0): no pole; the heading alone limits the ellipse
-    if kk > lam:
-        rho = min(rho, _bernstein(math.pi, _atanh(lam / kk), chi0))
-    if lam > 1.0:
-        ghost = 0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi
-        rho = min(rho, _bernstein(ghost, _atanh(1.0 / lam), chi0))
+    rho = min(rho, passage) if kk > lam else rho
+    rho = min(rho, ghost) if lam > 1.0 else rho
     log_rho = min(log1p(rho - 1.0), 4.0 * _DECAY)  # no pole (K = 1 in floating point): capped
-    best = math.inf
-    for shrink in _SHRINK:
-        log_r = shrink * log_rho
-        e = expm1(log_r)  # r - 1
-        b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
-        best = min(best, (_DECAY + b * rate * lam) / (2.0 * log_r))
-    return best
+    growth = rate * lam
+    fewer = min(_nodes_for(log_rho, _SHRINK[0], growth), _nodes_for(log_rho, _SHRINK[1], growth))
+    return min(fewer, min(_nodes_for(log_rho, _SHRINK[2], growth),
+                          _nodes_for(log_rho, _SHRINK[3], growth)))  # fmt: skip
 
 
 @inline
@@ -218,41 +241,45 @@ def _integrand(args, u):
 
 
 @jit
-def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
-    """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
-    with the rules of :func:`rules`."""
+def _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo, hi):
+    """:func:`shift` of the rows ``lo <= i < hi``: the stretch with the fewest nodes chosen
+    for all of them at once (vectorised loops, one a stretch), then row by row."""
     wide_vectors()
+    m = hi - lo
+    kk, log_k, rate, sx0, cx0 = np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    for j in range(m):  # the columns, contiguous (LLVM vectorises no gathers of these)
+        c = C[lo + j]
+        kk[j], log_k[j], (sx0[j], cx0[j]) = c[K], log1p(c[KM1]), sincos(c[X0])
+        rate[j] = _sqrt(c[RU0] * c[RU0] + c[RW0] * c[RW0]) / c[NU]  # max |omega| / nu
+    need, f_best, chi_best = np.full(m, np.inf), np.zeros(m), np.zeros(m)
+    for f in _STRETCHES:
+        for j in range(m):  # vectorised
+            lam = _stretch(log_k[j], f)[0]
+            chi0 = _angle_mod_pi(lam * sx0[j], cx0[j])  # tan chi0 = lambda tan X0
+            n = _nodes_needed(kk[j], lam, chi0, rate[j])
+            better = n < need[j]
+            need[j] = n if better else need[j]
+            f_best[j] = f if better else f_best[j]
+            chi_best[j] = chi0 if better else chi_best[j]
     h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
-    for i in range(kind.size):
+    for i in range(lo, hi):
         status[i] = NOT_DONE
         out_re[i], out_im[i] = np.nan, np.nan
-        if kind[i] != PERIODIC:
-            continue
+        if kind[i] != PERIODIC or not need[i - lo] <= MAX_PANELS * SIZES[-1]:
+            continue  # (need NaN too): no rule reads past the table
         c = C[i]
-        kk, nu = c[K], c[NU]
+        nu, chi0 = c[NU], chi_best[i - lo]
         beta = c[PX] * c[EXC_T] / nu  # Delta theta / pi
-        rate = math.hypot(c[RU0], c[RW0]) / nu  # max |omega| on the level / nu
-        sx0, cx0 = sincos(c[X0])
-        log_k = log1p(c[KM1])
-        need, f_best, chi_best = math.inf, 0.0, 0.0
-        for f in _STRETCHES:
-            lam = _stretch(log_k, f)[0]
-            chi0 = _angle_mod_pi(lam * sx0, cx0)  # tan chi0 = lambda tan X0
-            n = _nodes_needed(kk, lam, chi0, rate)
-            if n < need:
-                need, f_best, chi_best = n, f, chi0
-        if not need <= MAX_PANELS * SIZES[-1]:  # (and NaN): no rule reads past the table
-            continue
-        panels = max(1, math.ceil(need / SIZES[-1]))
-        rule = np.searchsorted(SIZES, need / panels)
-        lam, lam1, lam2 = _stretch(log_k, f_best)
-        mu, mu1, mu2 = _stretch(log_k, 1.0 - f_best)
+        panels = max(1, math.ceil(need[i - lo] / SIZES[-1]))
+        rule = np.searchsorted(SIZES, need[i - lo] / panels)
+        lam, lam1, lam2 = _stretch(log_k[i - lo], f_best[i - lo])
+        mu, mu1, mu2 = _stretch(log_k[i - lo], 1.0 - f_best[i - lo])
         shape = (lam, lam1, lam2, mu, mu1, mu2, nu)
         args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi_best, 0.0)  # fmt: skip
+                chi0, 0.0)  # fmt: skip
         p0 = _integrand(args, 0.0)[3]
         args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi_best, p0)  # fmt: skip
+                chi0, p0)  # fmt: skip
         start, size = offsets[rule], offsets[rule + 1] - offsets[rule]
         width = math.pi / panels
         rule_nodes, rule_weights = nodes[start : start + size], weights[start : start + size]
@@ -273,3 +300,15 @@ def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
         if EPS * turns * scale > SHIFT_RTOL * math.hypot(out_re[i], out_im[i]):
             continue
         status[i] = DONE
+
+
+@parallel
+def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
+    """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
+    with the rules of :func:`rules`; blocks of :data:`BLOCK` rows on numba's threads (the
+    blocks do not depend on the number of threads, nor the results)."""
+    blocks = (kind.size + BLOCK - 1) // BLOCK
+    for b in prange(blocks):
+        lo = b * BLOCK
+        _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
+                    min(lo + BLOCK, kind.size))  # fmt: skip

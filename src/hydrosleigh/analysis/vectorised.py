@@ -26,8 +26,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hydrosleigh._threads import ONE_AT_A_TIME
 from hydrosleigh.analysis.exact import exact_solution
-from hydrosleigh.analysis.planar import classify, monodromy
+from hydrosleigh.analysis.planar import classify
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = [
@@ -213,13 +214,14 @@ def monodromies(params, omega, v1) -> Monodromies:
     n = omega.size
     period, turn = period_delta_theta(p, omega, v1)
     dx, dy, done = np.empty(n), np.empty(n), np.empty(n, np.int64)
-    shift.shift(inv[3], _constants(p, omega, v1, inv), dx, dy, done, *shift.rules())
+    table = _constants(p, omega, v1, inv)
+    with ONE_AT_A_TIME:  # the kernel runs on numba's threads
+        shift.shift(inv[3], table, dx, dy, done, *shift.rules())
     kind = inv[3]
     dz = np.where(kind == kernels.REST, 0.0, dx + 1j * dy)
     scalar = np.isfinite(period) & (done != shift.DONE) & (kind != kernels.REST)
-    for i in np.flatnonzero(scalar):
-        m = monodromy(_sleigh(p, i), (omega[i], v1[i]))
-        dz[i] = complex(m.delta_x, m.delta_y)
+    for i in np.flatnonzero(scalar):  # monodromy's Delta z, without its annulus
+        dz[i] = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0)).period_shift
     dz[~np.isfinite(period)] = complex(np.nan, np.nan)
     h, M = inv[0], p[:, 1]
     scale = period * np.maximum(np.maximum(abs(omega), abs(v1)), np.sqrt(2.0 * h / M))

@@ -7,12 +7,12 @@ that the work memory stays bounded whatever the number of states.
 
 from __future__ import annotations
 
-import threading
 from typing import NamedTuple
 
 import numpy as np
 
 from hydrosleigh import _validate as check
+from hydrosleigh._threads import ONE_AT_A_TIME
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = ["ENSEMBLE_SYSTEMS", "EnsembleError", "ensemble"]
@@ -23,7 +23,6 @@ ENSEMBLE_SYSTEMS = ("reduced", "constrained")
 CHUNK = 1 << 14
 """Trajectories handed to the compiled kernel at a time."""
 
-_ONE_AT_A_TIME = threading.Lock()  # numba's "workqueue" threads abort if entered concurrently
 _RTOL_MIN = 100 * np.finfo(float).eps  # scipy's floor for rtol
 _FAILURES = {
     1: "step size underflow",
@@ -165,7 +164,7 @@ def _integrate(sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps) ->
     for start in range(0, n, CHUNK):
         part = slice(start, min(start + CHUNK, n))
         rows = np.ascontiguousarray(states[part, :5], dtype=float)
-        with _ONE_AT_A_TIME:
+        with ONE_AT_A_TIME:
             _dop853.solve_many(
                 params, rows, t_final, rtol, atol, times, int(max_steps),
                 out[part], status[part], nfev[part], t_reached[part],
