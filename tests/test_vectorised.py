@@ -190,6 +190,57 @@ def test_shared_parameters_as_one_row():
             np.testing.assert_array_equal(x, y)
 
 
+# ---- numba's threads ---------------------------------------------------------------------
+def many_rows(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` states of sleighs of every sign case (``(n, 6)`` params), energies below and
+    above ``h0``, more rows than a block of the parallel kernels."""
+    rng = np.random.default_rng(seed)
+    rows, states = [], []
+    for i in range(n):
+        sleigh = sleigh_for(SIGN_CASES[i % len(SIGN_CASES)])
+        rows.append(sleigh.reduced_args)
+        states.append(on_level(sleigh, rng.uniform(0.01, 1.5) * sleigh.h0, rng.uniform(0, 7)))
+    return np.array(rows, dtype=float), np.array(states)
+
+
+def test_threads_give_the_results_of_one_thread_bit_for_bit():
+    """The parallel kernels (the constants, the shift) split the rows into blocks that do not
+    depend on the number of threads: one thread and all give identical bits."""
+    import numba
+
+    params, states = many_rows(3 * 256 + 17, seed=11)
+    results = {}
+    before = numba.get_num_threads()
+    try:
+        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            results[threads] = run_all(params, states)[1:]
+    finally:
+        numba.set_num_threads(before)
+    one, *others = results.values()
+    assert np.isfinite(one[1].delta_x).any()  # periodic rows were computed, not all NaN
+    for other in others:
+        for a, b in zip(one, other, strict=True):
+            for x, y in zip(a, b, strict=True):
+                np.testing.assert_array_equal(x, y)
+
+
+def test_calls_from_many_python_threads_at_once():
+    """Concurrent calls (a threaded sweep) queue on the lock around numba's parallel kernels
+    and give each caller its own, correct results."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    params, states = many_rows(600, seed=12)
+    expected = vec.monodromies(params, states[:, 0], states[:, 1])
+    parts = [slice(k, None, 4) for k in range(4)]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda s: vec.monodromies(params[s], *states[s].T), parts * 2))
+    for s, mono in zip(parts * 2, got, strict=True):
+        np.testing.assert_array_equal(mono.delta_x, expected.delta_x[s])
+        np.testing.assert_array_equal(mono.delta_y, expected.delta_y[s])
+        np.testing.assert_array_equal(mono.motion, expected.motion[s])
+
+
 # ---- the scalar fallback -----------------------------------------------------------------
 @pytest.mark.parametrize("case", SIGN_CASES[::3], ids=case_id)
 def test_rows_near_h0_fall_back_to_monodromy(case):

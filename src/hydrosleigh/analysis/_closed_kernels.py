@@ -25,9 +25,12 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
+from numba import prange
 
 from hydrosleigh.analysis._fastmath import (
+    OPTIONS,
     atan,
     atan_ratio,
     dd_add,
@@ -48,6 +51,13 @@ REST, EQUILIBRIUM, UNIFORM, HARMONIC, PERIODIC, HOMOCLINIC, HETEROCLINIC = range
 KINDS = ("rest", "equilibrium", "uniform", "harmonic", "periodic", "homoclinic", "heteroclinic")
 """Kinds of :class:`~hydrosleigh.analysis.ExactSolution`, by code."""
 SUBCRITICAL, CRITICAL, SUPERCRITICAL = range(3)
+
+parallel = numba.njit(**OPTIONS, parallel=True)
+"""Kernels whose ``prange`` loops run on numba's threads (call them holding
+:data:`hydrosleigh._threads.ONE_AT_A_TIME`)."""
+
+BLOCK = 256
+"""Rows a thread takes at a time in the parallel kernels (the results do not depend on it)."""
 
 EPS = np.finfo(float).eps
 CRITICAL_RTOL = 16 * EPS  # analysis.energies.CRITICAL_RTOL
@@ -200,11 +210,20 @@ def frame(J, M, L1, L2, Z, D, E):
     return 1.0 / math.sqrt(J), 0.0, L2 / root, J / root
 
 
-@jit
+@parallel
 def constants(p, omega, v1, kind, gap, s0, h, C):
-    """Row ``i`` of ``C``: the constants of the closed form through state ``i``."""
+    """Row ``i`` of ``C``: the constants of the closed form through state ``i``; blocks of
+    :data:`BLOCK` rows on numba's threads."""
+    for b in prange((omega.size + BLOCK - 1) // BLOCK):
+        lo = b * BLOCK
+        _constant_rows(p, omega, v1, kind, gap, s0, h, C, lo, min(lo + BLOCK, omega.size))
+
+
+@jit
+def _constant_rows(p, omega, v1, kind, gap, s0, h, C, lo, hi):
+    """:func:`constants` of the rows ``lo <= i < hi``."""
     one = p.shape[0] == 1
-    for i in range(omega.size):
+    for i in range(lo, hi):
         r = 0 if one else i
         J, M, L1, L2, Z, a = p[r, 0], p[r, 1], p[r, 2], p[r, 3], p[r, 4], p[r, 5]
         D, E = J * M - L2 * L2, J * (Z * Z) + 2.0 * Z * L1 * L2 + M * (L1 * L1)

@@ -42,12 +42,12 @@ from __future__ import annotations
 import math
 from functools import cache
 
-import numba
 import numpy as np
 from numba import prange
 from numba.extending import intrinsic
 
 from hydrosleigh.analysis._closed_kernels import (
+    BLOCK,
     EPS,
     EXC_G,
     EXC_T,
@@ -64,9 +64,9 @@ from hydrosleigh.analysis._closed_kernels import (
     SIG,
     X0,
     K,
+    parallel,
 )
 from hydrosleigh.analysis._fastmath import (
-    OPTIONS,
     _llvm_call,
     atan_ratio,
     dd_add,
@@ -95,13 +95,9 @@ SHIFT_RTOL = 1e-13
 ``Delta theta = 0`` (``M L1 + L2 Z = 0``), where the test does not send rows near ``h0`` back
 and the error grows to ``3.4e-13`` at ``1 - h/h0 ~ 1e-5``; the tests allow ``1e-12``."""
 DONE, NOT_DONE = 1, 0
-BLOCK = 256
-"""Rows a thread takes at a time."""
 _DECAY = 40.0  # ln(1 / tolerance), with room
 _STRETCHES = (0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5)
 _SHRINK = (0.9, 0.7, 0.5, 0.3)  # ln rho' / ln rho_pole tried
-
-parallel = numba.njit(**OPTIONS, parallel=True)
 
 
 @jit
@@ -262,41 +258,52 @@ def _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo, hi
             f_best[j] = f if better else f_best[j]
             chi_best[j] = chi0 if better else chi_best[j]
     h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
+    nu, px, plog = np.empty(m), np.empty(m), np.empty(m)
+    exc_t, exc_g = np.empty(m), np.empty(m)
+    for j in range(m):
+        c = C[lo + j]
+        nu[j], px[j], plog[j], exc_t[j], exc_g[j] = c[NU], c[PX], c[PLOG], c[EXC_T], c[EXC_G]
+    stretches, p0 = np.empty((m, 6)), np.empty(m)
+    for j in range(m):  # vectorised: the stretch's constants and p(chi0)
+        lam, lam1, lam2 = _stretch(log_k[j], f_best[j])
+        mu, mu1, mu2 = _stretch(log_k[j], 1.0 - f_best[j])
+        stretches[j, 0], stretches[j, 1], stretches[j, 2] = lam, lam1, lam2
+        stretches[j, 3], stretches[j, 4], stretches[j, 5] = mu, mu1, mu2
+        shape = (lam, lam1, lam2, mu, mu1, mu2, nu[j])
+        args = (1.0, shape, 0.0, 0.0, px[j], plog[j], exc_t[j], exc_g[j], 0.0, chi_best[j], 0.0)
+        p0[j] = _integrand(args, 0.0)[3]
+    h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
     for i in range(lo, hi):
         status[i] = NOT_DONE
         out_re[i], out_im[i] = np.nan, np.nan
-        if kind[i] != PERIODIC or not need[i - lo] <= MAX_PANELS * SIZES[-1]:
+        j = i - lo
+        if kind[i] != PERIODIC or not need[j] <= MAX_PANELS * SIZES[-1]:
             continue  # (need NaN too): no rule reads past the table
         c = C[i]
-        nu, chi0 = c[NU], chi_best[i - lo]
-        beta = c[PX] * c[EXC_T] / nu  # Delta theta / pi
-        panels = max(1, math.ceil(need[i - lo] / SIZES[-1]))
-        rule = np.searchsorted(SIZES, need[i - lo] / panels)
-        lam, lam1, lam2 = _stretch(log_k[i - lo], f_best[i - lo])
-        mu, mu1, mu2 = _stretch(log_k[i - lo], 1.0 - f_best[i - lo])
-        shape = (lam, lam1, lam2, mu, mu1, mu2, nu)
-        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi0, 0.0)  # fmt: skip
-        p0 = _integrand(args, 0.0)[3]
-        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi0, p0)  # fmt: skip
+        beta = px[j] * exc_t[j] / nu[j]  # Delta theta / pi
+        panels = max(1, math.ceil(need[j] / SIZES[-1]))
+        rule = np.searchsorted(SIZES, need[j] / panels)
+        st = stretches[j]
+        shape = (st[0], st[1], st[2], st[3], st[4], st[5], nu[j])
+        args = (c[SIG], shape, c[RU1], c[RW1], px[j], plog[j], exc_t[j], exc_g[j], beta,
+                chi_best[j], p0[j])  # fmt: skip
         start, size = offsets[rule], offsets[rule + 1] - offsets[rule]
         width = math.pi / panels
         rule_nodes, rule_weights = nodes[start : start + size], weights[start : start + size]
         acc_re, acc_im, turns = 0.0, 0.0, 0.0
         for panel in range(panels):
-            for j in range(size):  # vectorised
-                u = width * (panel + rule_nodes[j])
-                h_re[j], h_im[j], phase[j], _ = _integrand(args, u)
-            for j in range(size):
-                acc_re += rule_weights[j] * h_re[j]
-                acc_im += rule_weights[j] * h_im[j]
-                turns = max(turns, abs(phase[j]))
-        drift = c[QX] * c[EXC_T] * math.pi / nu  # int_0^T v1 dt, in closed form
+            for q in range(size):  # vectorised
+                u = width * (panel + rule_nodes[q])
+                h_re[q], h_im[q], phase[q], _ = _integrand(args, u)
+            for q in range(size):
+                acc_re += rule_weights[q] * h_re[q]
+                acc_im += rule_weights[q] * h_im[q]
+                turns = max(turns, abs(phase[q]))
+        drift = c[QX] * exc_t[j] * math.pi / nu[j]  # int_0^T v1 dt, in closed form
         out_re[i] = drift + width * acc_re
         out_im[i] = width * acc_im
         # the rounding of the phases, eps |theta - theta0|, over the integrand's size
-        scale = math.hypot(c[RU1], c[RW1]) * math.pi / nu  # max |v1| T
+        scale = math.hypot(c[RU1], c[RW1]) * math.pi / nu[j]  # max |v1| T
         if EPS * turns * scale > SHIFT_RTOL * math.hypot(out_re[i], out_im[i]):
             continue
         status[i] = DONE

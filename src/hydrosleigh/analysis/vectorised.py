@@ -163,7 +163,8 @@ def _constants(p, omega, v1, inv) -> np.ndarray:
     kernels, _ = _kernels()
     h, gap, s0, kind, _ = inv
     table = np.empty((omega.size, kernels.COLUMNS))
-    kernels.constants(p, omega, v1, kind, gap, s0, h, table)
+    with ONE_AT_A_TIME:  # the kernel runs on numba's threads
+        kernels.constants(p, omega, v1, kind, gap, s0, h, table)
     return table
 
 
