@@ -42,7 +42,6 @@ from hydrosleigh.analysis._fastmath import (
     log1p,
     out_of_range,
     sincos,
-    tanh,
     two_prod,
     wide_vectors,
 )
@@ -60,6 +59,7 @@ BLOCK = 256
 """Rows a thread takes at a time in the parallel kernels (the results do not depend on it)."""
 
 EPS = np.finfo(float).eps
+_LN2 = math.log(2.0)
 CRITICAL_RTOL = 16 * EPS  # analysis.energies.CRITICAL_RTOL
 ON_LINE_RTOL = 16 * EPS  # analysis.exact.ON_LINE_RTOL
 
@@ -308,13 +308,6 @@ def _log_cosh_exact(y):
 
 
 @inline
-def log_cosh(y):
-    """``log cosh y`` for any ``y``."""
-    y = abs(y)
-    return y + log1p(1.0 + expm1(-2.0 * y)) - 0.6931471805599453
-
-
-@inline
 def frame_args(c):
     """The constants every kind uses, as scalars (loaded once, outside the loops)."""
     return c[RU0], c[RU1], c[RW0], c[RW1], c[PX], c[PLOG], c[QX], c[QLOG]
@@ -372,24 +365,32 @@ def homoclinic_point(args, t):
 
 @inline
 def heteroclinic_args(c):
-    return frame_args(c), (c[Y0], c[MU], c[KP], c[BRANCH] > 0.0, c[ATAN_Q0], c[SD], c[A],
-                           c[LOGCOSH0])  # fmt: skip
+    kp, near = c[KP], c[BRANCH] > 0.0
+    return frame_args(c), (c[Y0], c[MU], kp if near else 1.0 / kp, near, c[ATAN_Q0], c[SD],
+                           c[A], c[LOGCOSH0] + 2.0 * _LN2)  # fmt: skip
 
 
 @inline
 def heteroclinic_point(args, t):
-    """The same above ``h0``: ``Y = Y0 + mu t``."""
-    f, (y0, mu, kp, near, atan_q0, sd, a, logcosh0) = args
+    """The same above ``h0``: ``Y = Y0 + mu t``, ``q = kp tanh Y`` or ``tanh(Y) / kp``.
+
+    ``2 log cosh Y + log(1 + q^2) = 2 |Y| - 2 ln 2 + log1p(x)`` with
+    ``x = (1 + e)^2 (1 + q^2) - 1 = e (2 + e) + q^2 (1 + e)^2``, ``e = exp(-2 |Y|)``: one
+    logarithm of a sum of positive terms, and ``e`` is the one of ``tanh``.
+    """
+    f, (y0, mu, q_scale, near, atan_q0, sd, a, logcosh0) = args
     y = y0 + mu * t
-    th = tanh(y)
-    q = kp * th if near else th / kp
+    em1 = expm1(-2.0 * abs(y))  # e - 1
+    th = math.copysign(em1 / (2.0 + em1), y)  # tanh Y
+    q = q_scale * th
     qq = q * q
     inv = 1.0 / (1.0 + qq)
     cos_psi = ((1.0 - qq) if near else (qq - 1.0)) * inv
     sin_psi = 2.0 * q * inv
     dq = atan(q) - atan_q0
     excess = sd * (2.0 * dq if near else -2.0 * dq) - a * t
-    log_ratio = logcosh0 - 2.0 * log_cosh(y) - log1p(qq)
+    e = 1.0 + em1
+    log_ratio = logcosh0 - 2.0 * abs(y) - log1p(e * (2.0 + e) + qq * ((1.0 + e) * (1.0 + e)))
     return (*_outputs(f, cos_psi, sin_psi, excess, log_ratio), False)
 
 
