@@ -438,3 +438,81 @@ def test_hypothesis_hostile_arrays(omega, v1, t, params):
             elif fn is vec.motion:
                 assert t.dtype.kind in "fiu" and np.isfinite(t).all()
                 assert np.isfinite(result.omega).all() and np.isfinite(result.turn).all()
+
+
+# ---- motion into preallocated arrays -----------------------------------------------------
+def fresh_out(n: int, m: int) -> vec.ClosedFormMotion:
+    full = np.full((n, m), np.nan)
+    return vec.ClosedFormMotion(full.copy(), full.copy(), full.copy(), np.ones(n, bool))
+
+
+def test_motion_into_out_is_the_fresh_result_in_the_given_arrays():
+    """``out`` is filled with the bits of a fresh call (fallback rows included) and returned."""
+    periodic = sleigh_for(SIGN_CASES[3])
+    rows = [periodic, sleigh_for(SIGN_CASES[5]), periodic]
+    levels = zip(rows, (0.4, 1.3, 0.7), strict=True)
+    states = np.array([on_level(s, f * s.h0, 1.0) for s, f in levels])
+    params = np.array([s.reduced_args for s in rows])
+    times = np.array([[0.0, 1.0, 1e10], [0.0, 2.0, 5.0], [0.0, 1.0, 2.0]])  # 1e10: numpy
+    fresh = vec.motion(params, states[:, 0], states[:, 1], times)
+    out = fresh_out(len(states), 3)
+    got = vec.motion(params, states[:, 0], states[:, 1], times, out=out)
+    assert all(a is b for a, b in zip(got, out, strict=True))
+    np.testing.assert_array_equal(fresh.scalar, [True, False, False])
+    for a, b in zip(fresh, got, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_motion_into_out_refuses_hostile_arrays_by_name():
+    n, m = GOOD.size, 5
+    good = fresh_out(n, m)
+    frozen = fresh_out(n, m)
+    frozen.turn.flags.writeable = False
+    wide = np.empty((n, 2 * m))
+    cases = [
+        (list(good), TypeError, "out must be a ClosedFormMotion"),
+        (good[:3], TypeError, "out must be a ClosedFormMotion"),
+        (good._replace(v1=good.v1.astype(np.float32)), TypeError, "out.v1 .* float64"),
+        (good._replace(omega=good.omega.tolist()), TypeError, "out.omega .* got list"),
+        (good._replace(scalar=np.zeros(n)), TypeError, "out.scalar .* bool"),
+        (good._replace(turn=np.empty((m, n))), ValueError, r"out.turn .* shape \(3, 5\)"),
+        (good._replace(turn=np.asfortranarray(good.turn)[:, :0]), ValueError, "out.turn"),
+        (good._replace(omega=wide[:, ::2]), ValueError, "out.omega .* C-contiguous False"),
+        (good._replace(scalar=np.ones(n + 1, bool)), ValueError, r"out.scalar .* \(3,\)"),
+        (frozen, ValueError, "out.turn .* writeable False"),
+        (good._replace(v1=good.omega), ValueError, "out.v1 must not share memory"),
+        (good._replace(scalar=good.omega.view(bool)[0, :n]), ValueError, "out.scalar must not"),
+    ]
+    for out, error, match in cases:
+        with pytest.raises(error, match=match):
+            vec.motion(SLEIGH, GOOD, GOOD, TIMES[:m], out=out)
+
+
+def test_motion_into_out_refuses_arrays_that_alias_the_inputs():
+    times = np.ascontiguousarray(np.tile(TIMES[:4], (3, 1)))
+    out = fresh_out(3, 4)._replace(omega=times)
+    with pytest.raises(ValueError, match=r"out\.omega must not share memory"):
+        vec.motion(SLEIGH, GOOD, GOOD, times, out=out)
+    omega = np.empty((3, 3))
+    out = fresh_out(3, 3)._replace(turn=omega)
+    with pytest.raises(ValueError, match=r"out\.turn must not share memory"):
+        vec.motion(SLEIGH, omega[0], GOOD, TIMES[:3], out=out)
+
+
+@given(
+    arrays=st.tuples(*[HOSTILE_ARRAYS] * 4),
+    shape=st.tuples(st.integers(0, 4), st.integers(0, 4)),
+)
+def test_hypothesis_hostile_out(arrays, shape):
+    """Any ``out``: a TypeError/ValueError naming ``out``, or the results of a fresh call."""
+    n, m = shape
+    omega, v1 = np.linspace(-0.5, 0.7, n), np.linspace(0.3, -0.2, n)
+    out = vec.ClosedFormMotion(*arrays)
+    try:
+        got = vec.motion(SLEIGH, omega, v1, TIMES[:m], out=out)
+    except (TypeError, ValueError) as error:
+        assert "out" in str(error)
+        return
+    fresh = vec.motion(SLEIGH, omega, v1, TIMES[:m])
+    for a, b in zip(fresh, got, strict=True):
+        np.testing.assert_array_equal(a, b)

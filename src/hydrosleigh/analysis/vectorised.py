@@ -168,11 +168,40 @@ def _constants(p, omega, v1, inv) -> np.ndarray:
     return table
 
 
-def motion(params, omega, v1, t) -> ClosedFormMotion:
+def _motion_out(out, shape: tuple[int, int], inputs) -> tuple[np.ndarray, ...]:
+    """The arrays of ``out`` (:func:`motion`), checked: ``omega, v1, turn`` writeable
+    C-contiguous float64 of ``shape``, ``scalar`` writeable bool of ``shape[0]``, no two of
+    them, nor an input, sharing memory."""
+    if not isinstance(out, tuple) or len(out) != 4:
+        raise TypeError(
+            "out must be a ClosedFormMotion (a tuple of the arrays omega, v1, turn, scalar), "
+            f"got {type(out).__name__}"
+        )
+    for name, a, dtype, want in zip(ClosedFormMotion._fields, out, (float,) * 3 + (bool,),
+                                    (shape,) * 3 + (shape[:1],), strict=True):  # fmt: skip
+        if not isinstance(a, np.ndarray) or a.dtype != dtype:
+            got = a.dtype if isinstance(a, np.ndarray) else type(a).__name__
+            raise TypeError(f"out.{name} must be a numpy array of {np.dtype(dtype)}, got {got}")
+        if a.shape != want or not a.flags.c_contiguous or not a.flags.writeable:
+            raise ValueError(
+                f"out.{name} must be writeable and C-contiguous, of shape {want}; got shape "
+                f"{a.shape}, C-contiguous {a.flags.c_contiguous}, writeable {a.flags.writeable}"
+            )
+    for i, a in enumerate(out):
+        if any(np.may_share_memory(a, b) for b in (*out[:i], *inputs)):
+            name = ClosedFormMotion._fields[i]
+            raise ValueError(f"out.{name} must not share memory with the inputs or out's arrays")
+    return out
+
+
+def motion(params, omega, v1, t, out: ClosedFormMotion | None = None) -> ClosedFormMotion:
     """``omega, v1, theta - theta0`` of every state at the times ``t`` (the exact solution).
 
     ``t`` is 1-D (the same times for every state) or ``(n, m)`` (times per state), measured
-    from the initial instant; the results have shape ``(n, m)``.
+    from the initial instant; the results have shape ``(n, m)``. ``out``, a
+    :class:`ClosedFormMotion` of preallocated arrays (float64 ``(n, m)``, C-contiguous, and
+    bool ``(n,)``), receives the results and is returned: for a stream of calls, it spares
+    the allocation and the first touch of fresh memory.
     """
     kernels, _ = _kernels()
     p, omega, v1, inv = _classified(params, omega, v1)
@@ -186,9 +215,13 @@ def motion(params, omega, v1, t) -> ClosedFormMotion:
         raise ValueError("t must be finite")
     kind = inv[3]
     shape = (omega.size, times.shape[1])
-    w, v, turn, bad = np.empty(shape), np.empty(shape), np.empty(shape), np.empty(omega.size, int)
+    if out is None:
+        w, v, turn, scalar = np.empty(shape), np.empty(shape), np.empty(shape), None
+    else:
+        w, v, turn, scalar = _motion_out(out, shape, (omega, v1, times, p))
+    bad = np.empty(omega.size, int)
     kernels.motion(kind, _constants(p, omega, v1, inv), times, w, v, turn, bad)
-    scalar = bad > 0
+    scalar = np.greater(bad, 0, out=scalar)
     for i in np.flatnonzero(scalar):
         m = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
         m = m.motion(times[0 if times.shape[0] == 1 else i])
