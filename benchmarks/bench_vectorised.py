@@ -1,15 +1,17 @@
 """Compiled closed forms for many states (``hydrosleigh.analysis.vectorised``) against the numpy
 closed forms, the scalar analysis and scipy's DOP853, in the same run.
 
-Run ``python benchmarks/bench_vectorised.py [--quick]``. One numba thread (the kernels are
-serial). Sections, each with its baseline and the accuracy reached:
+Run ``python benchmarks/bench_vectorised.py [--quick]``. Sections, each with its baseline and
+the accuracy reached:
 
 a. ``motion``: ``(omega, v1, theta)`` of 1000 states at 10 000 times each (1e7 points) vs
-   ``ExactSolution.motion`` (numpy) state by state; a few states against DOP853.
+   ``ExactSolution.motion`` (numpy) state by state, on one numba thread: into fresh arrays,
+   and into preallocated ones (``out=``); a few states against DOP853.
 b. ``period_delta_theta`` for 1e6 states vs ``period`` and ``delta_theta`` of
    :mod:`hydrosleigh.analysis` on the same energies (numpy, one sleigh).
 c. ``monodromies`` (``Delta x, Delta y``, the planar motion) for 1e5 states vs
-   ``monodromy`` per state on a sample.
+   ``monodromy`` per state on a sample, on one numba thread and on all
+   (``NUMBA_NUM_THREADS``).
 d. ``region_labels`` of a 1000 x 1000 grid of ``(omega, v1)`` vs ``region`` per point on a
    sample.
 e. Cold start: a fresh process imports hydrosleigh and makes the first call of ``motion`` and
@@ -28,6 +30,7 @@ import subprocess
 import sys
 import time
 
+import numba
 import numpy as np
 from _timing import timed
 
@@ -66,7 +69,13 @@ def bench_motion(n: int, m: int, repeat: int, rng) -> None:
     print(f"\n== a. motion: {n} states x {m} times in [0, 50] = {n * m:.0e} points")
     omega, v1 = states(n, 0.02, 3.0, rng)
     t = np.linspace(0.0, 50.0, m)
+    numba.set_num_threads(1)
     fast, _, out = timed(lambda: vec.motion(SLEIGH, omega, v1, t), repeat)
+    given = vec.ClosedFormMotion(np.empty((n, m)), np.empty((n, m)), np.empty((n, m)),
+                                 np.empty(n, bool))  # fmt: skip
+    into, _, _ = timed(lambda: vec.motion(SLEIGH, omega, v1, t, out=given), repeat)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    same = all(np.array_equal(a, b) for a, b in zip(out, given, strict=True))
     k = max(1, n // 50)  # numpy path on every k-th state
 
     def numpy_path():
@@ -84,9 +93,12 @@ def bench_motion(n: int, m: int, repeat: int, rng) -> None:
         )
         for i, r in zip(rows, ref, strict=True)
     )
-    rate, base = n * m / fast, len(rows) * m / slow
+    rate, base, rate_out = n * m / fast, len(rows) * m / slow, n * m / into
     target = verdict(rate, TARGETS["motion"])
-    print(f"   compiled : {rate:10.4g} points/s ({fast * 1e3:.1f} ms); {target}")
+    print(f"   compiled : {rate:10.4g} points/s ({fast * 1e3:.1f} ms, fresh arrays); {target}")
+    target = verdict(rate_out, TARGETS["motion"])
+    print(f"   out=     : {rate_out:10.4g} points/s ({into * 1e3:.1f} ms, preallocated); {target}")
+    print(f"   (one numba thread; out= gives the same bits: {same})")
     print(f"   numpy    : {base:10.4g} points/s (ExactSolution.motion, {len(rows)} states)")
     print(
         f"   ratio compiled/numpy: {rate / base:.3g}; scalar fallback rows {int(out.scalar.sum())}"
@@ -123,7 +135,10 @@ def bench_shift(n: int, sample: int, repeat: int, rng) -> None:
     print(f"\n== c. monodromies (Delta x, Delta y, planar motion) of {n:.0e} states")
     omega, v1 = states(min(n, 20_000), 0.02, 0.98, rng)
     omega, v1 = np.resize(omega, n), np.resize(v1, n)
-    fast, _, out = timed(lambda: vec.monodromies(SLEIGH, omega, v1), repeat)
+    fast, threads = {}, (1, numba.config.NUMBA_NUM_THREADS)
+    for count in threads:
+        numba.set_num_threads(count)
+        fast[count], _, out = timed(lambda: vec.monodromies(SLEIGH, omega, v1), repeat)
     rows = np.arange(0, n, n // sample)
 
     def scalar():
@@ -136,8 +151,11 @@ def bench_shift(n: int, sample: int, repeat: int, rng) -> None:
         for i, r in zip(rows, ref, strict=True)
     )
     same = all(vec.MOTIONS[out.motion[i]] == r.motion.value for i, r in zip(rows, ref, strict=True))
-    rate, base = n / fast, rows.size / slow
-    print(f"   compiled : {rate:10.4g} states/s; {verdict(rate, TARGETS['shift'])}")
+    base = rows.size / slow
+    for count in threads:
+        rate = n / fast[count]
+        print(f"   compiled : {rate:10.4g} states/s on {count} numba thread(s); "
+              f"{verdict(rate, TARGETS['shift'])}")  # fmt: skip
     print(f"   scalar   : {base:10.4g} states/s (monodromy, {rows.size} states, with the annulus)")
     print(
         f"   ratio compiled/scalar: {rate / base:.3g}; scalar fallback rows {int(out.scalar.sum())}"
@@ -194,6 +212,8 @@ def main() -> None:
     vec.monodromies(SLEIGH, np.array([0.1]), np.array([0.2]))  # compile or load the kernels
     vec.motion(SLEIGH, np.array([0.1]), np.array([0.2]), np.array([0.0, 1.0]))
     print(f"first calls (numba cache load or compile): {time.perf_counter() - t0:.2f} s")
+    layer = numba.threading_layer()  # known once a parallel kernel has run
+    print(f"numba threads: {numba.config.NUMBA_NUM_THREADS} ({layer} layer)")
     bench_motion(100 if quick else 1000, 1000 if quick else 10_000, repeat, rng)
     bench_period(10_000 if quick else 1_000_000, repeat, rng)
     bench_shift(2000 if quick else 100_000, 10 if quick else 100, repeat, rng)

@@ -9,6 +9,7 @@ an independent integration (DOP853, rtol 1e-12).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -191,6 +192,7 @@ def test_shared_parameters_as_one_row():
 
 
 # ---- numba's threads ---------------------------------------------------------------------
+@functools.cache
 def many_rows(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """``n`` states of sleighs of every sign case (``(n, 6)`` params), energies below and
     above ``h0``, more rows than a block of the parallel kernels."""
@@ -205,10 +207,13 @@ def many_rows(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
 
 def test_threads_give_the_results_of_one_thread_bit_for_bit():
     """The parallel kernels (the constants, the shift) split the rows into blocks that do not
-    depend on the number of threads: one thread and all give identical bits."""
+    depend on the number of threads: one thread and all give identical bits (and the blocks
+    run in the calling thread below PARALLEL_BLOCKS, where the other test's rows are)."""
     import numba
 
-    params, states = many_rows(3 * 256 + 17, seed=11)
+    from hydrosleigh.analysis._closed_kernels import BLOCK, PARALLEL_BLOCKS
+
+    params, states = many_rows(PARALLEL_BLOCKS * BLOCK + 17, seed=11)  # on the threads
     results = {}
     before = numba.get_num_threads()
     try:
@@ -230,12 +235,14 @@ def test_calls_from_many_python_threads_at_once():
     and give each caller its own, correct results."""
     from concurrent.futures import ThreadPoolExecutor
 
-    params, states = many_rows(600, seed=12)
+    from hydrosleigh.analysis._closed_kernels import BLOCK, PARALLEL_BLOCKS
+
+    params, states = many_rows(PARALLEL_BLOCKS * BLOCK + 17, seed=11)  # on the threads
     expected = vec.monodromies(params, states[:, 0], states[:, 1])
-    parts = [slice(k, None, 4) for k in range(4)]
+    parts = [slice(k, None) for k in range(4)]
     with ThreadPoolExecutor(4) as pool:
-        got = list(pool.map(lambda s: vec.monodromies(params[s], *states[s].T), parts * 2))
-    for s, mono in zip(parts * 2, got, strict=True):
+        got = list(pool.map(lambda s: vec.monodromies(params[s], *states[s].T), parts))
+    for s, mono in zip(parts, got, strict=True):
         np.testing.assert_array_equal(mono.delta_x, expected.delta_x[s])
         np.testing.assert_array_equal(mono.delta_y, expected.delta_y[s])
         np.testing.assert_array_equal(mono.motion, expected.motion[s])

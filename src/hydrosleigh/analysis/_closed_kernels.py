@@ -57,6 +57,9 @@ parallel = numba.njit(**OPTIONS, parallel=True)
 
 BLOCK = 256
 """Rows a thread takes at a time in the parallel kernels (the results do not depend on it)."""
+PARALLEL_BLOCKS = 16
+"""Blocks from which the parallel kernels wake numba's threads: below, the blocks run in the
+calling thread (a thread that waits for a busy core can cost milliseconds)."""
 
 EPS = np.finfo(float).eps
 _LN2 = math.log(2.0)
@@ -213,10 +216,16 @@ def frame(J, M, L1, L2, Z, D, E):
 @parallel
 def constants(p, omega, v1, kind, gap, s0, h, C):
     """Row ``i`` of ``C``: the constants of the closed form through state ``i``; blocks of
-    :data:`BLOCK` rows on numba's threads."""
-    for b in prange((omega.size + BLOCK - 1) // BLOCK):
-        lo = b * BLOCK
-        _constant_rows(p, omega, v1, kind, gap, s0, h, C, lo, min(lo + BLOCK, omega.size))
+    :data:`BLOCK` rows, on numba's threads from :data:`PARALLEL_BLOCKS` blocks on."""
+    blocks = (omega.size + BLOCK - 1) // BLOCK
+    if blocks < PARALLEL_BLOCKS:
+        for b in range(blocks):
+            lo = b * BLOCK
+            _constant_rows(p, omega, v1, kind, gap, s0, h, C, lo, min(lo + BLOCK, omega.size))
+    else:
+        for b in prange(blocks):
+            lo = b * BLOCK
+            _constant_rows(p, omega, v1, kind, gap, s0, h, C, lo, min(lo + BLOCK, omega.size))
 
 
 @jit

@@ -53,6 +53,7 @@ from hydrosleigh.analysis._closed_kernels import (
     EXC_T,
     KM1,
     NU,
+    PARALLEL_BLOCKS,
     PERIODIC,
     PLOG,
     PX,
@@ -312,10 +313,16 @@ def _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo, hi
 @parallel
 def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
     """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
-    with the rules of :func:`rules`; blocks of :data:`BLOCK` rows on numba's threads (the
-    blocks do not depend on the number of threads, nor the results)."""
+    with the rules of :func:`rules`; blocks of :data:`BLOCK` rows (on numba's threads from
+    ``PARALLEL_BLOCKS`` on: the blocks, and the results, do not depend on the threads)."""
     blocks = (kind.size + BLOCK - 1) // BLOCK
-    for b in prange(blocks):
-        lo = b * BLOCK
-        _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
-                    min(lo + BLOCK, kind.size))  # fmt: skip
+    if blocks < PARALLEL_BLOCKS:
+        for b in range(blocks):
+            lo = b * BLOCK
+            _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
+                        min(lo + BLOCK, kind.size))  # fmt: skip
+    else:
+        for b in prange(blocks):
+            lo = b * BLOCK
+            _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
+                        min(lo + BLOCK, kind.size))  # fmt: skip
