@@ -227,13 +227,14 @@ def _integrand(args, u):
     cc, ss, sc = cos_chi * cos_chi, sin_chi * sin_chi, sin_chi * cos_chi
     n1 = lam * lam * cc + ss
     n2 = cc + mu * mu * ss
+    inv = 1.0 / (n1 * n2)  # one division for 1 / n1 = n2 inv and 1 / n2 = n1 inv
     gamma1 = atan_ratio(mu1 * sc, cc + mu * ss)  # psi~/2 - chi
     gamma2 = -atan_ratio(lam1 * sc, lam * cc + ss)  # X - chi
-    log_ratio = log1p((mu2 * ss - lam2 * cc) / n1)  # log(n2 / n1) = log(den) - 2 log(lambda)
+    log_ratio = log1p((mu2 * ss - lam2 * cc) * (n2 * inv))  # log(n2 / n1) = log(den / lam^2)
     p = px * (exc_t * gamma2 / nu + exc_g * (gamma1 - gamma2)) - plog * log_ratio
     phase = beta * u + (p - p0)
     half_s, half_c = sincos(0.5 * phase)
-    v = (ru1 * sig * (cc - mu * mu * ss) + rw1 * 2.0 * mu * sc) / n2 * lam / (nu * n1)
+    v = (ru1 * sig * (cc - mu * mu * ss) + rw1 * 2.0 * mu * sc) * inv * (lam / nu)
     return -2.0 * v * half_s * half_s, 2.0 * v * half_s * half_c, phase, p
 
 
