@@ -89,7 +89,9 @@ class Monodromies(NamedTuple):
     motion: np.ndarray
     """Codes of :data:`MOTIONS` (Theorem 3.1)."""
     scalar: np.ndarray
-    """Rows whose shift came from :func:`~hydrosleigh.analysis.monodromy`."""
+    """Rows whose shift came from the scalar analysis
+    (:attr:`~hydrosleigh.analysis.ExactSolution.period_shift`, as in
+    :func:`~hydrosleigh.analysis.monodromy`)."""
 
 
 def _as_params(params, n: int) -> np.ndarray:
