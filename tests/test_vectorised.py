@@ -9,6 +9,7 @@ an independent integration (DOP853, rtol 1e-12).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -188,6 +189,63 @@ def test_shared_parameters_as_one_row():
     ):
         for x, y in zip(a, b, strict=True):
             np.testing.assert_array_equal(x, y)
+
+
+# ---- numba's threads ---------------------------------------------------------------------
+@functools.cache
+def many_rows(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` states of sleighs of every sign case (``(n, 6)`` params), energies below and
+    above ``h0``, more rows than a block of the parallel kernels."""
+    rng = np.random.default_rng(seed)
+    rows, states = [], []
+    for i in range(n):
+        sleigh = sleigh_for(SIGN_CASES[i % len(SIGN_CASES)])
+        rows.append(sleigh.reduced_args)
+        states.append(on_level(sleigh, rng.uniform(0.01, 1.5) * sleigh.h0, rng.uniform(0, 7)))
+    return np.array(rows, dtype=float), np.array(states)
+
+
+def test_threads_give_the_results_of_one_thread_bit_for_bit():
+    """The parallel kernels (the constants, the shift) split the rows into blocks that do not
+    depend on the number of threads: one thread and all give identical bits (and the blocks
+    run in the calling thread below PARALLEL_BLOCKS, where the other test's rows are)."""
+    import numba
+
+    from hydrosleigh.analysis._closed_kernels import BLOCK, PARALLEL_BLOCKS
+
+    params, states = many_rows(PARALLEL_BLOCKS * BLOCK + 17, seed=11)  # on the threads
+    results = {}
+    before = numba.get_num_threads()
+    try:
+        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            results[threads] = run_all(params, states)[1:]
+    finally:
+        numba.set_num_threads(before)
+    one, *others = results.values()
+    assert np.isfinite(one[1].delta_x).any()  # periodic rows were computed, not all NaN
+    for other in others:
+        for a, b in zip(one, other, strict=True):
+            for x, y in zip(a, b, strict=True):
+                np.testing.assert_array_equal(x, y)
+
+
+def test_calls_from_many_python_threads_at_once():
+    """Concurrent calls (a threaded sweep) queue on the lock around numba's parallel kernels
+    and give each caller its own, correct results."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from hydrosleigh.analysis._closed_kernels import BLOCK, PARALLEL_BLOCKS
+
+    params, states = many_rows(PARALLEL_BLOCKS * BLOCK + 17, seed=11)  # on the threads
+    expected = vec.monodromies(params, states[:, 0], states[:, 1])
+    parts = [slice(k, None) for k in range(4)]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda s: vec.monodromies(params[s], *states[s].T), parts))
+    for s, mono in zip(parts, got, strict=True):
+        np.testing.assert_array_equal(mono.delta_x, expected.delta_x[s])
+        np.testing.assert_array_equal(mono.delta_y, expected.delta_y[s])
+        np.testing.assert_array_equal(mono.motion, expected.motion[s])
 
 
 # ---- the scalar fallback -----------------------------------------------------------------
@@ -387,3 +445,81 @@ def test_hypothesis_hostile_arrays(omega, v1, t, params):
             elif fn is vec.motion:
                 assert t.dtype.kind in "fiu" and np.isfinite(t).all()
                 assert np.isfinite(result.omega).all() and np.isfinite(result.turn).all()
+
+
+# ---- motion into preallocated arrays -----------------------------------------------------
+def fresh_out(n: int, m: int) -> vec.ClosedFormMotion:
+    full = np.full((n, m), np.nan)
+    return vec.ClosedFormMotion(full.copy(), full.copy(), full.copy(), np.ones(n, bool))
+
+
+def test_motion_into_out_is_the_fresh_result_in_the_given_arrays():
+    """``out`` is filled with the bits of a fresh call (fallback rows included) and returned."""
+    periodic = sleigh_for(SIGN_CASES[3])
+    rows = [periodic, sleigh_for(SIGN_CASES[5]), periodic]
+    levels = zip(rows, (0.4, 1.3, 0.7), strict=True)
+    states = np.array([on_level(s, f * s.h0, 1.0) for s, f in levels])
+    params = np.array([s.reduced_args for s in rows])
+    times = np.array([[0.0, 1.0, 1e10], [0.0, 2.0, 5.0], [0.0, 1.0, 2.0]])  # 1e10: numpy
+    fresh = vec.motion(params, states[:, 0], states[:, 1], times)
+    out = fresh_out(len(states), 3)
+    got = vec.motion(params, states[:, 0], states[:, 1], times, out=out)
+    assert all(a is b for a, b in zip(got, out, strict=True))
+    np.testing.assert_array_equal(fresh.scalar, [True, False, False])
+    for a, b in zip(fresh, got, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_motion_into_out_refuses_hostile_arrays_by_name():
+    n, m = GOOD.size, 5
+    good = fresh_out(n, m)
+    frozen = fresh_out(n, m)
+    frozen.turn.flags.writeable = False
+    wide = np.empty((n, 2 * m))
+    cases = [
+        (list(good), TypeError, "out must be a ClosedFormMotion"),
+        (good[:3], TypeError, "out must be a ClosedFormMotion"),
+        (good._replace(v1=good.v1.astype(np.float32)), TypeError, "out.v1 .* float64"),
+        (good._replace(omega=good.omega.tolist()), TypeError, "out.omega .* got list"),
+        (good._replace(scalar=np.zeros(n)), TypeError, "out.scalar .* bool"),
+        (good._replace(turn=np.empty((m, n))), ValueError, r"out.turn .* shape \(3, 5\)"),
+        (good._replace(turn=np.asfortranarray(good.turn)[:, :0]), ValueError, "out.turn"),
+        (good._replace(omega=wide[:, ::2]), ValueError, "out.omega .* C-contiguous False"),
+        (good._replace(scalar=np.ones(n + 1, bool)), ValueError, r"out.scalar .* \(3,\)"),
+        (frozen, ValueError, "out.turn .* writeable False"),
+        (good._replace(v1=good.omega), ValueError, "out.v1 must not share memory"),
+        (good._replace(scalar=good.omega.view(bool)[0, :n]), ValueError, "out.scalar must not"),
+    ]
+    for out, error, match in cases:
+        with pytest.raises(error, match=match):
+            vec.motion(SLEIGH, GOOD, GOOD, TIMES[:m], out=out)
+
+
+def test_motion_into_out_refuses_arrays_that_alias_the_inputs():
+    times = np.ascontiguousarray(np.tile(TIMES[:4], (3, 1)))
+    out = fresh_out(3, 4)._replace(omega=times)
+    with pytest.raises(ValueError, match=r"out\.omega must not share memory"):
+        vec.motion(SLEIGH, GOOD, GOOD, times, out=out)
+    omega = np.empty((3, 3))
+    out = fresh_out(3, 3)._replace(turn=omega)
+    with pytest.raises(ValueError, match=r"out\.turn must not share memory"):
+        vec.motion(SLEIGH, omega[0], GOOD, TIMES[:3], out=out)
+
+
+@given(
+    arrays=st.tuples(*[HOSTILE_ARRAYS] * 4),
+    shape=st.tuples(st.integers(0, 4), st.integers(0, 4)),
+)
+def test_hypothesis_hostile_out(arrays, shape):
+    """Any ``out``: a TypeError/ValueError naming ``out``, or the results of a fresh call."""
+    n, m = shape
+    omega, v1 = np.linspace(-0.5, 0.7, n), np.linspace(0.3, -0.2, n)
+    out = vec.ClosedFormMotion(*arrays)
+    try:
+        got = vec.motion(SLEIGH, omega, v1, TIMES[:m], out=out)
+    except (TypeError, ValueError) as error:
+        assert "out" in str(error)
+        return
+    fresh = vec.motion(SLEIGH, omega, v1, TIMES[:m])
+    for a, b in zip(fresh, got, strict=True):
+        np.testing.assert_array_equal(a, b)

@@ -43,13 +43,17 @@ import math
 from functools import cache
 
 import numpy as np
+from numba import prange
+from numba.extending import intrinsic
 
 from hydrosleigh.analysis._closed_kernels import (
+    BLOCK,
     EPS,
     EXC_G,
     EXC_T,
     KM1,
     NU,
+    PARALLEL_BLOCKS,
     PERIODIC,
     PLOG,
     PX,
@@ -61,8 +65,10 @@ from hydrosleigh.analysis._closed_kernels import (
     SIG,
     X0,
     K,
+    parallel,
 )
 from hydrosleigh.analysis._fastmath import (
+    _llvm_call,
     atan_ratio,
     dd_add,
     dd_mul,
@@ -147,12 +153,18 @@ def rules() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return offsets, nodes, weights
 
 
+@intrinsic
+def _sqrt(typingctx, x):
+    """``sqrt`` as ``llvm.sqrt`` (numba calls the C library's, which LLVM does not vectorise)."""
+    return _llvm_call("sqrt", 1)(typingctx, x)
+
+
 @inline
 def _bernstein(re, im, start):
     """``rho`` of the Bernstein ellipse of ``[start, start + pi]`` through ``re + i im``."""
     x, y = (2.0 * (re - start) - math.pi) / math.pi, 2.0 * im / math.pi  # on [-1, 1]
-    a = 0.5 * (math.sqrt((x - 1.0) ** 2 + y * y) + math.sqrt((x + 1.0) ** 2 + y * y))
-    return a + math.sqrt(a * a - 1.0)  # from the semi-major axis a
+    a = 0.5 * (_sqrt((x - 1.0) * (x - 1.0) + y * y) + _sqrt((x + 1.0) * (x + 1.0) + y * y))
+    return a + _sqrt(a * a - 1.0)  # from the semi-major axis a
 
 
 @inline
@@ -170,30 +182,38 @@ def _atanh(x):
 @inline
 def _angle_mod_pi(y, x):
     """The angle of ``(x, y)`` reduced to ``[0, pi)``."""
-    if y < 0.0 or (y == 0.0 and x < 0.0):
-        x, y = -x, -y
-    return atan_ratio(y, x) if x > 0.0 else math.pi - atan_ratio(y, -x)
+    flip = (y < 0.0) | ((y == 0.0) & (x < 0.0))
+    x, y = (-x, -y) if flip else (x, y)
+    angle = atan_ratio(y, abs(x))
+    return angle if x > 0.0 else math.pi - angle
+
+
+@inline
+def _nodes_for(log_rho, shrink, growth):
+    """Nodes on the ellipse ``ln rho' = shrink ln rho`` for the heading's ``growth``."""
+    log_r = shrink * log_rho
+    e = expm1(log_r)  # r - 1
+    b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
+    return (_DECAY + b * growth) / (2.0 * log_r)
 
 
 @inline
 def _nodes_needed(kk, lam, chi0, rate):
     """Nodes the stretch ``lambda`` needs on ``[chi0, chi0 + pi]``, ``chi0`` in ``[0, pi)``:
     the poles inside the period (the passage's at ``pi``, the ghost's at ``pi/2`` or
-    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``."""
+    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``. Branch-free: both poles
+    are computed, and selected."""
+    passage = _bernstein(math.pi, _atanh(lam / kk), chi0)
+    ghost = _bernstein(0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi,
+                       _atanh(1.0 / lam), chi0)  # fmt: skip
     rho = 1e300  # K = lambda = 1 (h = 0): no pole; the heading alone limits the ellipse
-    if kk > lam:
-        rho = min(rho, _bernstein(math.pi, _atanh(lam / kk), chi0))
-    if lam > 1.0:
-        ghost = 0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi
-        rho = min(rho, _bernstein(ghost, _atanh(1.0 / lam), chi0))
+    rho = min(rho, passage) if kk > lam else rho
+    rho = min(rho, ghost) if lam > 1.0 else rho
     log_rho = min(log1p(rho - 1.0), 4.0 * _DECAY)  # no pole (K = 1 in floating point): capped
-    best = math.inf
-    for shrink in _SHRINK:
-        log_r = shrink * log_rho
-        e = expm1(log_r)  # r - 1
-        b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
-        best = min(best, (_DECAY + b * rate * lam) / (2.0 * log_r))
-    return best
+    growth = rate * lam
+    fewer = min(_nodes_for(log_rho, _SHRINK[0], growth), _nodes_for(log_rho, _SHRINK[1], growth))
+    return min(fewer, min(_nodes_for(log_rho, _SHRINK[2], growth),
+                          _nodes_for(log_rho, _SHRINK[3], growth)))  # fmt: skip
 
 
 @inline
@@ -207,69 +227,103 @@ def _integrand(args, u):
     cc, ss, sc = cos_chi * cos_chi, sin_chi * sin_chi, sin_chi * cos_chi
     n1 = lam * lam * cc + ss
     n2 = cc + mu * mu * ss
+    inv = 1.0 / (n1 * n2)  # one division for 1 / n1 = n2 inv and 1 / n2 = n1 inv
     gamma1 = atan_ratio(mu1 * sc, cc + mu * ss)  # psi~/2 - chi
     gamma2 = -atan_ratio(lam1 * sc, lam * cc + ss)  # X - chi
-    log_ratio = log1p((mu2 * ss - lam2 * cc) / n1)  # log(n2 / n1) = log(den) - 2 log(lambda)
+    log_ratio = log1p((mu2 * ss - lam2 * cc) * (n2 * inv))  # log(n2 / n1) = log(den / lam^2)
     p = px * (exc_t * gamma2 / nu + exc_g * (gamma1 - gamma2)) - plog * log_ratio
     phase = beta * u + (p - p0)
     half_s, half_c = sincos(0.5 * phase)
-    v = (ru1 * sig * (cc - mu * mu * ss) + rw1 * 2.0 * mu * sc) / n2 * lam / (nu * n1)
+    v = (ru1 * sig * (cc - mu * mu * ss) + rw1 * 2.0 * mu * sc) * inv * (lam / nu)
     return -2.0 * v * half_s * half_s, 2.0 * v * half_s * half_c, phase, p
 
 
 @jit
-def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
-    """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
-    with the rules of :func:`rules`."""
+def _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo, hi):
+    """:func:`shift` of the rows ``lo <= i < hi``: the stretch with the fewest nodes chosen
+    for all of them at once (vectorised loops, one a stretch), then row by row."""
     wide_vectors()
+    m = hi - lo
+    kk, log_k, rate, sx0, cx0 = np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    for j in range(m):  # the columns, contiguous (LLVM vectorises no gathers of these)
+        c = C[lo + j]
+        kk[j], log_k[j], (sx0[j], cx0[j]) = c[K], log1p(c[KM1]), sincos(c[X0])
+        rate[j] = _sqrt(c[RU0] * c[RU0] + c[RW0] * c[RW0]) / c[NU]  # max |omega| / nu
+    need, f_best, chi_best = np.full(m, np.inf), np.zeros(m), np.zeros(m)
+    for f in _STRETCHES:
+        for j in range(m):  # vectorised
+            lam = _stretch(log_k[j], f)[0]
+            chi0 = _angle_mod_pi(lam * sx0[j], cx0[j])  # tan chi0 = lambda tan X0
+            n = _nodes_needed(kk[j], lam, chi0, rate[j])
+            better = n < need[j]
+            need[j] = n if better else need[j]
+            f_best[j] = f if better else f_best[j]
+            chi_best[j] = chi0 if better else chi_best[j]
     h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
-    for i in range(kind.size):
+    nu, px, plog = np.empty(m), np.empty(m), np.empty(m)
+    exc_t, exc_g = np.empty(m), np.empty(m)
+    for j in range(m):
+        c = C[lo + j]
+        nu[j], px[j], plog[j], exc_t[j], exc_g[j] = c[NU], c[PX], c[PLOG], c[EXC_T], c[EXC_G]
+    stretches, p0 = np.empty((m, 6)), np.empty(m)
+    for j in range(m):  # vectorised: the stretch's constants and p(chi0)
+        lam, lam1, lam2 = _stretch(log_k[j], f_best[j])
+        mu, mu1, mu2 = _stretch(log_k[j], 1.0 - f_best[j])
+        stretches[j, 0], stretches[j, 1], stretches[j, 2] = lam, lam1, lam2
+        stretches[j, 3], stretches[j, 4], stretches[j, 5] = mu, mu1, mu2
+        shape = (lam, lam1, lam2, mu, mu1, mu2, nu[j])
+        args = (1.0, shape, 0.0, 0.0, px[j], plog[j], exc_t[j], exc_g[j], 0.0, chi_best[j], 0.0)
+        p0[j] = _integrand(args, 0.0)[3]
+    h_re, h_im, phase = np.empty(SIZES[-1]), np.empty(SIZES[-1]), np.empty(SIZES[-1])
+    for i in range(lo, hi):
         status[i] = NOT_DONE
         out_re[i], out_im[i] = np.nan, np.nan
-        if kind[i] != PERIODIC:
-            continue
+        j = i - lo
+        if kind[i] != PERIODIC or not need[j] <= MAX_PANELS * SIZES[-1]:
+            continue  # (need NaN too): no rule reads past the table
         c = C[i]
-        kk, nu = c[K], c[NU]
-        beta = c[PX] * c[EXC_T] / nu  # Delta theta / pi
-        rate = math.hypot(c[RU0], c[RW0]) / nu  # max |omega| on the level / nu
-        sx0, cx0 = sincos(c[X0])
-        log_k = log1p(c[KM1])
-        need, f_best, chi_best = math.inf, 0.0, 0.0
-        for f in _STRETCHES:
-            lam = _stretch(log_k, f)[0]
-            chi0 = _angle_mod_pi(lam * sx0, cx0)  # tan chi0 = lambda tan X0
-            n = _nodes_needed(kk, lam, chi0, rate)
-            if n < need:
-                need, f_best, chi_best = n, f, chi0
-        if not need <= MAX_PANELS * SIZES[-1]:  # (and NaN): no rule reads past the table
-            continue
-        panels = max(1, math.ceil(need / SIZES[-1]))
-        rule = np.searchsorted(SIZES, need / panels)
-        lam, lam1, lam2 = _stretch(log_k, f_best)
-        mu, mu1, mu2 = _stretch(log_k, 1.0 - f_best)
-        shape = (lam, lam1, lam2, mu, mu1, mu2, nu)
-        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi_best, 0.0)  # fmt: skip
-        p0 = _integrand(args, 0.0)[3]
-        args = (c[SIG], shape, c[RU1], c[RW1], c[PX], c[PLOG], c[EXC_T], c[EXC_G], beta,
-                chi_best, p0)  # fmt: skip
+        beta = px[j] * exc_t[j] / nu[j]  # Delta theta / pi
+        panels = max(1, math.ceil(need[j] / SIZES[-1]))
+        rule = np.searchsorted(SIZES, need[j] / panels)
+        st = stretches[j]
+        shape = (st[0], st[1], st[2], st[3], st[4], st[5], nu[j])
+        args = (c[SIG], shape, c[RU1], c[RW1], px[j], plog[j], exc_t[j], exc_g[j], beta,
+                chi_best[j], p0[j])  # fmt: skip
         start, size = offsets[rule], offsets[rule + 1] - offsets[rule]
         width = math.pi / panels
         rule_nodes, rule_weights = nodes[start : start + size], weights[start : start + size]
         acc_re, acc_im, turns = 0.0, 0.0, 0.0
         for panel in range(panels):
-            for j in range(size):  # vectorised
-                u = width * (panel + rule_nodes[j])
-                h_re[j], h_im[j], phase[j], _ = _integrand(args, u)
-            for j in range(size):
-                acc_re += rule_weights[j] * h_re[j]
-                acc_im += rule_weights[j] * h_im[j]
-                turns = max(turns, abs(phase[j]))
-        drift = c[QX] * c[EXC_T] * math.pi / nu  # int_0^T v1 dt, in closed form
+            for q in range(size):  # vectorised
+                u = width * (panel + rule_nodes[q])
+                h_re[q], h_im[q], phase[q], _ = _integrand(args, u)
+            for q in range(size):
+                acc_re += rule_weights[q] * h_re[q]
+                acc_im += rule_weights[q] * h_im[q]
+                turns = max(turns, abs(phase[q]))
+        drift = c[QX] * exc_t[j] * math.pi / nu[j]  # int_0^T v1 dt, in closed form
         out_re[i] = drift + width * acc_re
         out_im[i] = width * acc_im
         # the rounding of the phases, eps |theta - theta0|, over the integrand's size
-        scale = math.hypot(c[RU1], c[RW1]) * math.pi / nu  # max |v1| T
+        scale = math.hypot(c[RU1], c[RW1]) * math.pi / nu[j]  # max |v1| T
         if EPS * turns * scale > SHIFT_RTOL * math.hypot(out_re[i], out_im[i]):
             continue
         status[i] = DONE
+
+
+@parallel
+def shift(kind, C, out_re, out_im, status, offsets, nodes, weights):
+    """``Delta x + i Delta y`` over one period for the periodic rows (``status`` 1 where done),
+    with the rules of :func:`rules`; blocks of :data:`BLOCK` rows (on numba's threads from
+    ``PARALLEL_BLOCKS`` on: the blocks, and the results, do not depend on the threads)."""
+    blocks = (kind.size + BLOCK - 1) // BLOCK
+    if blocks < PARALLEL_BLOCKS:
+        for b in range(blocks):
+            lo = b * BLOCK
+            _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
+                        min(lo + BLOCK, kind.size))  # fmt: skip
+    else:
+        for b in prange(blocks):
+            lo = b * BLOCK
+            _shift_rows(kind, C, out_re, out_im, status, offsets, nodes, weights, lo,
+                        min(lo + BLOCK, kind.size))  # fmt: skip

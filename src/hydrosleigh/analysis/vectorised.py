@@ -26,8 +26,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hydrosleigh._threads import ONE_AT_A_TIME
 from hydrosleigh.analysis.exact import exact_solution
-from hydrosleigh.analysis.planar import classify, monodromy
+from hydrosleigh.analysis.planar import classify
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = [
@@ -90,7 +91,9 @@ class Monodromies(NamedTuple):
     motion: np.ndarray
     """Codes of :data:`MOTIONS` (Theorem 3.1)."""
     scalar: np.ndarray
-    """Rows whose shift came from :func:`~hydrosleigh.analysis.monodromy`."""
+    """Rows whose shift came from the scalar analysis
+    (:attr:`~hydrosleigh.analysis.ExactSolution.period_shift`, as in
+    :func:`~hydrosleigh.analysis.monodromy`)."""
 
 
 def _as_params(params, n: int) -> np.ndarray:
@@ -135,6 +138,19 @@ def _as_states(omega, v1) -> tuple[np.ndarray, np.ndarray]:
     return arrays[0], arrays[1]
 
 
+def _as_times(t, n: int) -> np.ndarray:
+    """``t`` as a C-contiguous ``(1, m)`` or ``(n, m)`` float array of finite times."""
+    times = np.asarray(t)
+    if times.dtype.kind not in "fiu" or times.ndim not in (1, 2):
+        raise TypeError(f"t must be a 1-D or 2-D real array, got {times.dtype} {times.shape}")
+    times = np.ascontiguousarray(np.atleast_2d(times), dtype=float)
+    if times.shape[0] not in (1, n):
+        raise ValueError(f"t must have one row per state ({n}), got {times.shape}")
+    if not np.isfinite(times).all():
+        raise ValueError("t must be finite")
+    return times
+
+
 def _sleigh(p: np.ndarray, row: int) -> Sleigh:
     J, M, L1, L2, Z, a = p[row if p.shape[0] > 1 else 0]
     return Sleigh(J=J, M=M, L1=L1, L2=L2, Z=Z, rho=1.0, alpha=a)
@@ -164,31 +180,58 @@ def _constants(p, omega, v1, inv) -> np.ndarray:
     kernels, _ = _kernels()
     h, gap, s0, kind, _ = inv
     table = np.empty((omega.size, kernels.COLUMNS))
-    kernels.constants(p, omega, v1, kind, gap, s0, h, table)
+    with ONE_AT_A_TIME:  # the kernel runs on numba's threads
+        kernels.constants(p, omega, v1, kind, gap, s0, h, table)
     return table
 
 
-def motion(params, omega, v1, t) -> ClosedFormMotion:
+def _motion_out(out, shape: tuple[int, int], inputs) -> tuple[np.ndarray, ...]:
+    """The arrays of ``out`` (:func:`motion`), checked: ``omega, v1, turn`` writeable
+    C-contiguous float64 of ``shape``, ``scalar`` writeable bool of ``shape[0]``, no two of
+    them, nor an input, sharing memory."""
+    if not isinstance(out, tuple) or len(out) != 4:
+        raise TypeError(
+            "out must be a ClosedFormMotion (a tuple of the arrays omega, v1, turn, scalar), "
+            f"got {type(out).__name__}"
+        )
+    for name, a, dtype, want in zip(ClosedFormMotion._fields, out, (float,) * 3 + (bool,),
+                                    (shape,) * 3 + (shape[:1],), strict=True):  # fmt: skip
+        if not isinstance(a, np.ndarray) or a.dtype != dtype:
+            got = a.dtype if isinstance(a, np.ndarray) else type(a).__name__
+            raise TypeError(f"out.{name} must be a numpy array of {np.dtype(dtype)}, got {got}")
+        if a.shape != want or not a.flags.c_contiguous or not a.flags.writeable:
+            raise ValueError(
+                f"out.{name} must be writeable and C-contiguous, of shape {want}; got shape "
+                f"{a.shape}, C-contiguous {a.flags.c_contiguous}, writeable {a.flags.writeable}"
+            )
+    for i, a in enumerate(out):
+        if any(np.may_share_memory(a, b) for b in (*out[:i], *inputs)):
+            name = ClosedFormMotion._fields[i]
+            raise ValueError(f"out.{name} must not share memory with the inputs or out's arrays")
+    return out
+
+
+def motion(params, omega, v1, t, out: ClosedFormMotion | None = None) -> ClosedFormMotion:
     """``omega, v1, theta - theta0`` of every state at the times ``t`` (the exact solution).
 
     ``t`` is 1-D (the same times for every state) or ``(n, m)`` (times per state), measured
-    from the initial instant; the results have shape ``(n, m)``.
+    from the initial instant; the results have shape ``(n, m)``. ``out``, a
+    :class:`ClosedFormMotion` of preallocated arrays (float64 ``(n, m)``, C-contiguous, and
+    bool ``(n,)``), receives the results and is returned: for a stream of calls, it spares
+    the allocation and the first touch of fresh memory.
     """
     kernels, _ = _kernels()
     p, omega, v1, inv = _classified(params, omega, v1)
-    times = np.asarray(t)
-    if times.dtype.kind not in "fiu" or times.ndim not in (1, 2):
-        raise TypeError(f"t must be a 1-D or 2-D real array, got {times.dtype} {times.shape}")
-    times = np.ascontiguousarray(np.atleast_2d(times), dtype=float)
-    if times.shape[0] not in (1, omega.size):
-        raise ValueError(f"t must have one row per state ({omega.size}), got {times.shape}")
-    if not np.isfinite(times).all():
-        raise ValueError("t must be finite")
+    times = _as_times(t, omega.size)
     kind = inv[3]
     shape = (omega.size, times.shape[1])
-    w, v, turn, bad = np.empty(shape), np.empty(shape), np.empty(shape), np.empty(omega.size, int)
+    if out is None:
+        w, v, turn, scalar = np.empty(shape), np.empty(shape), np.empty(shape), None
+    else:
+        w, v, turn, scalar = _motion_out(out, shape, (omega, v1, times, p))
+    bad = np.empty(omega.size, int)
     kernels.motion(kind, _constants(p, omega, v1, inv), times, w, v, turn, bad)
-    scalar = bad > 0
+    scalar = np.greater(bad, 0, out=scalar)
     for i in np.flatnonzero(scalar):
         m = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
         m = m.motion(times[0 if times.shape[0] == 1 else i])
@@ -215,13 +258,14 @@ def monodromies(params, omega, v1) -> Monodromies:
     n = omega.size
     period, turn = period_delta_theta(p, omega, v1)
     dx, dy, done = np.empty(n), np.empty(n), np.empty(n, np.int64)
-    shift.shift(inv[3], _constants(p, omega, v1, inv), dx, dy, done, *shift.rules())
+    table = _constants(p, omega, v1, inv)
+    with ONE_AT_A_TIME:  # the kernel runs on numba's threads
+        shift.shift(inv[3], table, dx, dy, done, *shift.rules())
     kind = inv[3]
     dz = np.where(kind == kernels.REST, 0.0, dx + 1j * dy)
     scalar = np.isfinite(period) & (done != shift.DONE) & (kind != kernels.REST)
-    for i in np.flatnonzero(scalar):
-        m = monodromy(_sleigh(p, i), (omega[i], v1[i]))
-        dz[i] = complex(m.delta_x, m.delta_y)
+    for i in np.flatnonzero(scalar):  # monodromy's Delta z, without its annulus
+        dz[i] = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0)).period_shift
     dz[~np.isfinite(period)] = complex(np.nan, np.nan)
     h, M = inv[0], p[:, 1]
     scale = period * np.maximum(np.maximum(abs(omega), abs(v1)), np.sqrt(2.0 * h / M))
@@ -252,19 +296,6 @@ class ContactPoints(NamedTuple):
     y: np.ndarray
     scalar: np.ndarray
     """Rows computed by :meth:`~hydrosleigh.analysis.ExactSolution.contact_point` instead."""
-
-
-def _as_times(t, n: int) -> np.ndarray:
-    """``t`` as a C-contiguous ``(1, m)`` or ``(n, m)`` float array of finite times."""
-    times = np.asarray(t)
-    if times.dtype.kind not in "fiu" or times.ndim not in (1, 2):
-        raise TypeError(f"t must be a 1-D or 2-D real array, got {times.dtype} {times.shape}")
-    times = np.ascontiguousarray(np.atleast_2d(times), dtype=float)
-    if times.shape[0] not in (1, n):
-        raise ValueError(f"t must have one row per state ({n}), got {times.shape}")
-    if not np.isfinite(times).all():
-        raise ValueError("t must be finite")
-    return times
 
 
 def contact_points(params, omega, v1, t) -> ContactPoints:
