@@ -7,6 +7,8 @@ the accuracy reached:
 a. ``motion``: ``(omega, v1, theta)`` of 1000 states at 10 000 times each (1e7 points) vs
    ``ExactSolution.motion`` (numpy) state by state, on one numba thread: into fresh arrays,
    and into preallocated ones (``out=``); a few states against DOP853.
+a'. ``contact_points``: ``(x, y)`` of the same workload vs ``ExactSolution.contact_point``
+   on 20 states; 5 states against DOP853.
 b. ``period_delta_theta`` for 1e6 states vs ``period`` and ``delta_theta`` of
    :mod:`hydrosleigh.analysis` on the same energies (numpy, one sleigh).
 c. ``monodromies`` (``Delta x, Delta y``, the planar motion) for 1e5 states vs
@@ -17,7 +19,7 @@ d. ``region_labels`` of a 1000 x 1000 grid of ``(omega, v1)`` vs ``region`` per 
 e. Cold start: a fresh process imports hydrosleigh and makes the first call of ``motion`` and
    ``monodromies`` (numba's cache warm).
 
-States: energies uniform in ``[0.02, 0.98] h0`` (a, b, c) or ``[0.02, 3] h0`` (a) at random
+States: energies uniform in ``[0.02, 0.98] h0`` (a, b, c) or ``[0.02, 3] h0`` (a, a') at random
 angles on the level, on the reference sleigh.
 """
 
@@ -49,7 +51,8 @@ from hydrosleigh.analysis.regions import LABELS
 from hydrosleigh.dynamics import reduced_rhs
 
 SLEIGH = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, rho=1.0, alpha=-0.9)
-TARGETS = {"motion": 150e6, "period": 100e6, "shift": 1e6, "regions": 1.0, "cold": 3.0}
+TARGETS = {"motion": 150e6, "contact": 20e6, "period": 100e6, "shift": 1e6, "regions": 1.0,
+           "cold": 3.0}  # fmt: skip
 
 
 def states(n: int, lo: float, hi: float, rng) -> tuple[np.ndarray, np.ndarray]:
@@ -113,6 +116,40 @@ def bench_motion(n: int, m: int, repeat: int, rng) -> None:
                         rtol=1e-12, atol=1e-14)  # fmt: skip
         d = np.abs(sol.y[:3] - np.array([out.omega[i], out.v1[i], out.turn[i]])[:, :: m // 100])
         worst = max(worst, float(d.max()))
+    print(f"   max |difference| to DOP853 (rtol 1e-12), 5 states: {worst:.2e}")
+
+
+def bench_contact(n: int, m: int, repeat: int, rng) -> None:
+    print(f"\n== a'. contact_points: {n} states x {m} times in [0, 50] = {n * m:.0e} points")
+    omega, v1 = states(n, 0.02, 3.0, rng)
+    t = np.linspace(0.0, 50.0, m)
+    fast, _, out = timed(lambda: vec.contact_points(SLEIGH, omega, v1, t), repeat)
+    rows = range(0, n, max(1, n // 20))
+
+    def scalar_path():
+        return [exact_solution(SLEIGH, (omega[i], v1[i], 0, 0, 0)).contact_point(t) for i in rows]
+
+    slow, _, ref = timed(scalar_path, max(1, repeat // 2))
+    err = max(
+        float(np.hypot(out.x[i] - x, out.y[i] - y).max()) / max(1.0, float(np.hypot(x, y).max()))
+        for i, (x, y) in zip(rows, ref, strict=True)
+    )
+    rate, base = n * m / fast, len(rows) * m / slow
+    print(f"   compiled : {rate:10.4g} points/s; {verdict(rate, TARGETS['contact'])}")
+    print(f"   scalar   : {base:10.4g} points/s (ExactSolution.contact_point, {len(rows)} states)")
+    print(
+        f"   ratio compiled/scalar: {rate / base:.3g}; scalar fallback rows {int(out.scalar.sum())}"
+    )
+    print(f"   max |difference| to the scalar path, over max(1, |z|): {err:.2e}")
+    from scipy.integrate import solve_ivp
+
+    worst = 0.0
+    for i in range(0, n, max(1, n // 5)):
+        sol = solve_ivp(lambda _, y: reduced_rhs(0.0, y, *SLEIGH.reduced_args), (0, 50),
+                        [omega[i], v1[i], 0, 0, 0], method="DOP853", t_eval=t[:: m // 100],
+                        rtol=1e-12, atol=1e-14)  # fmt: skip
+        z = out.x[i, :: m // 100] + 1j * out.y[i, :: m // 100]
+        worst = max(worst, float(np.abs(sol.y[3] + 1j * sol.y[4] - z).max()))
     print(f"   max |difference| to DOP853 (rtol 1e-12), 5 states: {worst:.2e}")
 
 
@@ -215,6 +252,7 @@ def main() -> None:
     layer = numba.threading_layer()  # known once a parallel kernel has run
     print(f"numba threads: {numba.config.NUMBA_NUM_THREADS} ({layer} layer)")
     bench_motion(100 if quick else 1000, 1000 if quick else 10_000, repeat, rng)
+    bench_contact(100 if quick else 1000, 1000 if quick else 10_000, repeat, rng)
     bench_period(10_000 if quick else 1_000_000, repeat, rng)
     bench_shift(2000 if quick else 100_000, 10 if quick else 100, repeat, rng)
     bench_regions(200 if quick else 1000, 200 if quick else 2000, repeat, rng)

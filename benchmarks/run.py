@@ -19,7 +19,7 @@ HERE = Path(__file__).resolve().parent
 
 CASES = [  # (name, script arguments, numba threads or None)
     ("closed-forms", ["bench_closed_forms.py"], None),
-    ("vectorised", ["bench_vectorised.py"], 1),
+    ("vectorised", ["bench_vectorised.py"], 2),
     ("simulate", ["bench_simulate.py"], None),
     ("budget", ["bench_budget.py"], None),
     ("planar", ["bench_planar.py"], None),
