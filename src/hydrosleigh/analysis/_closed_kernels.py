@@ -390,16 +390,16 @@ def heteroclinic_point(args, t):
     f, (y0, mu, q_scale, near, atan_q0, sd, a, logcosh0) = args
     y = y0 + mu * t
     em1 = expm1(-2.0 * abs(y))  # e - 1
-    th = math.copysign(em1 / (2.0 + em1), y)  # tanh Y
-    q = q_scale * th
-    qq = q * q
-    inv = 1.0 / (1.0 + qq)
-    cos_psi = ((1.0 - qq) if near else (qq - 1.0)) * inv
-    sin_psi = 2.0 * q * inv
-    dq = atan(q) - atan_q0
+    d = 2.0 + em1  # q = n / d: tanh Y = -em1 / d, with its sign
+    n = math.copysign(q_scale * em1, y)
+    nn, dd = n * n, d * d
+    inv = 1.0 / (dd + nn)
+    cos_psi = ((dd - nn) if near else (nn - dd)) * inv
+    sin_psi = 2.0 * n * d * inv
+    dq = atan_ratio(n, d) - atan_q0
     excess = sd * (2.0 * dq if near else -2.0 * dq) - a * t
     e = 1.0 + em1
-    log_ratio = logcosh0 - 2.0 * abs(y) - log1p(e * (2.0 + e) + qq * ((1.0 + e) * (1.0 + e)))
+    log_ratio = logcosh0 - 2.0 * abs(y) - log1p(e * (2.0 + e) + nn)  # q^2 (1 + e)^2 = n^2
     return (*_outputs(f, cos_psi, sin_psi, excess, log_ratio), False)
 
 
