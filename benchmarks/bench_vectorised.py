@@ -68,6 +68,18 @@ def verdict(value: float, target: float, above: bool = True) -> str:
     return f"target {'>=' if above else '<='} {target:.3g}: {'met' if met else 'MISSED'}"
 
 
+def dop853(omega, v1, t):
+    """``(i, y)`` for 5 of the states: DOP853 (rtol 1e-12) from ``theta = x = y = 0``,
+    ``y`` the ``(5, len(t))`` samples of ``(omega, v1, theta, x, y)``."""
+    from scipy.integrate import solve_ivp
+
+    for i in range(0, omega.size, max(1, omega.size // 5)):
+        sol = solve_ivp(lambda _, y: reduced_rhs(0.0, y, *SLEIGH.reduced_args), (0, t[-1]),
+                        [omega[i], v1[i], 0, 0, 0], method="DOP853", t_eval=t, rtol=1e-12,
+                        atol=1e-14)  # fmt: skip
+        yield i, sol.y
+
+
 def bench_motion(n: int, m: int, repeat: int, rng) -> None:
     print(f"\n== a. motion: {n} states x {m} times in [0, 50] = {n * m:.0e} points")
     omega, v1 = states(n, 0.02, 3.0, rng)
@@ -107,14 +119,9 @@ def bench_motion(n: int, m: int, repeat: int, rng) -> None:
         f"   ratio compiled/numpy: {rate / base:.3g}; scalar fallback rows {int(out.scalar.sum())}"
     )
     print(f"   max difference to numpy (omega, v1 abs; theta rel to 1 + |theta|): {err:.2e}")
-    from scipy.integrate import solve_ivp
-
     worst = 0.0
-    for i in range(0, n, max(1, n // 5)):
-        sol = solve_ivp(lambda _, y: reduced_rhs(0.0, y, *SLEIGH.reduced_args), (0, 50),
-                        [omega[i], v1[i], 0, 0, 0], method="DOP853", t_eval=t[:: m // 100],
-                        rtol=1e-12, atol=1e-14)  # fmt: skip
-        d = np.abs(sol.y[:3] - np.array([out.omega[i], out.v1[i], out.turn[i]])[:, :: m // 100])
+    for i, y in dop853(omega, v1, t[:: m // 100]):
+        d = np.abs(y[:3] - np.array([out.omega[i], out.v1[i], out.turn[i]])[:, :: m // 100])
         worst = max(worst, float(d.max()))
     print(f"   max |difference| to DOP853 (rtol 1e-12), 5 states: {worst:.2e}")
 
@@ -141,15 +148,10 @@ def bench_contact(n: int, m: int, repeat: int, rng) -> None:
         f"   ratio compiled/scalar: {rate / base:.3g}; scalar fallback rows {int(out.scalar.sum())}"
     )
     print(f"   max |difference| to the scalar path, over max(1, |z|): {err:.2e}")
-    from scipy.integrate import solve_ivp
-
     worst = 0.0
-    for i in range(0, n, max(1, n // 5)):
-        sol = solve_ivp(lambda _, y: reduced_rhs(0.0, y, *SLEIGH.reduced_args), (0, 50),
-                        [omega[i], v1[i], 0, 0, 0], method="DOP853", t_eval=t[:: m // 100],
-                        rtol=1e-12, atol=1e-14)  # fmt: skip
+    for i, y in dop853(omega, v1, t[:: m // 100]):
         z = out.x[i, :: m // 100] + 1j * out.y[i, :: m // 100]
-        worst = max(worst, float(np.abs(sol.y[3] + 1j * sol.y[4] - z).max()))
+        worst = max(worst, float(np.abs(y[3] + 1j * y[4] - z).max()))
     print(f"   max |difference| to DOP853 (rtol 1e-12), 5 states: {worst:.2e}")
 
 
