@@ -29,7 +29,9 @@ infinities and nan where the domain allows them. :func:`two_sum` and :func:`two_
 relative for operands of one sign, not under cancellation), :func:`dd_mul` by ``5 u^2 |a b|``
 (measured ``3.8 u^2``).
 
-This module imports numba: load it only from compiled code paths.
+This module imports numba: load it only from compiled code paths. Its functions are inlined
+into the kernels of other modules, whose numba cache is keyed on their own files only: after
+editing this module alone, delete the caches (``find src -name "*.nb[ic]" -delete``).
 """
 
 from __future__ import annotations
