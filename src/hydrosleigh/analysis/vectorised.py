@@ -27,6 +27,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hydrosleigh._threads import ONE_AT_A_TIME
+from hydrosleigh.analysis.energies import CRITICAL_RTOL
 from hydrosleigh.analysis.exact import exact_solution
 from hydrosleigh.analysis.planar import classify
 from hydrosleigh.model.sleigh import Sleigh
@@ -37,9 +38,11 @@ __all__ = [
     "ClosedFormMotion",
     "ContactPoints",
     "Invariants",
+    "LimitRadii",
     "Monodromies",
     "contact_points",
     "invariants",
+    "limit_radii",
     "monodromies",
     "motion",
     "period_delta_theta",
@@ -317,3 +320,61 @@ def contact_points(params, omega, v1, t) -> ContactPoints:
         sol = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
         x[i], y[i] = sol.contact_point(times[0 if times.shape[0] == 1 else i])
     return ContactPoints(x, y, scalar)
+
+
+class LimitRadii(NamedTuple):
+    """Signed radii ``v1 / omega`` of the limit circles (:func:`limit_radii`)."""
+
+    r_plus: np.ndarray
+    """As ``t -> +inf``; NaN for ``h < h0``, ``+-inf`` for a straight line."""
+    r_minus: np.ndarray
+    """As ``t -> -inf``."""
+    scalar: np.ndarray
+    """Rows computed by :func:`~hydrosleigh.analysis.region` instead."""
+
+
+def _radius(omega: np.ndarray, v1: np.ndarray) -> np.ndarray:
+    """``v1 / omega``, ``+-inf`` where ``omega = 0`` (0 at rest), as ``Equilibrium.radius``."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = v1 / omega
+    return np.where(omega == 0.0, np.where(v1 == 0.0, 0.0, np.copysign(np.inf, v1)), r)
+
+
+def limit_radii(params, omega, v1) -> LimitRadii:
+    """The radii of the circles the sleigh tends to as ``t -> +-inf`` (``h >= h0``), as
+    :func:`~hydrosleigh.analysis.region` gives them: the limits of the heteroclinic closed
+    form at ``Y = +-40`` (where ``tanh Y`` is 1 to rounding); a state on ``ell`` has its own
+    radius. The double equilibrium of ``h = h0`` and the levels within rounding of ``h1``,
+    ``h2`` (where one limit lies on an axis exactly) go to :func:`region`."""
+    from hydrosleigh.analysis.regions import region
+
+    kernels, _ = _kernels()
+    p, omega, v1, inv = _classified(params, omega, v1)
+    h, kind = inv[0], inv[3]
+    n = omega.size
+    r_plus, r_minus = np.full(n, np.nan), np.full(n, np.nan)
+    still = np.isin(kind, [kernels.EQUILIBRIUM, kernels.UNIFORM])
+    r_still = _radius(omega[still], v1[still])  # region: +inf for a straight line on ell
+    r_plus[still] = r_minus[still] = np.abs(r_still, where=np.isinf(r_still), out=r_still)
+    M, J, L1, Z, a = (np.broadcast_to(p[:, k], (n,)) for k in (1, 0, 2, 4, 5))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        levels = (0.5 * a * a * M / (Z * Z), 0.5 * a * a * J / (L1 * L1))  # h1, h2
+    near = np.zeros(n, bool)
+    for level in levels:
+        near |= np.isfinite(level) & (np.abs(h - level) <= CRITICAL_RTOL * level)
+    het = np.flatnonzero((kind == kernels.HETEROCLINIC) & ~near)
+    if het.size:
+        table = _constants(p, omega, v1, inv)[het]
+        y0, mu = table[:, kernels.Y0], table[:, kernels.MU]
+        times = np.column_stack([(40.0 - y0) / mu, (-40.0 - y0) / mu])
+        rows = p[het] if p.shape[0] > 1 else p
+        ends = motion(rows, omega[het], v1[het], times)
+        r_plus[het], r_minus[het] = (
+            _radius(ends.omega[:, 0], ends.v1[:, 0]),
+            _radius(ends.omega[:, 1], ends.v1[:, 1]),
+        )
+    scalar = (kind == kernels.HOMOCLINIC) | ((kind == kernels.HETEROCLINIC) & near)
+    for i in np.flatnonzero(scalar):
+        reg = region(_sleigh(p, i), (omega[i], v1[i]))
+        r_plus[i], r_minus[i] = reg.r_plus, reg.r_minus
+    return LimitRadii(r_plus, r_minus, scalar)
