@@ -95,8 +95,9 @@ def _antiderivative(c, b, h):
 
 def _path(point_fn, args_fn):
     @inline
-    def run(c, t, x, y, scale, horizon, f, cr, ci, br, bi):
-        """Fill ``x, y`` at the sorted times ``t >= 0``; ``False`` if the state is given up."""
+    def run(c, t, x, y, scale, horizon, f, cr, ci, br, bi, sign):
+        """Fill ``x, y`` at the times ``sign t``, ``t >= 0`` sorted; ``False`` if the state is
+        given up (``sign = -1``: backwards, ``z(-t) = -int_0^t f(-u) du``)."""
         args = args_fn(c)
         zr, zi, a, h, j, m = 0.0, 0.0, 0.0, horizon, 0, t.size
         smallest = MIN_PANEL * horizon
@@ -109,10 +110,10 @@ def _path(point_fn, args_fn):
             h = min(h, t[m - 1] - a)
             bad = False
             for k in range(NODES):  # vectorised
-                _, v1, turn, _, far = point_fn(args, a + 0.5 * h * (1.0 + _X[k]))
+                _, v1, turn, _, far = point_fn(args, sign * (a + 0.5 * h * (1.0 + _X[k])))
                 bad |= far | out_of_range(turn)
                 sn, cs = sincos(turn)
-                f[k], f[NODES + k] = v1 * cs, v1 * sn
+                f[k], f[NODES + k] = sign * v1 * cs, sign * v1 * sn
             if bad:
                 return False
             for q in range(NODES):  # the Chebyshev coefficients
@@ -153,8 +154,8 @@ _still_path = _path(still_point, still_args)
 
 
 @jit
-def contact_points(kind, C, t, x, y, status):
-    """``x, y`` of state ``i`` at the sorted times ``t[i]`` (or ``t[0]``), ``t >= 0``."""
+def contact_points(kind, C, t, x, y, status, sign):
+    """``x, y`` of state ``i`` at the times ``sign[i] t[i]`` (or ``t[0]``), ``t >= 0`` sorted."""
     shared = t.shape[0] == 1
     f = np.empty(2 * NODES)
     cr, ci = np.zeros(NODES + 2), np.zeros(NODES + 2)
@@ -171,13 +172,13 @@ def contact_points(kind, C, t, x, y, status):
             rate = max(rate, c[MU])
         horizon = 1.0 / max(rate, 1e-300)
         if k == PERIODIC:
-            ok = _periodic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
+            ok = _periodic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, sign[i])
         elif k == HETEROCLINIC:
-            ok = _heteroclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
+            ok = _heteroclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, sign[i])
         elif k == HOMOCLINIC:
-            ok = _homoclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
+            ok = _homoclinic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, sign[i])
         elif k == HARMONIC:
-            ok = _harmonic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
+            ok = _harmonic_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, sign[i])
         else:
-            ok = _still_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi)
+            ok = _still_path(c, ti, x[i], y[i], scale, horizon, f, cr, ci, br, bi, sign[i])
         status[i] = DONE if ok else NOT_DONE

@@ -35,11 +35,13 @@ from hydrosleigh.model.sleigh import Sleigh
 __all__ = [
     "KINDS",
     "MOTIONS",
+    "CentreDistances",
     "ClosedFormMotion",
     "ContactPoints",
     "Invariants",
     "LimitRadii",
     "Monodromies",
+    "centre_distances",
     "contact_points",
     "invariants",
     "limit_radii",
@@ -314,7 +316,8 @@ def contact_points(params, omega, v1, t) -> ContactPoints:
         raise ValueError("t must be sorted (non-decreasing along each row) and >= 0")
     shape = (omega.size, times.shape[1])
     x, y, status = np.empty(shape), np.empty(shape), np.empty(omega.size, np.int64)
-    _contact.contact_points(inv[3], _constants(p, omega, v1, inv), times, x, y, status)
+    table, sign = _constants(p, omega, v1, inv), np.ones(omega.size)
+    _contact.contact_points(inv[3], table, times, x, y, status, sign)
     scalar = status != _contact.DONE
     for i in np.flatnonzero(scalar):
         sol = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0))
@@ -378,3 +381,64 @@ def limit_radii(params, omega, v1) -> LimitRadii:
         reg = region(_sleigh(p, i), (omega[i], v1[i]))
         r_plus[i], r_minus[i] = reg.r_plus, reg.r_minus
     return LimitRadii(r_plus, r_minus, scalar)
+
+
+class CentreDistances(NamedTuple):
+    """Distance between the centres of the two limit circles (:func:`centre_distances`)."""
+
+    distance: np.ndarray
+    """NaN for ``h < h0`` and where a limit is a straight line; 0 on ``ell`` (one circle)."""
+    scalar: np.ndarray
+    """Rows computed by :func:`~hydrosleigh.analysis.limit_circles` instead."""
+
+
+def centre_distances(params, omega, v1) -> CentreDistances:
+    """The distance between the centres of the limit circles of every state (section 4), as
+    :func:`~hydrosleigh.analysis.limit_circles` gives it: the osculating centres
+    ``z + i (v1 / omega) exp(i theta)`` where the heteroclinic closed form has settled
+    (``Y = +-20``, ``tanh Y = 1`` to rounding), ``z`` from :func:`contact_points` forwards
+    and backwards. Rows :func:`limit_radii` leaves to ``region``, and rows whose contact
+    point the compiled panels give up, go to ``limit_circles``."""
+    from hydrosleigh.analysis import _contact  # loads numba
+    from hydrosleigh.analysis.planar import limit_circles
+
+    kernels, _ = _kernels()
+    p, omega, v1, inv = _classified(params, omega, v1)
+    kind, n = inv[3], omega.size
+    distance = np.full(n, np.nan)
+    still = np.isin(kind, [kernels.EQUILIBRIUM, kernels.UNIFORM])
+    distance[still & ~((omega == 0.0) & (v1 != 0.0))] = 0.0  # a circle; a line has no centre
+    radii = limit_radii(p, omega, v1)
+    curved = np.isfinite(radii.r_plus) & np.isfinite(radii.r_minus)
+    rows = np.flatnonzero((kind == kernels.HETEROCLINIC) & ~radii.scalar & curved)
+    done = np.zeros(n, bool)
+    if rows.size:
+        table = _constants(p, omega, v1, inv)[rows]
+        y0, mu = table[:, kernels.Y0], table[:, kernels.MU]
+        ends = np.column_stack(
+            [np.maximum((20.0 - y0) / mu, 0.0), np.minimum((-20.0 - y0) / mu, 0.0)]
+        )
+        state = motion(p[rows] if p.shape[0] > 1 else p, omega[rows], v1[rows], ends)
+        centres = 1j * (state.v1 / state.omega) * np.exp(1j * state.turn)
+        ok = np.ones(rows.size, bool)
+        for k, sign in ((0, 1.0), (1, -1.0)):
+            x, y, status = (
+                np.empty((rows.size, 1)),
+                np.empty((rows.size, 1)),
+                np.empty(rows.size, np.int64),
+            )
+            times = np.ascontiguousarray(sign * ends[:, k : k + 1])
+            _contact.contact_points(
+                kind[rows], table, times, x, y, status, np.full(rows.size, sign)
+            )
+            centres[:, k] += x[:, 0] + 1j * y[:, 0]
+            ok &= status == _contact.DONE
+        distance[rows[ok]] = np.abs(centres[ok, 0] - centres[ok, 1])
+        done[rows[ok]] = True
+    scalar = (
+        np.isin(kind, [kernels.HOMOCLINIC, kernels.HETEROCLINIC]) & ~done & (curved | radii.scalar)
+    )
+    for i in np.flatnonzero(scalar):
+        found = limit_circles(_sleigh(p, i), (omega[i], v1[i])).distance
+        distance[i] = np.nan if found is None else found
+    return CentreDistances(distance, scalar)
