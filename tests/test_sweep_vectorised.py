@@ -13,7 +13,18 @@ from hydrosleigh import Sleigh
 from hydrosleigh.analysis import state_at_energy
 from hydrosleigh.sweep import quantities
 
-NAMES = ["period", "delta_theta", "delta_x", "delta_y", "planar_motion", "regime", "region"]
+NAMES = [
+    "period",
+    "delta_theta",
+    "delta_x",
+    "delta_y",
+    "planar_motion",
+    "regime",
+    "region",
+    "r_plus",
+    "r_minus",
+    "centre_distance",
+]
 DEGENERATE = {
     "Z=L1=0": Sleigh(J=2.5, M=1.2, L1=0.0, L2=0.3, Z=0.0, rho=1.0, alpha=0.9),
     "alpha=0": Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.3, Z=0.6, rho=1.0, alpha=0.0),
@@ -46,7 +57,17 @@ def assert_same(sleigh: Sleigh, omega, v1) -> None:
         np.testing.assert_array_less(np.abs(compiled[name] - reference[name]), 1e-12 * dz + 1e-300,
                                      err_msg=name)  # fmt: skip
         assert np.array_equal(np.isnan(compiled[name]), np.isnan(reference[name])), name
-    for name in set(NAMES) - {"delta_x", "delta_y"}:
+    for name in ("r_plus", "r_minus"):  # as directions: r is ill-conditioned near h1
+        got, want = np.arctan(compiled[name]), np.arctan(reference[name])
+        assert np.array_equal(np.isnan(got), np.isnan(want)), name
+        gap = np.nan_to_num(np.abs(got - want))
+        assert np.all(np.fmin(gap, np.pi - gap) <= 1e-13), name
+    scale = np.fmax(1.0, np.nan_to_num(reference["centre_distance"]))
+    for r in (reference["r_plus"], reference["r_minus"]):
+        scale = np.fmax(scale, np.where(np.isfinite(r), np.abs(r), 0.0))
+    np.testing.assert_allclose(compiled["centre_distance"], reference["centre_distance"], rtol=0,
+                               atol=1e-10 * scale.max())  # fmt: skip
+    for name in set(NAMES) - {"delta_x", "delta_y", "r_plus", "r_minus", "centre_distance"}:
         if reference[name].dtype.kind == "f":
             np.testing.assert_allclose(compiled[name], reference[name], rtol=1e-12, atol=1e-15,
                                        err_msg=name)  # fmt: skip
@@ -70,7 +91,16 @@ def test_random_sleighs(sleigh, seed):
     assert_same(sleigh, *states(sleigh, seed))
 
 
-def test_the_seam_is_the_compiled_path():
-    assert quantities.EVALUATORS["analysis"] is quantities._analysis
-    assert set(quantities.VECTORISED) <= {q for q, v in quantities.QUANTITIES.items()
-                                          if v.group == "analysis"}  # fmt: skip
+def test_the_seam_is_the_compiled_path(monkeypatch):
+    """The compiled closed forms give these quantities, and analyze is not called for them."""
+    groups = {quantities.QUANTITIES[q].group for q in quantities.VECTORISED}
+    assert groups == {"region", "analysis"}
+
+    def refuse(*args):
+        raise AssertionError("the per-point path was called")
+
+    monkeypatch.setattr(quantities, "analyze", refuse)
+    monkeypatch.setattr(quantities, "region", refuse)
+    out = quantities.evaluate(DEGENERATE["Z=0"], np.array([0.1]), np.array([0.2]),
+                              list(quantities.VECTORISED))  # fmt: skip
+    assert set(out) == set(quantities.VECTORISED)

@@ -173,7 +173,7 @@ def _per_point(record: Callable[[Sleigh, State], dict]):
 
     def evaluator(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndarray]:
         out = {n: np.full(omega.shape, QUANTITIES[n].fill, QUANTITIES[n].dtype) for n in names}
-        for i in np.flatnonzero(np.isfinite(omega)):
+        for i in np.flatnonzero(np.isfinite(omega)) if names else ():
             rec = record(sleigh, State(float(omega[i]), float(v1[i])))
             for n in names:
                 out[n][i] = _record_value(QUANTITIES[n], rec[n])
@@ -191,38 +191,52 @@ def _state(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndar
     return {n: np.asarray(values[n], dtype=float) for n in names}
 
 
-VECTORISED = ("period", "delta_theta", "delta_x", "delta_y", "planar_motion")
-"""The ``analysis`` quantities of :func:`~hydrosleigh.analysis.vectorised.monodromies`."""
+VECTORISED = ("period", "delta_theta", "delta_x", "delta_y", "planar_motion", "r_plus",
+              "r_minus", "centre_distance")  # fmt: skip
+"""Quantities from :mod:`~hydrosleigh.analysis.vectorised` (compiled closed forms)."""
 
 
-def _analysis(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndarray]:
-    """:data:`VECTORISED` from the compiled closed forms, the rest by ``analyze`` per point."""
-    fast = [n for n in names if n in VECTORISED]
-    out = _per_point(analyze)(sleigh, omega, v1, [n for n in names if n not in VECTORISED])
-    out.update({n: np.full(omega.shape, QUANTITIES[n].fill, QUANTITIES[n].dtype) for n in fast})
-    rows = np.flatnonzero(np.isfinite(omega))
-    if not fast or rows.size == 0:
+def _vectorised(sleigh: Sleigh, w, v, names: Sequence[str]) -> dict[str, np.ndarray]:
+    """The :data:`VECTORISED` ``names`` of the defined states ``w, v``."""
+    values: dict[str, np.ndarray] = {}
+    if {"period", "delta_theta", "delta_x", "delta_y", "planar_motion"} & set(names):
+        m = vectorised.monodromies(sleigh, w, v)
+        # a relative equilibrium has no period: a circle, or a straight line (as ``analyze``)
+        kind = vectorised.invariants(sleigh, w, v).kind
+        still = np.isin(kind, [vectorised.KINDS.index(k) for k in ("equilibrium", "uniform")])
+        straight = (w == 0.0) & (v != 0.0)
+        motion = np.where(straight, _MOTIONS.index("unbounded"), _MOTIONS.index("periodic"))
+        values.update(period=m.period, delta_theta=m.delta_theta, delta_x=m.delta_x,
+                      delta_y=m.delta_y)  # fmt: skip
+        values["planar_motion"] = np.where(still, motion, m.motion + 1)
+    if {"r_plus", "r_minus"} & set(names):
+        r = vectorised.limit_radii(sleigh, w, v)
+        values.update(r_plus=r.r_plus, r_minus=r.r_minus)
+    if "centre_distance" in names:
+        values["centre_distance"] = vectorised.centre_distances(sleigh, w, v).distance
+    return {n: values[n] for n in names}
+
+
+def _compiled(per_point: Callable) -> Callable:
+    """``per_point`` with the :data:`VECTORISED` quantities from the compiled closed forms."""
+
+    def evaluator(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndarray]:
+        fast = [n for n in names if n in VECTORISED]
+        out = per_point(sleigh, omega, v1, [n for n in names if n not in VECTORISED])
+        rows = np.flatnonzero(np.isfinite(omega))
+        for n, value in _vectorised(sleigh, omega[rows], v1[rows], fast).items():
+            out[n] = np.full(omega.shape, QUANTITIES[n].fill, QUANTITIES[n].dtype)
+            out[n][rows] = value
         return out
-    w, v = omega[rows], v1[rows]
-    m = vectorised.monodromies(sleigh, w, v)
-    values = {"period": m.period, "delta_theta": m.delta_theta, "delta_x": m.delta_x,
-              "delta_y": m.delta_y, "planar_motion": m.motion + 1}  # fmt: skip
-    # a relative equilibrium has no period: a circle, or a straight line (as ``analyze``)
-    kind = vectorised.invariants(sleigh, w, v).kind
-    still = np.isin(kind, [vectorised.KINDS.index(k) for k in ("equilibrium", "uniform")])
-    straight = (w == 0.0) & (v != 0.0)
-    motion = np.where(straight, _MOTIONS.index("unbounded"), _MOTIONS.index("periodic"))
-    values["planar_motion"] = np.where(still, motion, values["planar_motion"])
-    for n in fast:
-        out[n][rows] = values[n]
-    return out
+
+    return evaluator
 
 
 EVALUATORS: dict[str, Callable] = {
     "sleigh": _constants,
     "state": _state,
-    "region": _per_point(_region_record),
-    "analysis": _analysis,
+    "region": _compiled(_per_point(_region_record)),
+    "analysis": _compiled(_per_point(analyze)),
 }
 """``group -> evaluator(sleigh, omega, v1, names) -> {name: array}``: the states of one
 design (NaN where undefined) in, one array per requested name out."""
