@@ -14,6 +14,8 @@ b. ``period_delta_theta`` for 1e6 states vs ``period`` and ``delta_theta`` of
 c. ``monodromies`` (``Delta x, Delta y``, the planar motion) for 1e5 states vs
    ``monodromy`` per state on a sample, on one numba thread and on all
    (``NUMBA_NUM_THREADS``).
+c'. ``limit_radii`` and ``centre_distances`` for 1e5 states above ``h0`` vs
+   ``limit_circles`` per state on a sample.
 d. ``region_labels`` of a 1000 x 1000 grid of ``(omega, v1)`` vs ``region`` per point on a
    sample.
 e. Cold start: a fresh process imports hydrosleigh and makes the first call of ``motion`` and
@@ -40,6 +42,7 @@ from hydrosleigh import Sleigh
 from hydrosleigh.analysis import (
     delta_theta,
     exact_solution,
+    limit_circles,
     monodromy,
     period,
     region,
@@ -202,6 +205,26 @@ def bench_shift(n: int, sample: int, repeat: int, rng) -> None:
     print(f"   max relative difference of Delta x + i Delta y: {err:.2e}; same motion: {same}")
 
 
+def bench_limits(n: int, sample: int, repeat: int, rng) -> None:
+    print(f"\n== c'. limit_radii and centre_distances of {n:.0e} states in [1.05, 3] h0")
+    omega, v1 = states(min(n, 20_000), 1.05, 3.0, rng)
+    omega, v1 = np.resize(omega, n), np.resize(v1, n)
+    t_r, _, radii = timed(lambda: vec.limit_radii(SLEIGH, omega, v1), repeat)
+    t_d, _, dist = timed(lambda: vec.centre_distances(SLEIGH, omega, v1), max(1, repeat // 2))
+    rows = np.arange(0, n, n // sample)
+    slow, _, ref = timed(lambda: [limit_circles(SLEIGH, (omega[i], v1[i])) for i in rows], 1)
+    r_err = max(abs(float(np.arctan(radii.r_plus[i]) - np.arctan(c.r_plus))) for i, c in
+                zip(rows, ref, strict=True))  # fmt: skip
+    d_err = max(abs(dist.distance[i] - c.distance) / c.distance for i, c in
+                zip(rows, ref, strict=True))  # fmt: skip
+    base = rows.size / slow
+    print(f"   limit_radii      : {n / t_r:10.4g} states/s")
+    print(f"   centre_distances : {n / t_d:10.4g} states/s; scalar rows {int(dist.scalar.sum())}")
+    print(f"   limit_circles    : {base:10.4g} states/s ({rows.size} states, radii and distance)")
+    print(f"   ratio centre_distances/limit_circles: {n / t_d / base:.3g}")
+    print(f"   max difference: direction of r+ {r_err:.1e} rad; distance relative {d_err:.1e}")
+
+
 def bench_regions(side: int, sample: int, repeat: int, rng) -> None:
     print(f"\n== d. region labels of a {side} x {side} grid")
     r = 2.5 * math.sqrt(SLEIGH.h0)
@@ -257,6 +280,7 @@ def main() -> None:
     bench_contact(100 if quick else 1000, 1000 if quick else 10_000, repeat, rng)
     bench_period(10_000 if quick else 1_000_000, repeat, rng)
     bench_shift(2000 if quick else 100_000, 10 if quick else 100, repeat, rng)
+    bench_limits(2000 if quick else 100_000, 10 if quick else 100, repeat, rng)
     bench_regions(200 if quick else 1000, 200 if quick else 2000, repeat, rng)
     bench_cold(2 if quick else 5)
     print(f"\ntotal wall time {time.perf_counter() - t0:.1f} s")

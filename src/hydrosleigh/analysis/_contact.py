@@ -7,8 +7,9 @@ term by term and summed at the times inside by Clenshaw's recurrence, so that th
 is a few multiply-adds and the work per panel does not depend on how many times it holds.
 
 A panel is accepted when the last two coefficients of the series are below
-:data:`PANEL_RTOL` of the largest ``|v1|`` on the level (the series of an analytic function
-decays geometrically: the next ones are smaller still); otherwise it is halved. An accepted
+:data:`PANEL_RTOL` of the largest ``|v1|`` on the level, or below the heading's own rounding
+(:data:`NOISE` ``|theta - theta0|``) where it has turned far (the series of an analytic
+function decays geometrically: the next ones are smaller still); otherwise it is halved. An accepted
 panel with a much smaller tail lets the next one double. A state whose panels would shrink
 below :data:`MIN_PANEL` of its time scale, that needs more than :data:`MAX_PANELS`, or whose
 heading exceeds
@@ -55,6 +56,8 @@ NODES = 16
 """Chebyshev points of a panel."""
 PANEL_RTOL = 1e-14
 """Last two Chebyshev coefficients of an accepted panel, relative to ``max |v1|``."""
+NOISE = 8.0 * np.finfo(float).eps
+"""Rounding of ``exp(i theta)``, per radian of ``|theta - theta0|``, in the panels' test."""
 MIN_PANEL = 1e-9
 """Smallest panel, relative to the state's time scale, before the state is given up."""
 MAX_PANELS = 1 << 16
@@ -108,10 +111,11 @@ def _path(point_fn, args_fn):
             if j == m:
                 return True
             h = min(h, t[m - 1] - a)
-            bad = False
+            bad, winding = False, 0.0
             for k in range(NODES):  # vectorised
                 _, v1, turn, _, far = point_fn(args, sign * (a + 0.5 * h * (1.0 + _X[k])))
                 bad |= far | out_of_range(turn)
+                winding = max(winding, abs(turn))
                 sn, cs = sincos(turn)
                 f[k], f[NODES + k] = sign * v1 * cs, sign * v1 * sn
             if bad:
@@ -124,7 +128,8 @@ def _path(point_fn, args_fn):
                 cr[q], ci[q] = sr, si
             tail = (math.hypot(cr[NODES - 1], ci[NODES - 1])
                     + math.hypot(cr[NODES - 2], ci[NODES - 2]))  # fmt: skip
-            if tail > PANEL_RTOL * scale:
+            # the heading's own rounding, eps |theta|, is noise in every coefficient
+            if tail > max(PANEL_RTOL, NOISE * winding) * scale:
                 if h < smallest:
                     return False
                 h *= 0.5
