@@ -111,15 +111,18 @@ def _path(point_fn, args_fn):
             if j == m:
                 return True
             h = min(h, t[m - 1] - a)
-            bad, winding = False, 0.0
+            bad = False
             for k in range(NODES):  # vectorised
                 _, v1, turn, _, far = point_fn(args, sign * (a + 0.5 * h * (1.0 + _X[k])))
                 bad |= far | out_of_range(turn)
-                winding = max(winding, abs(turn))
+                cr[k] = turn  # scratch until the coefficients
                 sn, cs = sincos(turn)
                 f[k], f[NODES + k] = sign * v1 * cs, sign * v1 * sn
             if bad:
                 return False
+            winding = 0.0
+            for k in range(NODES):  # apart: a reduction would keep the loop above scalar
+                winding = max(winding, abs(cr[k]))
             for q in range(NODES):  # the Chebyshev coefficients
                 sr, si = 0.0, 0.0
                 for k in range(NODES):
