@@ -48,6 +48,7 @@ __all__ = [
     "monodromies",
     "motion",
     "period_delta_theta",
+    "region_numbers",
 ]
 
 KINDS = ("rest", "equilibrium", "uniform", "harmonic", "periodic", "homoclinic", "heteroclinic")
@@ -442,3 +443,21 @@ def centre_distances(params, omega, v1) -> CentreDistances:
         found = limit_circles(_sleigh(p, i), (omega[i], v1[i])).distance
         distance[i] = np.nan if found is None else found
     return CentreDistances(distance, scalar)
+
+
+def region_numbers(params, omega, v1) -> np.ndarray:
+    """:func:`~hydrosleigh.analysis.region_labels` of every state with its own parameter set:
+    1 .. 7 for the regions I .. VII (section 3.1), 0 on a separatrix or on ``ell``. The states
+    of one parameter set are labelled together (numpy), one call per distinct set."""
+    from hydrosleigh.analysis.regions import region_labels
+
+    omega, v1 = _as_states(omega, v1)
+    p = _as_params(params, omega.size)
+    labels = np.zeros(omega.size, np.int8)
+    sets, index = np.unique(p, axis=0, return_inverse=True)
+    order = np.argsort(index.ravel(), kind="stable")
+    bounds = np.searchsorted(index.ravel()[order], np.arange(sets.shape[0] + 1))
+    for k in range(sets.shape[0]):
+        rows = order[bounds[k] : bounds[k + 1]] if p.shape[0] > 1 else slice(None)
+        labels[rows] = region_labels(_sleigh(sets, k), omega[rows], v1[rows])
+    return labels
