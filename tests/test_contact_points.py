@@ -66,7 +66,7 @@ def test_degenerate_sleighs(name):
     assert worst(sleigh, states_of(sleigh, fractions=(1e-6, 0.3, 0.9, 1.5))) <= RTOL
 
 
-@pytest.mark.parametrize("case", SIGN_CASES[::3], ids=case_id)
+@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
 def test_matches_dop853(case):
     sleigh = sleigh_for(case)
     states = states_of(sleigh, fractions=(0.5, 0.99, 1.0, 1.6))

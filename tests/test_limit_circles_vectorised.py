@@ -69,7 +69,7 @@ def test_random_sleighs(sleigh, fractions, angle):
     assert_as_region(sleigh, np.array([[s.omega, s.v1] for s in rows]))
 
 
-@pytest.mark.parametrize("case", SIGN_CASES[::3], ids=case_id)
+@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
 def test_the_limit_of_an_integration(case):
     """DOP853 run long enough for the state to settle: ``omega / v1`` there is ``1 / r+``."""
     sleigh = sleigh_for(case)
@@ -112,9 +112,10 @@ def test_centre_distances_random_sleighs(sleigh, fractions, angle):
     assert_distances_as_analyze(sleigh, np.array([[s.omega, s.v1] for s in rows]))
 
 
-def test_centre_distance_of_an_integration():
+@pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
+def test_centre_distance_of_an_integration(case):
     """The osculating centres of a DOP853 run forwards and backwards, against the distance."""
-    sleigh = sleigh_for(SIGN_CASES[2])
+    sleigh = sleigh_for(case)
     state = state_at_energy(sleigh, 1.6 * sleigh.h0, 0.9)
     got = vec.centre_distances(sleigh, np.array([state.omega]), np.array([state.v1]))
     centres = []

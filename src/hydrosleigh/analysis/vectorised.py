@@ -344,16 +344,22 @@ def _radius(omega: np.ndarray, v1: np.ndarray) -> np.ndarray:
     return np.where(omega == 0.0, np.where(v1 == 0.0, 0.0, np.copysign(np.inf, v1)), r)
 
 
-def limit_radii(params, omega, v1) -> LimitRadii:
-    """The radii of the circles the sleigh tends to as ``t -> +-inf`` (``h >= h0``), as
-    :func:`~hydrosleigh.analysis.region` gives them: the limits of the heteroclinic closed
-    form at ``Y = +-40`` (where ``tanh Y`` is 1 to rounding); a state on ``ell`` has its own
-    radius. The double equilibrium of ``h = h0`` and the levels within rounding of ``h1``,
-    ``h2`` (where one limit lies on an axis exactly) go to :func:`region`."""
+def _settled(p, omega, v1, table, rows):
+    """Times ``(t+, t-)`` where the heteroclinic closed form of ``rows`` has settled
+    (``Y = +-20``: ``tanh Y`` is 1 to rounding; ``t = 0`` if already beyond), and the motion
+    there."""
+    kernels, _ = _kernels()
+    y0, mu = table[rows, kernels.Y0], table[rows, kernels.MU]
+    ends = np.column_stack([np.maximum((20.0 - y0) / mu, 0.0), np.minimum((-20.0 - y0) / mu, 0.0)])
+    return ends, motion(p[rows] if p.shape[0] > 1 else p, omega[rows], v1[rows], ends)
+
+
+def _limit_radii(p, omega, v1, inv, table):
+    """:func:`limit_radii` of checked input, with the rows taken from the closed form, their
+    times and their motion there (:func:`_settled`)."""
     from hydrosleigh.analysis.regions import region
 
     kernels, _ = _kernels()
-    p, omega, v1, inv = _classified(params, omega, v1)
     h, kind = inv[0], inv[3]
     n = omega.size
     r_plus, r_minus = np.full(n, np.nan), np.full(n, np.nan)
@@ -367,21 +373,24 @@ def limit_radii(params, omega, v1) -> LimitRadii:
     for level in levels:
         near |= np.isfinite(level) & (np.abs(h - level) <= CRITICAL_RTOL * level)
     het = np.flatnonzero((kind == kernels.HETEROCLINIC) & ~near)
-    if het.size:
-        table = _constants(p, omega, v1, inv)[het]
-        y0, mu = table[:, kernels.Y0], table[:, kernels.MU]
-        times = np.column_stack([(40.0 - y0) / mu, (-40.0 - y0) / mu])
-        rows = p[het] if p.shape[0] > 1 else p
-        ends = motion(rows, omega[het], v1[het], times)
-        r_plus[het], r_minus[het] = (
-            _radius(ends.omega[:, 0], ends.v1[:, 0]),
-            _radius(ends.omega[:, 1], ends.v1[:, 1]),
-        )
+    ends, state = _settled(p, omega, v1, table, het)
+    r_plus[het] = _radius(state.omega[:, 0], state.v1[:, 0])
+    r_minus[het] = _radius(state.omega[:, 1], state.v1[:, 1])
     scalar = (kind == kernels.HOMOCLINIC) | ((kind == kernels.HETEROCLINIC) & near)
     for i in np.flatnonzero(scalar):
         reg = region(_sleigh(p, i), (omega[i], v1[i]))
         r_plus[i], r_minus[i] = reg.r_plus, reg.r_minus
-    return LimitRadii(r_plus, r_minus, scalar)
+    return LimitRadii(r_plus, r_minus, scalar), het, ends, state
+
+
+def limit_radii(params, omega, v1) -> LimitRadii:
+    """The radii of the circles the sleigh tends to as ``t -> +-inf`` (``h >= h0``), as
+    :func:`~hydrosleigh.analysis.region` gives them: the limits of the heteroclinic closed
+    form where it has settled (``Y = +-20``, ``tanh Y`` is 1 to rounding); a state on ``ell``
+    has its own radius. The double equilibrium of ``h = h0`` and the levels within rounding
+    of ``h1``, ``h2`` (where one limit lies on an axis exactly) go to :func:`region`."""
+    p, omega, v1, inv = _classified(params, omega, v1)
+    return _limit_radii(p, omega, v1, inv, _constants(p, omega, v1, inv))[0]
 
 
 class CentreDistances(NamedTuple):
@@ -409,30 +418,26 @@ def centre_distances(params, omega, v1) -> CentreDistances:
     distance = np.full(n, np.nan)
     still = np.isin(kind, [kernels.EQUILIBRIUM, kernels.UNIFORM])
     distance[still & ~((omega == 0.0) & (v1 != 0.0))] = 0.0  # a circle; a line has no centre
-    radii = limit_radii(p, omega, v1)
+    table = _constants(p, omega, v1, inv)
+    radii, het, ends, state = _limit_radii(p, omega, v1, inv, table)
     curved = np.isfinite(radii.r_plus) & np.isfinite(radii.r_minus)
-    rows = np.flatnonzero((kind == kernels.HETEROCLINIC) & ~radii.scalar & curved)
+    keep = curved[het]  # the closed form's rows whose limits are circles
+    rows, ends = het[keep], ends[keep]
     done = np.zeros(n, bool)
     if rows.size:
-        table = _constants(p, omega, v1, inv)[rows]
-        y0, mu = table[:, kernels.Y0], table[:, kernels.MU]
-        ends = np.column_stack(
-            [np.maximum((20.0 - y0) / mu, 0.0), np.minimum((-20.0 - y0) / mu, 0.0)]
-        )
-        state = motion(p[rows] if p.shape[0] > 1 else p, omega[rows], v1[rows], ends)
-        centres = 1j * (state.v1 / state.omega) * np.exp(1j * state.turn)
+        table = table[rows]
+        w, v, turn = state.omega[keep], state.v1[keep], state.turn[keep]
+        centres = 1j * (v / w) * np.exp(1j * turn)
         ok = np.ones(rows.size, bool)
         for k, sign in ((0, 1.0), (1, -1.0)):
-            x, y, status = (
-                np.empty((rows.size, 1)),
-                np.empty((rows.size, 1)),
-                np.empty(rows.size, np.int64),
-            )
+            x, y = np.zeros((rows.size, 1)), np.zeros((rows.size, 1))  # 0 where given up
+            status = np.empty(rows.size, np.int64)
             times = np.ascontiguousarray(sign * ends[:, k : k + 1])
             _contact.contact_points(
                 kind[rows], table, times, x, y, status, np.full(rows.size, sign)
             )
-            centres[:, k] += x[:, 0] + 1j * y[:, 0]
+            centres[:, k] += x[:, 0]
+            centres[:, k].imag += y[:, 0]
             ok &= status == _contact.DONE
         distance[rows[ok]] = np.abs(centres[ok, 0] - centres[ok, 1])
         done[rows[ok]] = True
