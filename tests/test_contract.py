@@ -378,7 +378,7 @@ def test_symbolic_links_and_the_current_folder_are_refused(tmp_path, monkeypatch
     (tmp_path / "dangling").symlink_to(tmp_path / "nowhere")
     monkeypatch.chdir(tmp_path / "real")
     cases = {"link": "symbolic link", "dangling": "symbolic link", ".": "current folder",
-             "..": "current folder", "/": "current folder", "": "current folder"}  # fmt: skip
+             "..": "current folder", "/": "root folder", "": "current folder"}  # fmt: skip
     for name, needle in cases.items():
         path = name if name in (".", "/", "") else str(tmp_path / name)
         assert needle in error_line(runner.invoke(app, ["simulate", "--example", "--out", path]))

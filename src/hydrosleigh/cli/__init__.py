@@ -1,5 +1,6 @@
 """Command line interface: ``hydrosleigh simulate | analyze | cite``."""
 
+from hydrosleigh.cli._common import process_signals
 from hydrosleigh.cli.app import app
 
 __all__ = ["app", "main"]
@@ -7,4 +8,4 @@ __all__ = ["app", "main"]
 
 def main() -> None:
     """Entry point of the ``hydrosleigh`` console script."""
-    app(prog_name="hydrosleigh")
+    process_signals(lambda: app(prog_name="hydrosleigh"))

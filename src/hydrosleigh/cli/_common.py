@@ -32,11 +32,14 @@ __all__ = [
     "OneLineErrors",
     "Terminated",
     "can_encode",
+    "committed",
     "emit",
     "fail",
+    "out_option",
     "print_json",
     "print_table",
     "print_text",
+    "process_signals",
     "progress_bar",
     "render",
     "reported",
@@ -74,6 +77,21 @@ class Terminated(BaseException):
     so that the clean-up of the output folder runs and nothing swallows it)."""
 
 
+def _out_path(value: str) -> Path:
+    if value.startswith("-"):
+        raise typer.BadParameter(
+            f"{value!r} looks like an option, not a path; a name that begins with '-' is "
+            f"given as --out=./{value}"
+        )
+    return Path(value)
+
+
+def out_option(help: str) -> typer.models.OptionInfo:
+    """The ``--out`` / ``-o`` option of every command that writes: a value that begins with
+    ``-`` (an option's name, taken as the value by mistake) is refused."""
+    return typer.Option("--out", "-o", help=help, parser=_out_path, metavar="PATH")
+
+
 def fail(message: str, code: int = 2) -> NoReturn:
     typer.echo(f"error: {_one_line(message)}", err=True)
     raise typer.Exit(code)
@@ -106,29 +124,60 @@ def reported(failures: tuple[type[BaseException], ...] = ()) -> Iterator[None]:
         fail(f"internal error, please report it: {type(exc).__name__}: {exc}", code=1)
 
 
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_held: list[int] = []
+
+
+def _hold(signum, frame) -> None:
+    _held.append(signum)
+
+
+def _raise(signum: int) -> NoReturn:
+    for sig in SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)
+    raise KeyboardInterrupt if signum == signal.SIGINT else Terminated
+
+
+def _handle(handler) -> dict:
+    """Install ``handler`` for the signals the caller does not ignore (nohup, a background
+    job); return the handlers it replaced."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {sig: signal.signal(sig, handler) for sig in SIGNALS
+            if signal.getsignal(sig) is not signal.SIG_IGN}  # fmt: skip
+
+
 @contextlib.contextmanager
 def signals_as_exceptions() -> Iterator[None]:
     """SIGINT raises ``KeyboardInterrupt`` and SIGTERM :class:`Terminated`, once: a second
-    signal is ignored, so that the clean-up it interrupts can finish."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum, frame):
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, signal.SIG_IGN)
-        raise KeyboardInterrupt if signum == signal.SIGINT else Terminated
-
-    previous = {  # a signal the caller ignores (nohup, a background job) stays ignored
-        sig: signal.signal(sig, handler)
-        for sig in (signal.SIGINT, signal.SIGTERM)
-        if signal.getsignal(sig) is not signal.SIG_IGN
-    }
+    signal is ignored, so that the clean-up it interrupts can finish. A signal held back
+    before the block (by :func:`process_signals`) is raised at its start."""
+    previous = _handle(lambda signum, frame: _raise(signum))
     try:
+        if previous and _held:
+            _raise(_held.pop())
         yield
     finally:
         for sig, old in previous.items():
             signal.signal(sig, old)
+
+
+def committed() -> None:
+    """Call when the output is written and only its move into place is left: from here on a
+    SIGINT or SIGTERM is dropped, and the command ends with success (moments later); before,
+    it ends the command with nothing left on disk."""
+    _handle(lambda signum, frame: None)
+
+
+def process_signals(command: Callable[[], object]) -> None:
+    """Run ``command`` (the whole program) so that no signal cuts its end short: one that
+    comes outside a command's :func:`signals_as_exceptions` is held back (and raised when
+    one begins); once ``command`` has ended, the process exits with the code it chose."""
+    _handle(_hold)
+    try:
+        command()
+    finally:
+        _handle(signal.SIG_IGN)
 
 
 def emit(text: str) -> None:

@@ -26,6 +26,8 @@ from hydrosleigh.cli import sweep as sweep_commands
 from hydrosleigh.cli._common import (
     OneLineErrors,
     can_encode,
+    committed,
+    out_option,
     print_json,
     print_table,
     print_text,
@@ -83,7 +85,7 @@ def _notes(caught: list[warnings.WarningMessage]) -> list[str]:
 
 @app.command()
 def simulate(
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder to create.")],
+    out: Annotated[Path, out_option("Output folder to create.")],
     config: ConfigArg = None,
     example: ExampleOpt = False,
     overwrite: Annotated[
@@ -129,6 +131,7 @@ def simulate(
             summary = run_summary(cfg, trajectory, notes=_notes(caught))
             write_json(folder / "summary.json", summary)
             files = sorted(p.name for p in folder.iterdir())
+            committed()
     arrow = "→" if can_encode("→") else "->"
     table = Table(title=Text(f"hydrosleigh simulate {arrow} {out}"), show_header=False)
     energy, run = summary["energy"], summary["integrator"]

@@ -10,7 +10,13 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from hydrosleigh.cli._common import print_table, reported, signals_as_exceptions
+from hydrosleigh.cli._common import (
+    committed,
+    out_option,
+    print_table,
+    reported,
+    signals_as_exceptions,
+)
 
 __all__ = ["MAX_VALUES", "ensemble", "register"]
 
@@ -23,7 +29,7 @@ def ensemble(
     initial: Annotated[
         Path, typer.Option("--initial", "-i", help="(n, 5) .npy of omega, v1, theta, x, y.")
     ],
-    out: Annotated[Path, typer.Option("--out", "-o", help="The .npy file to write.")],
+    out: Annotated[Path, out_option("The .npy file to write.")],
     samples: Annotated[
         int, typer.Option(min=0, help="States at this many evenly spaced times (0: the end).")
     ] = 0,
@@ -64,6 +70,7 @@ def ensemble(
                          system=system)  # fmt: skip
             with open(tmp, "wb") as f:
                 np.save(f, result)
+            committed()
     table = Table(title=f"hydrosleigh ensemble → {out}", show_header=False)
     table.add_row("trajectories", Text(f"{rows}, {system} system, t in [0, {r.t_final:g}]"))
     table.add_row("result", Text(f"shape {result.shape}"))

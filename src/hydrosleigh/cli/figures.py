@@ -10,7 +10,14 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from hydrosleigh.cli._common import print_table, progress_bar, reported, signals_as_exceptions
+from hydrosleigh.cli._common import (
+    committed,
+    out_option,
+    print_table,
+    progress_bar,
+    reported,
+    signals_as_exceptions,
+)
 
 __all__ = ["REPORT_FILES", "animate", "register", "reproduce"]
 
@@ -35,7 +42,7 @@ OverwriteOpt = Annotated[
 
 
 def reproduce(
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder to create.")],
+    out: Annotated[Path, out_option("Output folder to create.")],
     config: Annotated[
         Path | None,
         typer.Argument(
@@ -67,6 +74,7 @@ def reproduce(
                         report(next(done) / (len(FIGURES) + 1))
 
                 numbers = build(cfg, folder, progress=step)
+            committed()
     table = Table(title=f"hydrosleigh reproduce → {out}", show_header=False)
     for number, entry in numbers.items():
         files = f"figure-{number}.png, .pdf ({entry['seconds']:.1f} s)"
@@ -78,7 +86,7 @@ def reproduce(
 
 def animate(
     config: Annotated[Path, typer.Argument(metavar="CONFIG", help="TOML run configuration.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="The file: .gif, or .mp4 (ffmpeg).")],
+    out: Annotated[Path, out_option("The file: .gif, or .mp4 (ffmpeg).")],
     frames: Annotated[int, typer.Option(min=2, max=5000, help="Number of frames.")] = 200,
     fps: Annotated[int, typer.Option(min=1, max=120, help="Frames per second.")] = 25,
     overwrite: OverwriteOpt = False,
@@ -109,6 +117,7 @@ def animate(
                 with progress_bar(progress, "frames") as bar:
                     anim.save(tmp, writer=writer, progress_callback=None if bar is None else (
                         lambda i, n: bar((i + 1) / n)))  # fmt: skip
+                committed()
         finally:
             del anim
     table = Table(title=f"hydrosleigh animate → {out}", show_header=False)

@@ -12,6 +12,8 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli._common import (
+    committed,
+    out_option,
     print_json,
     print_table,
     reported,
@@ -120,7 +122,7 @@ def flow_state(cfg) -> dict[str, Any]:
 
 def flow(
     config: Annotated[Path, typer.Argument(metavar="CONFIG", help="TOML run configuration.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder to create.")],
+    out: Annotated[Path, out_option("Output folder to create.")],
     resolution: Annotated[int, typer.Option(min=20, max=1000, help="Grid points per axis.")] = 200,
     overwrite: Annotated[
         bool, typer.Option("--overwrite", help="Replace the output of an earlier run in OUT.")
@@ -172,6 +174,7 @@ def flow(
                        "boundary nodes": flow_.nodes, "error estimate": flow_.error,
                        "notes": list(cfg.notes)}  # fmt: skip
             write_json(folder / "summary.json", jsonable(summary))
+            committed()
     table = Table(title=f"hydrosleigh flow → {out}", show_header=False)
     table.add_row("files", Text(", ".join([*written, "summary.json"])))
     table.add_row("boundary nodes", Text(str(flow_.nodes)))

@@ -1,8 +1,9 @@
 """``hydrosleigh sweep`` and ``hydrosleigh atlas``; :func:`register` adds them to the app.
 
 Like the other commands: bad input ends with one line ``error: <message>`` on stderr and
-exit code 2, a failed computation with exit code 1, an interruption (Ctrl-C) with 130 (a
-sweep continues from its finished chunks when run again); no traceback, no warnings.
+exit code 2, a failed computation with exit code 1, an interruption with 130 (SIGINT) or 143
+(SIGTERM) (a sweep continues from its finished chunks when run again); no traceback, no
+warnings.
 """
 
 from __future__ import annotations
@@ -23,10 +24,26 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from hydrosleigh.cli._common import fail, print_table, reported, signals_as_exceptions, write_png
+from hydrosleigh.cli._common import (
+    Terminated,
+    committed,
+    fail,
+    out_option,
+    print_table,
+    reported,
+    signals_as_exceptions,
+    write_png,
+)
 from hydrosleigh.sweep.engine import progress_bar
 
-__all__ = ["atlas", "register", "sweep"]
+__all__ = ["ATLAS_FILES", "atlas", "register", "sweep"]
+
+ATLAS_FILES = tuple(
+    f"{name}.{ext}"
+    for name in ("region-map", "rotation", "design", "circulation")
+    for ext in ("png", "nc")
+)
+"""What ``hydrosleigh atlas`` writes: all that ``--overwrite`` may replace."""
 
 Backend = enum.StrEnum("Backend", {n: n for n in ("serial", "processes", "dask")})
 Format = enum.StrEnum("Format", {n: n for n in ("zarr", "netcdf")})
@@ -51,9 +68,11 @@ def _reported() -> Iterator[None]:
             warnings.simplefilter("ignore")
             try:
                 yield
-            except KeyboardInterrupt:
-                fail("interrupted; the finished chunks are kept: run the same command to "
-                     "continue", 130)  # fmt: skip
+            except (KeyboardInterrupt, Terminated) as exc:
+                sig, code = ("SIGINT", 130) if isinstance(exc, KeyboardInterrupt) else (
+                    "SIGTERM", 143)  # fmt: skip
+                fail(f"interrupted ({sig}); a sweep keeps its finished chunks: run the same "
+                     "command to continue", code)  # fmt: skip
 
 
 class _Bar:
@@ -88,7 +107,7 @@ class _Bar:
 
 def sweep(
     spec: Annotated[Path, typer.Argument(metavar="SWEEP", help="SWEEP.toml file.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")],
+    out: Annotated[Path, out_option("Output folder.")],
     backend: BackendOpt = Backend.serial,
     workers: WorkersOpt = None,
     scheduler: Annotated[
@@ -114,6 +133,7 @@ def sweep(
                 timeout=timeout, progress=bar, overwrite=overwrite, resume=resume,
                 format=fmt.value,
             )  # fmt: skip
+        committed()
         points = int(ds.attrs["points"])
     table = Table(title=f"hydrosleigh sweep → {out}", show_header=False)
     computed = "none (the folder held the finished sweep)"
@@ -167,7 +187,7 @@ def _atlas_sweeps(doc: dict, resolution: int, fraction: float) -> dict:
 
 def atlas(
     config: Annotated[Path, typer.Argument(metavar="CONFIG", help="TOML run configuration.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder to create.")],
+    out: Annotated[Path, out_option("Output folder to create.")],
     resolution: Annotated[
         int, typer.Option(min=3, max=400, help="Grid points along each design axis.")
     ] = 31,
@@ -192,7 +212,7 @@ def atlas(
         cfg = load_config(config)
         doc = tomllib.loads(config.read_text(encoding="utf-8"))
         specs = _atlas_sweeps(doc, resolution, fraction)
-        with output_folder(out, overwrite=overwrite) as folder:
+        with output_folder(out, overwrite=overwrite, replaceable=ATLAS_FILES) as folder:
             wx, wy = phase_window(cfg.sleigh)
             n = 8 * resolution
             data = {"region-map": region_map(cfg.sleigh, np.linspace(-wx, wx, n),
@@ -210,6 +230,7 @@ def atlas(
                     draw(ds, ax=fig.subplots())
                 write_png(folder / f"{name}.png", fig)
                 write_netcdf(folder / f"{name}.nc", ds)
+            committed()
     table = Table(title=f"hydrosleigh atlas → {out}", show_header=False)
     for name in data:
         table.add_row(name, Text(f"{name}.png, {name}.nc"))

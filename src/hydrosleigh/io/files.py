@@ -36,6 +36,8 @@ __all__ = [
     "jsonable",
     "output_file",
     "output_folder",
+    "remove",
+    "working_folder",
     "write_csv",
     "write_json",
     "write_netcdf",
@@ -139,22 +141,20 @@ def write_netcdf(path: str | os.PathLike[str], dataset) -> None:
 def output_file(path: str | os.PathLike[str], overwrite: bool = False) -> Iterator[Path]:
     """A temporary file to write that becomes ``path`` when the block succeeds.
 
-    The temporary name ends with ``path``'s suffix (writers that pick the format by the
-    extension, such as Pillow's and ffmpeg's, see the right one). One writer at a time (the
-    lock of :func:`output_folder`); ``path`` may not be a symbolic link or a folder; an
-    existing file is refused unless ``overwrite``. Nothing is left behind if the block raises.
+    The rule of :func:`output_folder`, for one file: ``path`` may not be a symbolic link, a
+    folder or a protected folder; an existing file is refused unless ``overwrite``; one
+    writer at a time; if the block raises, nothing is left behind (no temporary file, no
+    lock, no parent folder this call created). The temporary name ends with ``path``'s
+    suffix (writers that pick the format by the extension, such as Pillow's and ffmpeg's,
+    see the right one).
     """
-    raw = os.fspath(path)
-    if not isinstance(raw, str) or not raw:
-        raise ValueError(f"output file must be a non-empty path, got {path!r}")
-    target = Path(os.path.abspath(raw))
-    if target.is_symlink() or target.is_dir():
-        raise ValueError(f"output file {target} is a symbolic link or a folder")
+    target = _target(path, "output file")
+    if target.is_dir():
+        raise FileExistsError(f"output file {target} is a folder")
     if target.exists() and not overwrite:
         raise FileExistsError(f"output file {target} exists; pass --overwrite to replace it")
-    target.parent.mkdir(parents=True, exist_ok=True)
     names = _SiblingNames(target)
-    with _locked(names.lock, target):
+    with _parents(target), _locked(names.lock, target):
         names.remove_stale_temporaries()
         tmp = names.temporary("tmp" + target.suffix)
         try:
@@ -190,7 +190,8 @@ def output_folder(
     - If the block raises (a ``KeyboardInterrupt`` or a signal turned into an exception
       included), nothing is left behind: neither the folder, nor the lock, nor any parent
       folder this call created; an older folder at ``path`` is untouched.
-    - ``path`` may not be a symbolic link, nor the current folder or one that contains it.
+    - ``path`` may not be a symbolic link, nor the root, your home folder, the current
+      folder or a folder that contains one of them (so ``.``, ``..``, ``/`` and ``~``).
     - An existing non-empty folder is refused unless ``overwrite`` is true, and is replaced
       only if it holds nothing but regular files named in ``replaceable`` (so a wrong
       ``path`` cannot delete other files). The old files are first moved aside; the new
@@ -219,56 +220,118 @@ def output_folder(
         If ``path`` is a non-empty folder and ``overwrite`` is false, holds other files, is
         not a folder, or another writer holds the lock (:class:`OutputFolderBusy`).
     ValueError
-        If ``path`` is a symbolic link, or the current folder or one of its parents.
+        If ``path`` is a symbolic link or a protected folder (above).
     """
-    target = _target(path)
+    target = _target(path, "output folder")
+    names = _SiblingNames(target)
+    with _parents(target), _locked(names.lock, target):
+        _check_folder(target, overwrite, replaceable)
+        names.remove_stale_temporaries()
+        tmp = names.temporary("tmp")
+        tmp.mkdir()
+        try:
+            yield tmp
+            with _signals_deferred():
+                _install(tmp, target, overwrite, replaceable, names)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+    _fsync_dir(target.parent)
+
+
+@contextlib.contextmanager
+def working_folder(
+    path: str | os.PathLike[str], replaceable: tuple[str, ...], marker: str
+) -> Iterator[Path]:
+    """An output folder built in place, for a run that can be continued after a kill.
+
+    The rule of :func:`output_folder`, except that the folder is written where it is: the
+    lock is held for the whole block; ``path`` must be new, empty, or an earlier run's
+    (it holds ``marker`` and nothing but ``replaceable`` files and folders, and their
+    temporaries, which are removed), so that the block may delete any of those (an
+    overwrite, with :func:`remove`). If the block raises, the folder stays if it holds
+    anything (the run can be continued), otherwise it goes with the parent folders this
+    call made.
+
+    Raises
+    ------
+    FileExistsError, ValueError
+        As :func:`output_folder`; also for a folder that holds files of someone else.
+    """
+    target = _target(path, "output folder")
+    names = _SiblingNames(target)
+    made = not target.exists()
+    inner = [_SiblingNames(target / name) for name in replaceable]
+    with _parents(target), _locked(names.lock, target):
+        _check_folder(target, True, (*replaceable, *(n.pattern(n.stem) for n in inner)), True)
+        for temporaries in inner:
+            temporaries.remove_stale_temporaries()
+        if target.is_dir() and os.listdir(target) and not (target / marker).is_file():
+            raise FileExistsError(
+                f"output folder {target} holds no {marker}, so no run of this command "
+                "wrote it: move its files away or choose another folder"
+            )
+        try:
+            yield target
+        except BaseException:
+            if made and target.is_dir() and not any(target.iterdir()):
+                target.rmdir()
+            raise
+
+
+def remove(path: Path) -> None:
+    """Remove the file or folder ``path``, if there is one."""
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def _parents(target: Path) -> Iterator[None]:
+    """Create the parent folders of ``target``; remove those it made if the block raises."""
     created = [p for p in (target.parent, *target.parent.parents) if not p.exists()]
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        names = _SiblingNames(target)
-        with _locked(names.lock, target):
-            _check_target(target, overwrite, replaceable)
-            names.remove_stale_temporaries()
-            tmp = names.temporary("tmp")
-            tmp.mkdir()
-            try:
-                yield tmp
-                with _signals_deferred():
-                    _install(tmp, target, overwrite, replaceable, names)
-            except BaseException:
-                shutil.rmtree(tmp, ignore_errors=True)
-                raise
+        yield
     except BaseException:
         for parent in created:  # deepest first
             with contextlib.suppress(OSError):
                 parent.rmdir()
         raise
-    _fsync_dir(target.parent)
 
 
-def _target(path) -> Path:
+def _target(path, kind: str) -> Path:
     """``path`` made absolute (``.`` and ``..`` resolved, its parent's links followed), if
-    it is neither a link nor the current folder or one that contains it."""
+    the rule allows it: not a symbolic link, not the root, your home folder, the current
+    folder or a folder that contains one of these."""
     raw = os.fspath(path)
     if not isinstance(raw, str) or not raw:
-        raise ValueError(f"output folder must be a non-empty path, got {path!r}")
+        raise ValueError(f"{kind} must be a non-empty path, got {path!r}")
     absolute = Path(os.path.abspath(raw))
     if absolute.is_symlink():
         raise ValueError(
-            f"output folder {absolute} is a symbolic link; give the folder it points to "
+            f"{kind} {absolute} is a symbolic link; give the path it points to "
             f"({absolute.resolve()}) or another name"
         )
     target = absolute.parent.resolve() / absolute.name if absolute.name else absolute
-    here = Path.cwd().resolve()
-    if target == here or target in here.parents:
-        raise ValueError(
-            f"output folder {target} is the current folder or contains it; "
-            "write the output into a new folder instead"
-        )
+    home = os.path.expanduser("~")
+    protected = {Path.cwd().resolve(): "the current folder"}
+    if home != "~":
+        protected[Path(home).resolve()] = "your home folder"
+    for folder, name in list(protected.items()):
+        if target == folder or target in folder.parents:
+            what = name if target == folder else f"a folder that contains {name}"
+            what = "the root folder" if target == Path(target.anchor) else what
+            raise ValueError(
+                f"{kind} {target} is {what}; write the output into a new folder instead"
+            )
     return target
 
 
-def _check_target(target: Path, overwrite: bool, replaceable) -> None:
+def _check_folder(target: Path, overwrite: bool, replaceable, folders: bool = False) -> None:
+    """Refuse ``target`` unless it is new, empty, or (with ``overwrite``) an earlier run's:
+    nothing but ``replaceable`` names (files, or also ``folders``) or patterns."""
     if target.exists() and not target.is_dir():
         raise FileExistsError(f"output path {target} exists and is not a folder")
     if target.is_dir() and any(target.iterdir()):
@@ -277,19 +340,32 @@ def _check_target(target: Path, overwrite: bool, replaceable) -> None:
                 f"output folder {target} exists and is not empty; "
                 "pass overwrite=True (--overwrite) to replace it"
             )
-        _replaceable_files(target, replaceable)
+        _replaceable_files(target, replaceable, folders)
 
 
-def _replaceable_files(folder: Path, replaceable) -> list[str]:
-    """The names in ``folder``, if all are regular files named in ``replaceable``."""
+def _replaceable_files(folder: Path, replaceable, folders: bool = False) -> list[str]:
+    """The names in ``folder``, if all are ``replaceable``: names of regular files (or also
+    of ``folders``), or patterns of any entry that is not a link."""
     names = sorted(os.listdir(folder))
-    foreign = [n for n in names if n not in replaceable or not (folder / n).is_file()
-               or (folder / n).is_symlink()]  # fmt: skip
+
+    def ours(name: str) -> bool:
+        entry = folder / name
+        if entry.is_symlink():
+            return False
+        return any(
+            r.fullmatch(name)
+            if isinstance(r, re.Pattern)
+            else r == name and (entry.is_file() or (folders and entry.is_dir()))
+            for r in replaceable
+        )
+
+    foreign = [n for n in names if not ours(n)]
     if foreign:
+        kinds = ", ".join(r for r in replaceable if isinstance(r, str))
         raise FileExistsError(
             f"output folder {folder} holds {', '.join(foreign[:3])}"
             f"{' and more' if len(foreign) > 3 else ''}, which a run does not write; "
-            f"overwrite replaces only a folder of {', '.join(replaceable)}: "
+            f"overwrite replaces only a folder of {kinds}: "
             "move those away or choose another folder"
         )
     return names
@@ -341,10 +417,17 @@ class _SiblingNames:
         unlike :mod:`tempfile`, which makes private files)."""
         return self.parent / f".{self.stem}.{secrets.token_hex(6)}.{kind}"
 
+    @staticmethod
+    def pattern(stem: str) -> re.Pattern:
+        """The names of the temporaries of ``stem``: ``.STEM.<12 hex>.tmp[.SUFFIX]``."""
+        return re.compile(rf"\.{re.escape(stem)}\.[0-9a-f]{{12}}\.tmp(\.\w+)?")
+
     def remove_stale_temporaries(self) -> None:
         """Remove ``.NAME.*.tmp`` folders (and ``.NAME.*.tmp.SUFFIX`` files) of runs that
         were killed (only called under the lock, so no live run owns them)."""
-        pattern = re.compile(rf"\.{re.escape(self.stem)}\.[0-9a-f]{{12}}\.tmp(\.\w+)?")
+        pattern = self.pattern(self.stem)
+        if not self.parent.is_dir():
+            return
         for entry in os.listdir(self.parent):
             if pattern.fullmatch(entry):
                 stale = self.parent / entry

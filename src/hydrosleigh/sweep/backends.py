@@ -15,11 +15,14 @@ import contextlib
 import logging
 import multiprocessing
 import os
+import re
+import socket
+import tempfile
 from collections import Counter, deque
 from collections.abc import Callable, Iterator, Sequence
 from multiprocessing.connection import wait
 
-__all__ = ["BACKENDS", "WorkerLost", "backend"]
+__all__ = ["BACKENDS", "WorkerLost", "backend", "scheduler_address"]
 
 BACKENDS = ("serial", "processes", "dask")
 
@@ -29,6 +32,19 @@ OnResult = Callable[[int, dict], None]
 
 class WorkerLost(RuntimeError):
     """A chunk's worker died more than ``retries`` times."""
+
+
+_ADDRESS = re.compile(r"(?:(tcp|tls)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(\d{1,5})")
+
+
+def scheduler_address(address: str) -> tuple[str, int]:
+    """``(host, port)`` of a dask scheduler's ``[tcp://|tls://]HOST:PORT``."""
+    match = _ADDRESS.fullmatch(address) if isinstance(address, str) else None
+    if match is None or not 0 < int(match[3]) < 65536:
+        raise ValueError(
+            f"scheduler must be an address tcp://HOST:PORT (or tls://), got {address!r}"
+        )
+    return match[2].strip("[]"), int(match[3])
 
 
 class Serial:
@@ -177,7 +193,8 @@ def _dask(workers: int, scheduler: str | None, timeout: float, retries: int) -> 
         ) from None
     with _quiet_distributed(), contextlib.ExitStack() as stack:
         if scheduler is not None:
-            try:
+            try:  # a plain connection first: an address that does not answer fails fast
+                socket.create_connection(scheduler_address(scheduler), timeout).close()
                 client = Client(scheduler, timeout=timeout, set_as_default=False)
             except (OSError, TimeoutError) as exc:
                 raise ValueError(
@@ -186,12 +203,16 @@ def _dask(workers: int, scheduler: str | None, timeout: float, retries: int) -> 
             stack.callback(client.close)
             workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
         else:
-            failures = {"distributed.scheduler.allowed-failures": retries}
-            stack.enter_context(dask.config.set(failures))
+            scratch = stack.enter_context(tempfile.TemporaryDirectory(prefix="hydrosleigh-"))
+            stack.enter_context(dask.config.set({  # the workers' files go, with the cluster
+                "distributed.scheduler.allowed-failures": retries,
+                "temporary-directory": scratch,
+            }))  # fmt: skip
             cluster = stack.enter_context(
                 LocalCluster(
                     n_workers=workers, threads_per_worker=1, processes=True,
                     dashboard_address=None, silence_logs=logging.CRITICAL + 1,
+                    local_directory=scratch,
                 )
             )  # fmt: skip
             client = stack.enter_context(Client(cluster, set_as_default=False))

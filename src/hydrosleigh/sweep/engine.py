@@ -12,11 +12,19 @@ from pathlib import Path
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.sweep.backends import BACKENDS
+from hydrosleigh.io.files import remove, working_folder
+from hydrosleigh.sweep.backends import BACKENDS, scheduler_address
 from hydrosleigh.sweep.backends import backend as open_backend
 from hydrosleigh.sweep.points import compute_chunk, preflight
 from hydrosleigh.sweep.spec import SweepSpec
-from hydrosleigh.sweep.store import FINAL, SweepFolder, _require, estimate_bytes, to_dataset
+from hydrosleigh.sweep.store import (
+    FINAL,
+    SWEEP_FILES,
+    SweepFolder,
+    _require,
+    estimate_bytes,
+    to_dataset,
+)
 
 __all__ = ["run"]
 
@@ -42,14 +50,11 @@ def _gib(n: float) -> str:
     return f"{n / 2**30:.3g} GiB"
 
 
-def _plan_folder(folder: SweepFolder, overwrite: bool, resume: bool) -> str:
-    """``"new"``, ``"continue"``, ``"complete"`` or ``"replace"``; refuses the rest."""
+def _plan_folder(folder: SweepFolder, resume: bool) -> str:
+    """``"new"``, ``"continue"`` or ``"complete"`` for a folder that passed the rule of
+    :func:`~hydrosleigh.io.files.working_folder` (new, empty or a sweep's); refuses the rest."""
     path = folder.path
-    if path.exists() and not path.is_dir():
-        raise FileExistsError(f"output path {path} exists and is not a folder")
     empty = not path.exists() or not any(path.iterdir())
-    if overwrite:
-        return "new" if empty else "replace"
     digest = None if empty else folder.recorded_digest()
     if digest == folder.spec.digest:
         other = folder.other_final()
@@ -177,6 +182,8 @@ def run(
         workers = _count("workers", workers, 1)
     if scheduler is not None and backend != "dask":
         raise ValueError("scheduler is an address for the dask backend (backend='dask')")
+    if scheduler is not None:
+        scheduler_address(scheduler)
     timeout = check.positive("timeout", timeout)
     retries = _count("retries", retries, 0)
     if format not in FINAL:
@@ -207,29 +214,31 @@ def run(
             _run_chunks(ex, spec, list(range(spec.n_chunks)), keep, progress, 0, compute)
         return to_dataset(spec, flat)
 
-    folder = SweepFolder(out, spec, format)
-    plan = _plan_folder(folder, overwrite, resume)
-    if plan == "complete":
+    # the folder is held (locked) for the whole run; it may be new, empty or a sweep's
+    with working_folder(out, replaceable=SWEEP_FILES, marker="spec.json") as path:
+        folder = SweepFolder(path, spec, format)
+        plan = "new" if overwrite else _plan_folder(folder, resume)
+        if plan == "complete":
+            return folder.open()
+        remaining = 1.0
+        if plan == "continue":
+            remaining = 1.0 - float(np.mean(folder.done())) / 2
+        needed, free = math.ceil(remaining * estimate_bytes(spec)), _free_bytes(folder.path)
+        if needed > free:
+            raise ValueError(
+                f"the sweep of {spec.size} points needs about {_gib(needed)} on disk, but "
+                f"only {_gib(free)} is free at {folder.path}"
+            )
+        with open_backend(backend, workers, scheduler, timeout, retries) as ex:
+            if plan == "new":
+                for name in SWEEP_FILES if overwrite else ():  # an earlier sweep's only
+                    remove(path / name)
+                folder.create()
+            done = folder.done()
+            pending = [int(i) for i in np.flatnonzero(~done)]
+            _run_chunks(ex, spec, pending, folder.writer(), progress, int(done.sum()), compute)
+        folder.finish()
         return folder.open()
-    remaining = 1.0
-    if plan == "continue":
-        remaining = 1.0 - float(np.mean(folder.done())) / 2
-    needed, free = math.ceil(remaining * estimate_bytes(spec)), _free_bytes(folder.path)
-    if needed > free:
-        raise ValueError(
-            f"the sweep of {spec.size} points needs about {_gib(needed)} on disk, but only "
-            f"{_gib(free)} is free at {folder.path}"
-        )
-    with open_backend(backend, workers, scheduler, timeout, retries) as ex:
-        if plan == "replace":
-            shutil.rmtree(folder.path)
-        if plan in ("new", "replace"):
-            folder.create()
-        done = folder.done()
-        pending = [int(i) for i in np.flatnonzero(~done)]
-        _run_chunks(ex, spec, pending, folder.writer(), progress, int(done.sum()), compute)
-    folder.finish()
-    return folder.open()
 
 
 def _run_chunks(ex, spec, pending, on_result, progress, already: int, compute) -> None:

@@ -19,20 +19,21 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import shutil
 import warnings
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import numpy as np
 
-from hydrosleigh.io.files import write_json
+from hydrosleigh.io.files import _SiblingNames, _signals_deferred, remove, write_json
 from hydrosleigh.sweep.spec import PARAMETERS, SweepSpec
 
-__all__ = ["FINAL", "SweepFolder", "estimate_bytes", "to_dataset"]
+__all__ = ["FINAL", "SWEEP_FILES", "SweepFolder", "estimate_bytes", "to_dataset"]
 
 FINAL = {"zarr": "sweep.zarr", "netcdf": "sweep.nc"}
 """File name of the final dataset, by format."""
+SWEEP_FILES = ("spec.json", "work.zarr", *FINAL.values())
+"""What a sweep writes in its folder: all that ``overwrite`` may delete."""
 UNITS_NOTE = (
     "SI per unit depth of the planar body: lengths in m, times in s, angles in rad, masses "
     "per unit depth in kg m-1, energies per unit depth in kg m s-2 (J m-1); the model is "
@@ -208,15 +209,19 @@ class SweepFolder:
         for name in self.spec.parameters if self.spec.sample is not None else ():
             flat[name] = flat[name].compute()  # coordinates are held in memory
         ds = to_dataset(self.spec, flat)
-        tmp = self.path / f".{self.final.name}.tmp"
-        _remove(tmp)
-        with dask.config.set(scheduler="synchronous"), _zarr_quiet():
-            if self.format == "zarr":
-                ds.to_zarr(tmp, mode="w", consolidated=False)
-            else:
-                ds.to_netcdf(tmp)
-        os.replace(tmp, self.final)
-        _remove(self.work)
+        tmp = _SiblingNames(self.final).temporary("tmp")  # removed by the next run if killed
+        try:
+            with dask.config.set(scheduler="synchronous"), _zarr_quiet():
+                if self.format == "zarr":
+                    ds.to_zarr(tmp, mode="w", consolidated=False)
+                else:
+                    ds.to_netcdf(tmp)
+            with _signals_deferred():
+                os.replace(tmp, self.final)
+                remove(self.work)
+        except BaseException:
+            remove(tmp)
+            raise
 
     def open(self):
         """The final dataset, lazily (dask arrays)."""
@@ -230,9 +235,3 @@ class SweepFolder:
 def _native(block: np.ndarray) -> np.ndarray:
     return block.astype(block.dtype.newbyteorder("="))
 
-
-def _remove(path: Path) -> None:
-    if path.is_dir():
-        shutil.rmtree(path)
-    elif path.exists():
-        path.unlink()
