@@ -101,9 +101,19 @@ def fail(message: str, code: int = 2) -> NoReturn:
 def reported(failures: tuple[type[BaseException], ...] = ()) -> Iterator[None]:
     """Turn every failure into one line on stderr: bad input exits 2, a failed run (an
     :class:`~hydrosleigh.integrate.IntegrationError` or one of ``failures``) 1, an
-    interrupt 130 or 143; anything else is an internal error (a bug), exit 1."""
+    interrupt 130 or 143 (also when the clean-up it interrupted failed in its turn, as
+    matplotlib's writers do); anything else is an internal error (a bug), exit 1."""
+    _signalled.clear()
     try:
-        yield
+        try:
+            yield
+        except typer.Exit:
+            raise
+        except Exception:
+            if _signalled:
+                raise (KeyboardInterrupt if _signalled[0] == signal.SIGINT else Terminated)(
+                ) from None  # fmt: skip
+            raise
     except typer.Exit:
         raise
     except failures as exc:
@@ -125,7 +135,8 @@ def reported(failures: tuple[type[BaseException], ...] = ()) -> Iterator[None]:
 
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
-_held: list[int] = []
+_held: list[int] = []  # signals that came outside a command, to raise when it begins
+_signalled: list[int] = []  # the signal raised in the command, if one was
 
 
 def _hold(signum, frame) -> None:
@@ -135,6 +146,7 @@ def _hold(signum, frame) -> None:
 def _raise(signum: int) -> NoReturn:
     for sig in SIGNALS:
         signal.signal(sig, signal.SIG_IGN)
+    _signalled.append(signum)
     raise KeyboardInterrupt if signum == signal.SIGINT else Terminated
 
 

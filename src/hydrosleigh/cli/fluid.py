@@ -138,15 +138,16 @@ def flow(
 
     with reported(), signals_as_exceptions():
         cfg = _body_config(config)
-        flow_ = cfg.flow if cfg.flow is not None else PotentialFlow(cfg.body.shape)
-        state = flow_state(cfg)
-        xi, xi_dot, pose, kappa, rho = (state["xi"], state["xi_dot"], state["pose"],
-                                        cfg.sleigh.kappa, cfg.sleigh.rho)  # fmt: skip
-        shape = cfg.body.shape
-        body_field = flow_.field(flow_grid(shape, resolution=resolution), xi, kappa, xi_dot, rho)
-        space_field = flow_.field(flow_grid(shape, pose, resolution=resolution), xi, kappa,
-                                  xi_dot, rho, pose)  # fmt: skip
         with output_folder(out, overwrite=overwrite, replaceable=FLOW_FILES) as folder:
+            flow_ = cfg.flow if cfg.flow is not None else PotentialFlow(cfg.body.shape)
+            state = flow_state(cfg)
+            xi, xi_dot, pose, kappa, rho = (state["xi"], state["xi_dot"], state["pose"],
+                                            cfg.sleigh.kappa, cfg.sleigh.rho)  # fmt: skip
+            shape = cfg.body.shape
+            body_field = flow_.field(flow_grid(shape, resolution=resolution), xi, kappa,
+                                     xi_dot, rho)  # fmt: skip
+            space_field = flow_.field(flow_grid(shape, pose, resolution=resolution), xi, kappa,
+                                      xi_dot, rho, pose)  # fmt: skip
             lines = Figure(figsize=(12.0, 5.5), layout="constrained")
             left, right = lines.subplots(1, 2)
             plot_streamlines(shape, body_field, left, relative=True)

@@ -58,9 +58,10 @@ OverwriteOpt = Annotated[
 
 
 @contextlib.contextmanager
-def _reported() -> Iterator[None]:
+def _reported(resumable: bool = False) -> Iterator[None]:
     """The common one-line errors; a point or worker that fails is a failed run (exit 1);
-    warnings are not printed (a sweep records refused points in its ``status``)."""
+    warnings are not printed (a sweep records refused points in its ``status``). An
+    interrupted ``resumable`` run says how to continue."""
     from hydrosleigh.sweep import SweepPointError, WorkerLost
 
     with reported(failures=(SweepPointError, WorkerLost)), signals_as_exceptions():
@@ -69,6 +70,8 @@ def _reported() -> Iterator[None]:
             try:
                 yield
             except (KeyboardInterrupt, Terminated) as exc:
+                if not resumable:
+                    raise
                 sig, code = ("SIGINT", 130) if isinstance(exc, KeyboardInterrupt) else (
                     "SIGTERM", 143)  # fmt: skip
                 fail(f"interrupted ({sig}); a sweep keeps its finished chunks: run the same "
@@ -126,7 +129,7 @@ def sweep(
     from hydrosleigh.sweep import run
 
     start = time.perf_counter()
-    with _reported():
+    with _reported(resumable=True):
         with _Bar() as bar:
             ds = run(
                 spec, out, backend=backend.value, workers=workers, scheduler=scheduler,

@@ -234,4 +234,3 @@ class SweepFolder:
 
 def _native(block: np.ndarray) -> np.ndarray:
     return block.astype(block.dtype.newbyteorder("="))
-
