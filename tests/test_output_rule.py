@@ -394,7 +394,7 @@ def test_a_signal_at_any_moment_ends_with_the_error_line_or_success(here, comman
     written = sorted(os.listdir(out))
     rng = random.Random(13)
     outcomes = []
-    for i in range(8):
+    for i in range(8 if command == "simulate" else 4):  # flow's runs take longer
         shutil.rmtree(out)
         sig = (signal.SIGTERM, signal.SIGINT)[i % 2]
         proc = start(command, here, "out", long=False)

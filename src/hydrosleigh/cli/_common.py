@@ -167,7 +167,9 @@ def signals_as_exceptions() -> Iterator[None]:
     previous = _handle(lambda signum, frame: _raise(signum))
     try:
         if previous and _held:
-            _raise(_held.pop())
+            signum = _held[0]
+            _held.clear()
+            _raise(signum)
         yield
     finally:
         for sig, old in previous.items():
