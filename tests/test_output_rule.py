@@ -14,6 +14,7 @@ import errno
 import multiprocessing
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -326,8 +327,8 @@ def wait_for_lock(proc: subprocess.Popen, lock: Path, deadline: float = 120.0) -
     return time.monotonic() - t0
 
 
-LEFT_BY_A_SWEEP = ({"spec.json", "work.zarr"}, set())
-"""A sweep stopped after it began keeps its folder to continue (or has not made it yet)."""
+LEFT_BY_A_SWEEP = ({"spec.json", "work.zarr"}, {"spec.json"})
+"""A sweep stopped after it began keeps its folder to continue (or an empty one goes)."""
 
 
 @pytest.mark.parametrize("command", commands(slow=(*SLOW, "ensemble", "animate", "sweep")))
@@ -345,8 +346,9 @@ def test_sigterm_mid_write_is_one_line_and_leaves_nothing(here, command):
     assert proc.returncode == 143 and stdout == "", (proc.returncode, stderr)
     if command == "sweep":
         assert stderr.startswith("error: interrupted (SIGTERM); a sweep keeps its finished")
-        assert set(os.listdir(out)) in LEFT_BY_A_SWEEP if out.exists() else True
-        shutil.rmtree(out, ignore_errors=True)
+        if out.exists():
+            assert set(os.listdir(out)) in LEFT_BY_A_SWEEP
+            shutil.rmtree(out)
     else:
         assert stderr == "error: terminated (SIGTERM)\n"
     assert tree(here.parent) == before
@@ -357,22 +359,24 @@ def test_the_run_after_a_kill_takes_over(here, command):
     """``kill -9`` leaves a lock and a hidden temporary (or a sweep's store); the next run
     to the same ``--out`` removes them and finishes (a sweep continues)."""
     out = here / out_name(command)
+    chunks = out / "work.zarr" / "done" / "c"  # a sweep's finished chunks
     proc = start(command, here, out.name)
     try:
         wait_for_lock(proc, _SiblingNames(out).lock)
         time.sleep(0.5)
+        while command == "sweep" and len(list(chunks.glob("*"))) < 2:
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.01)
     finally:
         proc.kill()
         proc.communicate()
-    hidden = {n for n in os.listdir(here) if n.startswith(".")}
-    assert _SiblingNames(out).lock.name in hidden
-    if command == "sweep":  # continue the sweep with fewer points: start again
-        rerun = [*argv(command, here, out.name), "--overwrite"]
-    else:
-        rerun = argv(command, here, out.name)
-    result = runner.invoke(app, rerun)
+    assert _SiblingNames(out).lock.exists()
+    result = runner.invoke(app, argv(command, here, out.name, long=command == "sweep"))
     assert result.exit_code == 0 and result.stderr == "", result.output
     assert not [n for n in os.listdir(here) if n.startswith(".")]
+    if command == "sweep":  # continued, not started again
+        assert re.search(r"computed now, ([2-9]|\d\d+) already done", result.stdout)
+        assert sorted(os.listdir(out)) == ["spec.json", "sweep.zarr"]
 
 
 @pytest.mark.slow

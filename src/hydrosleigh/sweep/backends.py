@@ -86,9 +86,11 @@ class Processes:
 
     def run(self, compute: Compute, spec, pending: Sequence[int], on_result: OnResult) -> None:
         queue, lost = deque(pending), Counter()
-        idle = [self._start(compute, spec) for _ in range(min(self.workers, len(queue)))]
+        idle: list[tuple] = []
         busy: dict[tuple, int] = {}
-        try:
+        try:  # every worker started is stopped in the end, also one of an interrupted start
+            for _ in range(min(self.workers, len(queue))):
+                idle.append(self._start(compute, spec))
             while queue or busy:
                 while idle and queue:
                     worker = idle.pop()
