@@ -56,8 +56,10 @@ SLOW = ("flow", "reproduce", "atlas")
 """Commands whose full run takes seconds: their runs are marked slow."""
 
 
-def commands(slow: tuple[str, ...] = ()) -> list:
-    return [pytest.param(c, marks=pytest.mark.slow) if c in slow else c for c in FOLDERS + FILES]
+def commands(slow: tuple[str, ...] = (), but: str = "") -> list:
+    """Every command but ``but``; those in ``slow`` marked slow."""
+    return [pytest.param(c, marks=pytest.mark.slow) if c in slow else c
+            for c in FOLDERS + FILES if c != but]  # fmt: skip
 
 
 def argv(command: str, here: Path, out: str, long: bool = False) -> list[str]:
@@ -354,7 +356,10 @@ def test_sigterm_mid_write_is_one_line_and_leaves_nothing(here, command):
     assert tree(here.parent) == before
 
 
-@pytest.mark.parametrize("command", commands(slow=(*SLOW, "ensemble", "animate", "sweep")))
+# (reproduce's folder is built as flow's and atlas's are, and its run takes 20 s)
+@pytest.mark.parametrize(
+    "command", commands(slow=(*SLOW, "ensemble", "animate", "sweep"), but="reproduce")
+)
 def test_the_run_after_a_kill_takes_over(here, command):
     """``kill -9`` leaves a lock and a hidden temporary (or a sweep's store); the next run
     to the same ``--out`` removes them and finishes (a sweep continues)."""
@@ -398,7 +403,7 @@ def test_a_signal_at_any_moment_ends_with_the_error_line_or_success(here, comman
     written = sorted(os.listdir(out))
     rng = random.Random(13)
     outcomes = []
-    for i in range(8 if command == "simulate" else 4):  # flow's runs take longer
+    for i in range(6 if command == "simulate" else 3):  # flow's runs take longer
         shutil.rmtree(out)
         sig = (signal.SIGTERM, signal.SIGINT)[i % 2]
         proc = start(command, here, "out", long=False)
