@@ -68,7 +68,7 @@ def argv(command: str, here: Path, out: str, long: bool = False) -> list[str]:
     return {
         "simulate": ["simulate", config, "--out", out,
                      *(["--max-steps", "10000000"] if long else [])],
-        "flow": ["flow", str(here / "body.toml"), "--out", out,
+        "flow": ["flow", str(here / "run.toml"), "--out", out,
                  "--resolution", "1000" if long else "20"],
         "reproduce": ["reproduce", "--out", out],
         "sweep": ["sweep", str(here / ("long-sweep.toml" if long else "sweep.toml")),
@@ -104,14 +104,13 @@ def tree(root: Path) -> dict:
 @pytest.fixture
 def here(tmp_path, monkeypatch) -> Path:
     """The current folder, ``tmp_path / "here"``: every command's inputs and a file of the
-    user's (the issue's reproducer: run.toml, the sweep of docs/sweeps.md, precious.txt)."""
+    user's (the issue's reproducer: run.toml, a SWEEP.toml over it, precious.txt)."""
     here = tmp_path / "here"
     here.mkdir()
     (here / "short.toml").write_text(SHORT)
     (here / "long.toml").write_text(LONG)
     (here / "example.toml").write_text(EXAMPLE)
     (here / "run.toml").write_text(RUN_TOML)
-    (here / "body.toml").write_text(RUN_TOML)
     (here / "sweep.toml").write_text(SWEEP_TOML)
     (here / "long-sweep.toml").write_text(LONG_SWEEP)
     np.save(here / "two.npy", np.array([[0.0, 0.8, 0.0, 0.0, 0.0], [0.1, 0.5, 0.0, 0.0, 0.0]]))
@@ -280,7 +279,6 @@ def earlier(tmp_path_factory):
             work = root / command
             work.mkdir()
             (work / "short.toml").write_text(SHORT)
-            (work / "body.toml").write_text(RUN_TOML)
             (work / "run.toml").write_text(RUN_TOML)
             (work / "sweep.toml").write_text(SWEEP_TOML)
             np.save(work / "two.npy", np.array([[0.0, 0.8, 0.0, 0.0, 0.0]]))
