@@ -195,7 +195,7 @@ def test_output_folder_rules(tmp_path):
     spec = small_spec()
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "notes.txt").write_text("mine")
-    with pytest.raises(FileExistsError, match="holds notes.txt, which a run does not write"):
+    with pytest.raises(FileExistsError, match=r"holds notes\.txt, which a run does not write"):
         hydrosleigh.sweep(spec, tmp_path / "full")
     assert (tmp_path / "full" / "notes.txt").read_text() == "mine"
     with pytest.raises(FileExistsError, match="nothing to resume"):
