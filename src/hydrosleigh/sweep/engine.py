@@ -135,8 +135,10 @@ def run(
         (:func:`~hydrosleigh.io.sweep_config.load_sweep`).
     out
         Output folder (see :mod:`hydrosleigh.sweep.store`): the result is written there and
-        returned lazily, and an interrupted sweep continues from its finished chunks. With
-        ``None`` the sweep runs in memory and nothing is written.
+        returned lazily, and an interrupted sweep continues from its finished chunks. It
+        follows the rule of :func:`~hydrosleigh.io.files.working_folder` (new, empty or a
+        sweep's; locked for the whole run). With ``None`` the sweep runs in memory and
+        nothing is written.
     backend
         ``"serial"``, ``"processes"`` (local processes) or ``"dask"`` (dask.distributed: a
         ``LocalCluster`` of ``workers`` single-threaded processes, or the cluster of
@@ -149,8 +151,9 @@ def run(
         ``True`` for a progress bar on stderr (when it is a terminal), or a callable
         ``progress(done, total)`` in chunks; off by default.
     overwrite, resume
-        Replace an existing output folder; or insist on continuing one (an existing folder
-        with the same spec is continued anyway, one with another spec is refused).
+        Replace an earlier sweep in ``out`` (its files only); or insist on continuing one
+        (an existing folder with the same spec is continued anyway, one with another spec
+        is refused).
     format
         ``"zarr"`` (``sweep.zarr``) or ``"netcdf"`` (``sweep.nc``).
     retries
