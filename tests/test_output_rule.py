@@ -166,7 +166,7 @@ def test_protected_paths_are_refused_before_anything_moves(here, nothing_moved, 
     out = {"~": str(root / "home"), "link": str(link)}.get(case, case)
     before = tree(root)
     line = error_line(runner.invoke(app, [*argv(command, here, out), "--overwrite"]))
-    if command in FOLDERS or case == "link":
+    if command in FOLDERS or case == "link":  # (a file command refuses a folder's suffix)
         assert PROTECTED[case] in line
     assert nothing_moved == [] and tree(root) == before
 
