@@ -12,6 +12,8 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli._common import (
+    committed,
+    out_option,
     print_json,
     print_table,
     reported,
@@ -120,7 +122,7 @@ def flow_state(cfg) -> dict[str, Any]:
 
 def flow(
     config: Annotated[Path, typer.Argument(metavar="CONFIG", help="TOML run configuration.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder to create.")],
+    out: Annotated[Path, out_option("Output folder to create.")],
     resolution: Annotated[int, typer.Option(min=20, max=1000, help="Grid points per axis.")] = 200,
     overwrite: Annotated[
         bool, typer.Option("--overwrite", help="Replace the output of an earlier run in OUT.")
@@ -136,15 +138,16 @@ def flow(
 
     with reported(), signals_as_exceptions():
         cfg = _body_config(config)
-        flow_ = cfg.flow if cfg.flow is not None else PotentialFlow(cfg.body.shape)
-        state = flow_state(cfg)
-        xi, xi_dot, pose, kappa, rho = (state["xi"], state["xi_dot"], state["pose"],
-                                        cfg.sleigh.kappa, cfg.sleigh.rho)  # fmt: skip
-        shape = cfg.body.shape
-        body_field = flow_.field(flow_grid(shape, resolution=resolution), xi, kappa, xi_dot, rho)
-        space_field = flow_.field(flow_grid(shape, pose, resolution=resolution), xi, kappa,
-                                  xi_dot, rho, pose)  # fmt: skip
         with output_folder(out, overwrite=overwrite, replaceable=FLOW_FILES) as folder:
+            flow_ = cfg.flow if cfg.flow is not None else PotentialFlow(cfg.body.shape)
+            state = flow_state(cfg)
+            xi, xi_dot, pose, kappa, rho = (state["xi"], state["xi_dot"], state["pose"],
+                                            cfg.sleigh.kappa, cfg.sleigh.rho)  # fmt: skip
+            shape = cfg.body.shape
+            body_field = flow_.field(flow_grid(shape, resolution=resolution), xi, kappa,
+                                     xi_dot, rho)  # fmt: skip
+            space_field = flow_.field(flow_grid(shape, pose, resolution=resolution), xi, kappa,
+                                      xi_dot, rho, pose)  # fmt: skip
             lines = Figure(figsize=(12.0, 5.5), layout="constrained")
             left, right = lines.subplots(1, 2)
             plot_streamlines(shape, body_field, left, relative=True)
@@ -172,6 +175,7 @@ def flow(
                        "boundary nodes": flow_.nodes, "error estimate": flow_.error,
                        "notes": list(cfg.notes)}  # fmt: skip
             write_json(folder / "summary.json", jsonable(summary))
+            committed()
     table = Table(title=f"hydrosleigh flow → {out}", show_header=False)
     table.add_row("files", Text(", ".join([*written, "summary.json"])))
     table.add_row("boundary nodes", Text(str(flow_.nodes)))
