@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import os
+import stat
 from numbers import Integral, Real
 
 import numpy as np
@@ -13,6 +15,20 @@ TINY = np.finfo(float).tiny
 SPD_MARGIN = 1e-12
 """Smallest eigenvalue that the unit-diagonal form ``S I S`` (``S = diag(I)^(-1/2)``) of a
 positive-definite matrix must keep: below it the matrix is singular to within rounding."""
+
+
+TOL_FLOOR = 1e-14
+"""The smallest relative tolerance a self-convergence estimate can reach: it is the
+difference of two results each rounded to about ``1e-15`` (a few ``eps``)."""
+
+LENGTHS = (1e-50, 1e50)
+"""The sizes a body may have: its added inertia grows as ``size^4`` and the sleigh's
+``D = J M - L2^2`` as ``size^6``, which must stay normal floats."""
+
+SLIVER = 1e-4
+"""The smallest ``area / size^2`` of a body (a 1 x 2.5e-5 rectangle): the flow solver needs
+panels about as fine as the thickness of a thinner one, more than 10^4 nodes, and its
+``24 N^2`` bytes are then over 2 GB."""
 
 
 def real(name: str, value) -> float:
@@ -33,6 +49,27 @@ def positive(name: str, value) -> float:
     value = real(name, value)
     if value <= 0.0:
         raise ValueError(f"{name} must be > 0, got {value}")
+    return value
+
+
+def tolerance(name: str, value) -> float:
+    """A relative tolerance in ``[TOL_FLOOR, 1)``: below the floor double precision cannot
+    reach it."""
+    value = positive(name, value)
+    if not TOL_FLOOR <= value < 1.0:
+        raise ValueError(
+            f"{name} must be in [{TOL_FLOOR:g}, 1) (double precision reaches no smaller "
+            f"relative error), got {value:g}"
+        )
+    return value
+
+
+def length(name: str, value) -> float:
+    """A length that sets a body's size: finite and in :data:`LENGTHS`."""
+    value = positive(name, value)
+    low, high = LENGTHS
+    if not low <= value <= high:
+        raise ValueError(f"{name} must be in [{low:g}, {high:g}] (a body's size), got {value:g}")
     return value
 
 
@@ -69,6 +106,20 @@ def times(name: str, value) -> np.ndarray:
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite, got {array[~np.isfinite(array)][0]}")
     return array
+
+
+def reals(name: str, value) -> np.ndarray:
+    """``value`` (a number or an array of any shape) as an array of real floats; not bool,
+    complex, strings or objects. Non-finite entries are left to the caller."""
+    if isinstance(value, str | bytes):
+        raise TypeError(f"{name} must be a real number or an array of them, got {value!r}")
+    array = numbers(name, value, "a real number or an array of them")
+    if array.dtype.kind == "c":
+        raise TypeError(f"{name} must be real, got dtype {array.dtype}")
+    try:
+        return array.astype(float)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got an integer too large for a float") from None
 
 
 def spd(name: str, matrix) -> np.ndarray:
@@ -136,3 +187,41 @@ def numbers(name: str, value, what: str) -> np.ndarray:
     if a.dtype.kind not in "iufc":
         raise TypeError(f"{name} must be {what}, got dtype {a.dtype}")
     return a
+
+
+def shape_scale(name: str, shape, solved: bool = True) -> None:
+    """Refuse a body ``shape`` whose size (half its bounding box's diagonal) is outside
+    :data:`LENGTHS`, or, when the flow solver is to solve it (``solved``), whose area is
+    below :data:`SLIVER` ``size^2``; ``name`` is what sets the geometry."""
+    size, area = shape.size, shape.area
+    low, high = LENGTHS
+    if not low <= size <= high:
+        raise ValueError(
+            f"{name}: the body's size (half its bounding box's diagonal) is {size:.3g}, outside "
+            f"[{low:g}, {high:g}] (its added inertia grows as size^4, D as size^6); rescale "
+            "the units"
+        )
+    if solved and not area >= SLIVER * size * size:
+        raise ValueError(
+            f"{name}: the body is a sliver: its area is {area / (size * size):.3g} size^2, "
+            f"below {SLIVER:g} size^2; the flow solver cannot resolve it: make it thicker"
+        )
+
+
+def regular_file(name: str, path, max_bytes: int) -> int:
+    """The size of the regular file ``path``, refused (naming ``name``) if it is a folder, a
+    FIFO, a device or a socket (that a read could wait on forever or never finish), or larger
+    than ``max_bytes``. Call it before opening the file."""
+    info = os.stat(path)
+    if not stat.S_ISREG(info.st_mode):
+        kind = ("a folder" if stat.S_ISDIR(info.st_mode) else
+                "a FIFO" if stat.S_ISFIFO(info.st_mode) else
+                "a device" if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode) else
+                "a socket" if stat.S_ISSOCK(info.st_mode) else "not a regular file")  # fmt: skip
+        raise ValueError(f"{name} {os.fspath(path)}: {kind}, not a regular file")
+    if info.st_size > max_bytes:
+        raise ValueError(
+            f"{name} {os.fspath(path)}: {info.st_size} bytes, more than the {max_bytes} "
+            "bytes such a file may have"
+        )
+    return info.st_size

@@ -25,6 +25,7 @@ from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
 
+from hydrosleigh.flow import ConvergenceError
 from hydrosleigh.integrate import IntegrationError
 from hydrosleigh.io import atomic_write
 
@@ -82,8 +83,9 @@ def fail(message: str, code: int = 2) -> NoReturn:
 @contextlib.contextmanager
 def reported(failures: tuple[type[BaseException], ...] = ()) -> Iterator[None]:
     """Turn every failure into one line on stderr: bad input exits 2, a failed run (an
-    :class:`~hydrosleigh.integrate.IntegrationError` or one of ``failures``) 1, an
-    interrupt 130 or 143; anything else is an internal error (a bug), exit 1."""
+    :class:`~hydrosleigh.integrate.IntegrationError`, a flow solver's
+    :class:`~hydrosleigh.flow.ConvergenceError` or one of ``failures``) 1, an interrupt 130
+    or 143; anything else is an internal error (a bug), exit 1."""
     try:
         yield
     except typer.Exit:
@@ -94,7 +96,7 @@ def reported(failures: tuple[type[BaseException], ...] = ()) -> Iterator[None]:
         fail("interrupted (SIGINT)", code=130)
     except Terminated:
         fail("terminated (SIGTERM)", code=143)
-    except IntegrationError as exc:
+    except (IntegrationError, ConvergenceError) as exc:
         fail(str(exc), code=1)
     except (ValueError, OSError, ImportError) as exc:
         fail(str(exc) or type(exc).__name__)

@@ -29,6 +29,12 @@ ProgressOpt = Annotated[
         show_default=False,
     ),
 ]
+MAX_FRAMES = 1000
+"""The work budget of ``hydrosleigh animate`` (``--max-frames``)."""
+SECONDS_PER_FRAME = 0.35
+"""About the time to draw and encode one frame (measured: 200 frames of a GIF in 72 s on a
+loaded two-core machine)."""
+
 OverwriteOpt = Annotated[
     bool, typer.Option("--overwrite", help="Replace the output of an earlier run.")
 ]
@@ -83,16 +89,26 @@ def animate(
     fps: Annotated[int, typer.Option(min=1, max=120, help="Frames per second.")] = 25,
     overwrite: OverwriteOpt = False,
     progress: ProgressOpt = None,
+    max_frames: Annotated[
+        int, typer.Option(min=2, help="Work budget: the most frames an animation may have.")
+    ] = MAX_FRAMES,
 ) -> None:
     """The body moving on the plane with its path, as a GIF (Pillow) or an MP4 (ffmpeg)."""
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
+    from hydrosleigh.integrate import WorkBudgetError
     from hydrosleigh.io import load_config, output_file
     from hydrosleigh.plotting.animation import trajectory_animation
 
     with reported(), signals_as_exceptions(), warnings.catch_warnings():
         # matplotlib warns when an animation it never drew is deleted (after a refusal)
         warnings.simplefilter("ignore")
+        if frames > max_frames:
+            raise WorkBudgetError(
+                f"--frames {frames} is about {frames * SECONDS_PER_FRAME:.0f} s of drawing "
+                f"(about {SECONDS_PER_FRAME} s a frame): more than --max-frames={max_frames}; "
+                "raise --max-frames"
+            )
         suffix = out.suffix.lower()
         if suffix not in (".gif", ".mp4"):
             raise ValueError(f"--out must end in .gif or .mp4, got {out.name!r}")

@@ -25,6 +25,7 @@ from rich.text import Text
 
 from hydrosleigh.cli._common import fail, print_table, reported, signals_as_exceptions, write_png
 from hydrosleigh.sweep.engine import progress_bar
+from hydrosleigh.sweep.spec import DEFAULT_MAX_POINTS, check_budget
 
 __all__ = ["atlas", "register", "sweep"]
 
@@ -38,6 +39,8 @@ WorkersOpt = Annotated[
 OverwriteOpt = Annotated[
     bool, typer.Option("--overwrite", help="Replace an existing output folder.")
 ]
+MAP_SECONDS_PER_POINT = 2.5e-6
+"""About the time of one point of the atlas's region map (measured: 3200^2 in 25 s)."""
 
 
 @contextlib.contextmanager
@@ -102,12 +105,19 @@ def sweep(
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue the sweep in the output folder.")
     ] = False,
+    max_points: Annotated[
+        int, typer.Option(min=1, help="Work budget: the most points the sweep may have.")
+    ] = DEFAULT_MAX_POINTS,
 ) -> None:
     """Run a parameter sweep; write the dataset (zarr or netCDF) into the output folder."""
+    from hydrosleigh.io.sweep_config import load_sweep
     from hydrosleigh.sweep import run
 
     start = time.perf_counter()
     with _reported():
+        spec_path, spec = spec, load_sweep(spec)
+        check_budget(spec.size, spec.seconds(), max_points, "--max-points",
+                     f"the sweep {spec_path.name}")  # fmt: skip
         with _Bar() as bar:
             ds = run(
                 spec, out, backend=backend.value, workers=workers, scheduler=scheduler,
@@ -177,6 +187,9 @@ def atlas(
     backend: BackendOpt = Backend.serial,
     workers: WorkersOpt = None,
     overwrite: OverwriteOpt = False,
+    max_points: Annotated[
+        int, typer.Option(min=1, help="Work budget: the most points of the atlas's sweeps.")
+    ] = DEFAULT_MAX_POINTS,
 ) -> None:
     """The design atlas of a configuration: region map, rotation and design maps (PNG, netCDF)."""
     from matplotlib.figure import Figure
@@ -192,9 +205,13 @@ def atlas(
         cfg = load_config(config)
         doc = tomllib.loads(config.read_text(encoding="utf-8"))
         specs = _atlas_sweeps(doc, resolution, fraction)
+        n = 8 * resolution  # the region map is n x n
+        points = n * n + sum(spec.size for spec in specs.values())
+        seconds = n * n * MAP_SECONDS_PER_POINT + sum(spec.seconds() for spec in specs.values())
+        check_budget(points, seconds, max_points, "--max-points",
+                     f"--resolution {resolution}: the atlas")  # fmt: skip
         with output_folder(out, overwrite=overwrite) as folder:
             wx, wy = phase_window(cfg.sleigh)
-            n = 8 * resolution
             data = {"region-map": region_map(cfg.sleigh, np.linspace(-wx, wx, n),
                                              np.linspace(-wy, wy, n))}  # fmt: skip
             for name, spec in specs.items():

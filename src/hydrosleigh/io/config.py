@@ -24,7 +24,7 @@ import numpy as np
 import scipy
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow import PotentialFlow
+from hydrosleigh.flow import ConvergenceError, PotentialFlow
 from hydrosleigh.integrate import (
     DEFAULT_MAX_SAMPLES,
     DEFAULT_MAX_STEPS,
@@ -205,9 +205,11 @@ def _text(name: str, value) -> str:
 
 
 def _rows(name: str, value) -> list:
+    """Rows of real numbers (a string or a boolean among them is refused, not converted)."""
     if not isinstance(value, list) or not all(isinstance(v, list) for v in value):
         raise TypeError(f"{name} must be a list of rows [[...], ...], got {value!r}")
-    return value
+    return [[check.real(f"{name}[{i}][{j}]", v) for j, v in enumerate(row)]
+            for i, row in enumerate(value)]  # fmt: skip
 
 
 def _kappa(name: str, value) -> float | str:
@@ -218,16 +220,33 @@ def _kappa(name: str, value) -> float | str:
     return check.real(name, value)
 
 
+MAX_POINTS = 20_000
+"""The most points a measured outline (``[body] file``) may have: its checks and the flow
+solver's polygon of it grow with the points (``4 n`` of them), and the solver uses at most
+2048 nodes anyway."""
+
+MAX_POINTS_BYTES = 100 * MAX_POINTS
+"""The largest points file read: 100 bytes a row (two numbers of 17 digits, comments)."""
+
+
 def read_points(path: str | PathLike[str]) -> np.ndarray:
     """The points of a measured outline: a CSV file of columns ``x, y`` (an optional header
-    line, comma-separated), as complex numbers."""
+    line, comma-separated, ``#`` comments), as complex numbers; at most :data:`MAX_POINTS`
+    rows and :data:`MAX_POINTS_BYTES` bytes, refused from the file's size before it is
+    read, and only a regular file (a FIFO or a device could never end)."""
     try:
+        check.regular_file("[body] file", path, MAX_POINTS_BYTES)
         with open(path, encoding="utf-8") as f:
             rows = [line.strip() for line in f if line.strip() and not line.startswith("#")]
     except UnicodeDecodeError as exc:
-        raise ConfigError(f"{path}: not UTF-8 text ({exc.reason})") from None
+        raise ConfigError(f"[body] file {path}: not UTF-8 text ({exc.reason})") from None
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
     if rows and not rows[0][0].isdigit() and rows[0][0] not in "+-.":
         rows = rows[1:]  # a header line such as "x,y"
+    if len(rows) > MAX_POINTS:
+        raise ConfigError(f"[body] file {path}: {len(rows)} points, more than {MAX_POINTS}; "
+                          "thin the outline out")  # fmt: skip
     points = []
     for number, line in enumerate(rows, 1):
         cells = [c.strip() for c in line.split(",")]
@@ -235,7 +254,7 @@ def read_points(path: str | PathLike[str]) -> np.ndarray:
             x, y = (float(c) for c in cells)
         except ValueError:
             raise ConfigError(
-                f"{path}: row {number} must be two numbers x, y, got {line!r}"
+                f"[body] file {path}: row {number} must be two numbers x, y, got {line!r}"
             ) from None
         points.append(complex(x, y))
     return np.array(points, dtype=complex)
@@ -254,17 +273,17 @@ SHAPES: dict[str, _Shape] = {
         Path(t["file"]) if base is None else base / t["file"]))),
     "fourier": ({"modes": (_rows, True)}, lambda t, _: FourierCurve(t["modes"])),
     "joukowski": (
-        {"centre": (check.point, True), "scale": (check.positive, False)},
+        {"centre": (check.point, True), "scale": (check.length, False)},
         lambda t, _: JoukowskiFoil(complex(*t["centre"]), t.get("scale", 1.0)),
     ),
     "karman-trefftz": (
-        {"centre": (check.point, True), "scale": (check.positive, False),
+        {"centre": (check.point, True), "scale": (check.length, False),
          "trailing_edge_angle": (check.real, True)},
         lambda t, _: KarmanTrefftzFoil(complex(*t["centre"]), t.get("scale", 1.0),
                                        t["trailing_edge_angle"]),
     ),
     "naca": (
-        {"digits": (_text, True), "chord": (check.positive, False)},
+        {"digits": (_text, True), "chord": (check.length, False)},
         lambda t, _: Naca4(t["digits"], t.get("chord", 1.0)),
     ),
 }  # fmt: skip
@@ -290,7 +309,7 @@ _BODY: _Schema = {
     "inertia": (check.positive, False),
     "centre_of_mass": (check.point, False),
     "nodes": (lambda name, value: check.count(name, value, minimum=32), False),
-    "tolerance": (check.positive, False),
+    "tolerance": (check.tolerance, False),
 }
 _FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True)}
 _FLUID: _Schema = {"rho": (check.positive, True), "kappa": (_kappa, True)}
@@ -376,11 +395,19 @@ def _shape_and_flow(name: str, table: dict, base: Path | None, kutta: bool, solv
         return _SOLVED[key]
     try:
         shape = SHAPES[name][1](table, base)
+        solved = not isinstance(shape, Ellipse) or kutta
+        check.shape_scale(f"[body] {', '.join(SHAPES[name][0])}", shape, solved=solved)
     except (TypeError, ValueError) as exc:
-        raise ConfigError(f"[body] {exc}") from None
+        raise ConfigError(f"[body] {exc}" if not str(exc).startswith("[") else str(exc)) from None
     flow = None
-    if not isinstance(shape, Ellipse) or kutta:
-        flow = _build("body", PotentialFlow, shape, **solver)
+    if solved:
+        try:
+            flow = _build("body", PotentialFlow, shape, **solver)
+        except ConvergenceError as exc:
+            raise ConvergenceError(
+                f"[body] {exc} (in the configuration: raise [body] tolerance, now "
+                f"{solver['tol']:g}, or set [body] nodes)"
+            ) from None
     _SOLVED[key] = (shape, flow)
     while len(_SOLVED) > _SOLVED_MAX:
         _SOLVED.popitem(last=False)
@@ -499,6 +526,10 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
     """
     if not isinstance(path, str | PathLike):
         raise TypeError(f"path must be a str or a path, got {type(path).__name__}")
+    try:
+        check.regular_file("the configuration", path, MAX_CONFIG_BYTES)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
     with open(path, "rb") as f:
         data = f.read(MAX_CONFIG_BYTES + 1)
     if len(data) > MAX_CONFIG_BYTES:

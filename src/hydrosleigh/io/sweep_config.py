@@ -29,7 +29,8 @@ import os
 import tomllib
 from pathlib import Path
 
-from hydrosleigh.io.config import ConfigError
+from hydrosleigh import _validate as check
+from hydrosleigh.io.config import MAX_CONFIG_BYTES, ConfigError
 
 __all__ = ["load_sweep", "load_sweep_text"]
 
@@ -90,7 +91,7 @@ def _spec_from_document(doc: dict, folder: Path):
         if not isinstance(path, str):
             raise ConfigError(f"[sweep] config must be a file name, got {path!r}")
         try:
-            doc = tomllib.loads((folder / path).read_text(encoding="utf-8"))
+            doc = tomllib.loads(_read(folder / path, "[sweep] config"))
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"[sweep] config {path}: invalid TOML: {exc}") from None
         folder = (folder / path).parent
@@ -147,4 +148,16 @@ def load_sweep(path: str | os.PathLike[str]):
         If a file cannot be read.
     """
     path = Path(path)
-    return load_sweep_text(path.read_text(encoding="utf-8"), path.parent)
+    return load_sweep_text(_read(path, "the sweep"), path.parent)
+
+
+def _read(path: Path, name: str) -> str:
+    """The text of a regular file of at most :data:`~hydrosleigh.io.config.MAX_CONFIG_BYTES`
+    (a FIFO or a device is refused before it is opened)."""
+    try:
+        check.regular_file(name, path, MAX_CONFIG_BYTES)
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{name} {path}: not UTF-8 text ({exc.reason})") from None
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None

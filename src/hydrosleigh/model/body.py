@@ -53,6 +53,7 @@ class Body:
     def __post_init__(self) -> None:
         if not isinstance(self.shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {self.shape!r}")
+        check.shape_scale("shape", self.shape, solved=False)
         object.__setattr__(self, "mass", check.positive("mass", self.mass))
         object.__setattr__(self, "inertia", check.positive("inertia", self.inertia))
         object.__setattr__(
@@ -128,7 +129,8 @@ def fluid_coefficients(shape: Shape, *, nodes: int | None = None, tol: float = 1
     if flow is None and isinstance(shape, Ellipse):
         return ellipse_added_inertia(shape.A, shape.B, 1.0), 0j
     if flow is None:
-        flow = PotentialFlow(shape, nodes=nodes, tol=tol)
+        check.shape_scale("shape", shape)
+        flow = PotentialFlow(shape, nodes=nodes, tol=check.tolerance("tol", tol))
     elif flow.shape is not shape:
         raise ValueError("flow: the solved flow is of another shape")
     return flow.added_inertia(1.0), complex(flow.centre_of_circulation)

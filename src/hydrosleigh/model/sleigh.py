@@ -15,6 +15,8 @@ from hydrosleigh.shapes import Ellipse
 
 __all__ = ["Sleigh"]
 
+EPS = float(np.finfo(float).eps)
+
 
 @dataclass(frozen=True)
 class Sleigh:
@@ -197,6 +199,16 @@ class Sleigh:
             finite = bool(np.all(np.isfinite(tensor))) and math.isfinite(alpha + beta)
         except OverflowError:
             finite = False
+        fluid_mass = rho * body.shape.area  # of the fluid the body displaces
+        light = {"mass": (body.mass, fluid_mass),
+                 "inertia": (body.inertia, fluid_mass * body.shape.size**2)}  # fmt: skip
+        for name, (value, scale) in light.items():
+            if finite and value < EPS * scale:
+                raise ValueError(
+                    f"the body's {name}={value!r} is below eps = {EPS:.3g} times the fluid's "
+                    f"({scale:.3g}, from rho={rho!r} and the shape): it would be lost in "
+                    f"rounding; give {name} >= {EPS * scale:.3g} or rescale the units"
+                )
         if not finite or body.mass < check.TINY:
             given = {"mass": body.mass, "inertia": body.inertia, "size": body.shape.size,
                      "contact": body.contact, "rho": rho, "kappa": kappa}  # fmt: skip
@@ -261,7 +273,12 @@ class Sleigh:
             contact=contact,
             angle=angle,
         )
-        return cls.from_body(body, rho=rho, kappa=kappa)  # fmt: skip
+        try:
+            return cls.from_body(body, rho=rho, kappa=kappa)
+        except ValueError as exc:
+            if density is None:
+                raise
+            raise ValueError(f"{exc} (the mass is density * pi A B, density={density!r})") from None
 
     # ---- derived quantities ---------------------------------------------------------------
     @property

@@ -58,9 +58,7 @@ class KarmanTrefftzFoil(Shape):
     def __post_init__(self) -> None:
         centre = _complex("centre", self.centre)
         object.__setattr__(self, "centre", centre)
-        object.__setattr__(self, "scale", check.positive("scale", self.scale))
-        if self.scale > 1e50:
-            raise ValueError(f"scale must be <= 1e50, got {self.scale}")
+        object.__setattr__(self, "scale", check.length("scale", self.scale))
         tau = check.real("trailing_edge_angle", self.trailing_edge_angle)
         if not 0.0 <= tau < math.pi:
             raise ValueError(f"trailing_edge_angle must be in [0, pi), got {tau}")
@@ -206,9 +204,7 @@ class Naca4(Shape):
             raise ValueError(f"digits: the thickness (last two digits) must be > 0, got {d!r}")
         if d[0] != "0" and d[1] == "0":
             raise ValueError(f"digits: a cambered section needs the camber position > 0: {d!r}")
-        object.__setattr__(self, "chord", check.positive("chord", self.chord))
-        if self.chord > 1e50:
-            raise ValueError(f"chord must be <= 1e50, got {self.chord}")
+        object.__setattr__(self, "chord", check.length("chord", self.chord))
         self._check_boundary()
 
     @property

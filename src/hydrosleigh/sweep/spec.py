@@ -73,6 +73,17 @@ _NAME = re.compile(r"^([a-z_]+)\.([A-Za-z_0-9]+)(?:\[([01])\])?$")
 MAX_POINTS = 2**48
 """No sweep has more points than this (the disk-space check usually refuses far fewer)."""
 
+DEFAULT_MAX_POINTS = 1_000_000
+"""The work budget of ``hydrosleigh sweep`` and ``atlas`` (``--max-points``): at most this
+many points."""
+
+EPS = float(np.finfo(float).eps)
+_COST = {"sleigh": 1, "state": 1, "region": 16, "analysis": 128}
+"""Relative cost of a point of each evaluator group: ``2**16 / cost`` points are about a
+second of work on one core."""
+SECONDS_PER_DESIGN = 1e-3
+"""About the time to build one design (its configuration and sleigh): measured 1 ms."""
+
 
 def parse_parameter(name: str) -> tuple[str, str, int | None]:
     """``"fin.contact[1]" -> ("fin", "contact", 1)``; refuses names no sweep can vary."""
@@ -141,8 +152,18 @@ class Axis:
             raise TypeError(f"{where}: log must be true or false")
         if self.log and (self.start <= 0 or self.stop <= 0):
             raise ValueError(f"{where}: a log axis needs start, stop > 0")
-        if num > 1 and not np.all(np.diff(self.array()) != 0):
+        if num > 1 and not self._distinct():
             raise ValueError(f"{where}: the {num} points are not distinct in floating point")
+
+    def _distinct(self) -> bool:
+        """Whether the ``num`` points are distinct in floating point, from their spacing
+        (without computing them): it must exceed four rounding units of the largest."""
+        start, stop, steps = self.start, self.stop, self.num - 1
+        if self.log:
+            ratio = abs(math.log(stop / start)) / steps  # relative spacing of the points
+            return ratio > 4 * EPS
+        spacing = abs(stop / steps - start / steps)
+        return spacing > 4 * EPS * max(abs(start), abs(stop))
 
     def __len__(self) -> int:
         return len(self.values) if self.values is not None else self.num
@@ -217,10 +238,26 @@ class Sample:
         return low + (high - low) * u
 
 
+def check_budget(
+    points: int, seconds: float, max_points: int, option: str = "max_points",
+    what: str = "the sweep",
+) -> None:  # fmt: skip
+    """Refuse (:class:`~hydrosleigh.integrate.WorkBudgetError`) work of more than
+    ``max_points`` points, with the estimate ``seconds`` (see :meth:`SweepSpec.seconds`) and
+    the ``option`` that allows more; before any work or memory is spent on the points."""
+    from hydrosleigh.integrate.budget import WorkBudgetError
+
+    max_points = check.count(option, max_points)
+    if points > max_points:
+        raise WorkBudgetError(
+            f"{what} has {points} points, about {seconds:.3g} s on one core: more than "
+            f"{option}={max_points}; raise {option}"
+        )
+
+
 def default_chunk(quantities: Sequence[str]) -> int:
     """Points per chunk: about a second of work per chunk on one core."""
-    cost = {"sleigh": 1, "state": 1, "region": 16, "analysis": 128}
-    return 2**16 // max(cost[QUANTITIES[q].group] for q in quantities)
+    return 2**16 // max(_COST[QUANTITIES[q].group] for q in quantities)
 
 
 @dataclass(frozen=True)
@@ -298,6 +335,20 @@ class SweepSpec:
     def size(self) -> int:
         """Number of points."""
         return math.prod(self.shape)
+
+    @property
+    def designs(self) -> int:
+        """Number of distinct designs (configurations) the points need, at most."""
+        if self.sample is not None:
+            swept = any(not p.startswith("initial.") for p in self.parameters)
+            return self.sample.count if swept else 1
+        return math.prod(len(a) for a in self.grid if not a.name.startswith("initial."))
+
+    def seconds(self) -> float:
+        """About how long the sweep takes on one core (an estimate from the cost of its
+        quantities' group and of its designs, to within a factor of a few)."""
+        per_point = _COST[self.group_cost()] / 2**16
+        return self.size * per_point + self.designs * SECONDS_PER_DESIGN
 
     @property
     def n_chunks(self) -> int:
