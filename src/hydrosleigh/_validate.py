@@ -208,10 +208,10 @@ def shape_scale(name: str, shape, solved: bool = True) -> None:
         )
 
 
-def regular_file(name: str, path, max_bytes: int) -> int:
+def regular_file(name: str, path, max_bytes: int | None = None) -> int:
     """The size of the regular file ``path``, refused (naming ``name``) if it is a folder, a
     FIFO, a device or a socket (that a read could wait on forever or never finish), or larger
-    than ``max_bytes``. Call it before opening the file."""
+    than ``max_bytes`` (if given). Call it before opening the file."""
     info = os.stat(path)
     if not stat.S_ISREG(info.st_mode):
         kind = ("a folder" if stat.S_ISDIR(info.st_mode) else
@@ -219,7 +219,7 @@ def regular_file(name: str, path, max_bytes: int) -> int:
                 "a device" if stat.S_ISCHR(info.st_mode) or stat.S_ISBLK(info.st_mode) else
                 "a socket" if stat.S_ISSOCK(info.st_mode) else "not a regular file")  # fmt: skip
         raise ValueError(f"{name} {os.fspath(path)}: {kind}, not a regular file")
-    if info.st_size > max_bytes:
+    if max_bytes is not None and info.st_size > max_bytes:
         raise ValueError(
             f"{name} {os.fspath(path)}: {info.st_size} bytes, more than the {max_bytes} "
             "bytes such a file may have"

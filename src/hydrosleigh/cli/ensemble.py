@@ -12,10 +12,45 @@ from rich.text import Text
 
 from hydrosleigh.cli._common import print_table, reported, signals_as_exceptions
 
-__all__ = ["MAX_VALUES", "ensemble", "register"]
+__all__ = ["ensemble", "register"]
 
-MAX_VALUES = 100_000_000
-"""The most numbers (states x samples x 5) one output file may hold (800 MB)."""
+def _read_initial(path: Path, samples: int) -> np.ndarray:
+    """The states of the ``.npy`` file ``path``, checked from its header before the data is
+    read: a regular file, not a ``.npz`` archive nor a pickle, an array of real numbers (float
+    or integer) of shape ``(n, 5)`` or ``(n, 6)``, as long as its header says, and a result of
+    ``n x samples`` states within :data:`~hydrosleigh.integrate._ensemble.MAX_VALUES`."""
+    from hydrosleigh import _validate as check
+    from hydrosleigh.integrate._ensemble import MAX_VALUES, check_result_size
+
+    name = f"--initial {path}"
+    size = check.regular_file("--initial", path)
+    fmt = np.lib.format
+    with open(path, "rb") as f:
+        if f.read(4) == b"PK\x03\x04":
+            raise ValueError(f"{name}: a .npz archive; give one array as a .npy file "
+                             "(numpy.save)")  # fmt: skip
+        f.seek(0)
+        try:
+            version = fmt.read_magic(f)
+            read = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
+            shape, _, dtype = read(f)
+        except ValueError as exc:
+            raise ValueError(f"{name}: not a .npy array ({exc})") from None
+        if dtype.hasobject:
+            raise ValueError(f"{name}: holds Python objects (a pickle), which are never loaded")
+        if dtype.kind not in "iuf" or dtype.fields is not None or dtype.subdtype is not None:
+            raise ValueError(f"{name}: must hold real numbers (float or integer), got dtype "
+                             f"{dtype}")  # fmt: skip
+        if len(shape) != 2 or shape[1] not in (5, 6):
+            raise ValueError(f"{name}: must have shape (n, 5) (omega, v1, theta, x, y) or "
+                             f"(n, 6) with v2 last, got shape {shape}")  # fmt: skip
+        check_result_size(shape[0], samples, MAX_VALUES, "split --initial or lower --samples")
+        expected = f.tell() + shape[0] * shape[1] * dtype.itemsize
+        if size != expected:
+            raise ValueError(f"{name}: {size} bytes, but its header describes {expected}: "
+                             "truncated or not written by numpy.save")  # fmt: skip
+        f.seek(0)
+        return fmt.read_array(f, allow_pickle=False)
 
 
 def ensemble(
@@ -46,16 +81,10 @@ def ensemble(
         if out.suffix != ".npy":
             raise ValueError(f"--out must be a .npy file, got {out.name!r}")
         cfg = load_config(config)
-        try:
-            states = np.load(initial, allow_pickle=False)
-        except (ValueError, EOFError) as exc:
-            raise ValueError(f"--initial {initial}: not a .npy array ({exc})") from None
         if samples == 1:
             raise ValueError("--samples must be 0 (the final states) or at least 2")
-        rows = states.shape[0] if states.ndim else 0
-        if rows * max(samples, 1) * 5 > MAX_VALUES:
-            raise ValueError(f"the result would hold {rows * max(samples, 1) * 5} numbers, more "
-                             f"than {MAX_VALUES}: split --initial or lower --samples")  # fmt: skip
+        states = _read_initial(initial, samples)
+        rows = states.shape[0]
         r = cfg.run
         rtol = max(r.rtol, 100 * np.finfo(float).eps)  # scipy's floor, as simulate
         t_eval = np.linspace(0.0, r.t_final, samples) if samples else None

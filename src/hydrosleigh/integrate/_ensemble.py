@@ -15,13 +15,16 @@ from hydrosleigh import _validate as check
 from hydrosleigh._threads import ONE_AT_A_TIME
 from hydrosleigh.model.sleigh import Sleigh
 
-__all__ = ["ENSEMBLE_SYSTEMS", "EnsembleError", "ensemble"]
+__all__ = ["ENSEMBLE_SYSTEMS", "MAX_VALUES", "EnsembleError", "check_result_size", "ensemble"]
 
 ENSEMBLE_SYSTEMS = ("reduced", "constrained")
 """Systems that :func:`ensemble` integrates."""
 
 CHUNK = 1 << 14
 """Trajectories handed to the compiled kernel at a time."""
+
+MAX_VALUES = 100_000_000
+"""The most numbers (states x times x 5) a result may hold by default (800 MB)."""
 
 _RTOL_MIN = 100 * np.finfo(float).eps  # scipy's floor for rtol
 _FAILURES = {
@@ -62,6 +65,7 @@ def ensemble(
     t_eval=None,
     system: str = "reduced",
     max_steps: int = 10_000_000,
+    max_values: int = MAX_VALUES,
 ) -> np.ndarray:
     """Integrate many initial states of the sleigh over ``[0, t_final]``.
 
@@ -91,6 +95,9 @@ def ensemble(
         Steps one trajectory may take (the reference sleigh needs about 3 a time unit at
         ``rtol=1e-10``); a guard against states so large that their motion is too fast to
         follow.
+    max_values
+        The memory budget: the most numbers the result may hold (8 bytes each); a larger
+        result is refused before any memory is taken.
 
     Returns
     -------
@@ -113,7 +120,7 @@ def ensemble(
     """
     run = _integrate(
         sleigh, y0, t_final, rtol=rtol, atol=atol, t_eval=t_eval, system=system,
-        max_steps=max_steps,
+        max_steps=max_steps, max_values=max_values,
     )  # fmt: skip
     failed = np.flatnonzero(run.status)
     if failed.size:
@@ -135,7 +142,21 @@ class _Run(NamedTuple):
     t_reached: np.ndarray
 
 
-def _integrate(sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps) -> _Run:
+def check_result_size(states: int, times: int, max_values: int, hint: str) -> None:
+    """Refuse (:class:`~hydrosleigh.integrate.WorkBudgetError`) a result of ``states x
+    max(times, 1) x 5`` numbers above ``max_values``, with its size and ``hint`` (what allows
+    more), before its memory is taken."""
+    from hydrosleigh.integrate.budget import WorkBudgetError
+
+    values = states * max(times, 1) * 5
+    if values > max_values:
+        raise WorkBudgetError(
+            f"the result would hold {values} numbers ({values * 8 / 2**30:.3g} GiB), more "
+            f"than {max_values}: {hint}"
+        )
+
+
+def _integrate(sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values) -> _Run:
     """Validate everything, then run the compiled kernel chunk by chunk."""
     if not isinstance(sleigh, Sleigh):
         raise TypeError(f"sleigh must be a hydrosleigh.Sleigh, got {type(sleigh).__name__}")
@@ -153,6 +174,9 @@ def _integrate(sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps) ->
         raise TypeError(f"max_steps must be an integer, got {max_steps!r}")
     if not 1 <= max_steps < 2**63:
         raise ValueError(f"max_steps must be >= 1 (and < 2**63), got {max_steps}")
+    check_result_size(states.shape[0], times.size, check.count("max_values", max_values),
+                      "integrate fewer states (y0) or times (t_eval) at a time, or raise "
+                      "max_values")  # fmt: skip
 
     from hydrosleigh.integrate import _dop853  # loads numba
 
