@@ -73,6 +73,32 @@ def length(name: str, value) -> float:
     return value
 
 
+def complex_number(name: str, value) -> complex:
+    """``value`` (a real or complex number, not a bool) as a finite complex number."""
+    if isinstance(value, bool) or not isinstance(value, complex | Real | np.number):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
+    try:
+        value = complex(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got an integer too large for a float") from None
+    if not (math.isfinite(value.real) and math.isfinite(value.imag)):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return value
+
+
+MAX_NODES = 8192
+"""The most boundary nodes a flow may be solved with: its ``24 N^2`` bytes are 1.6 GB."""
+
+
+def nodes(name: str, value) -> int:
+    """A number of boundary nodes of the flow solver: an integer in ``[32, MAX_NODES]``."""
+    value = count(name, value, minimum=32)
+    if value > MAX_NODES:
+        raise ValueError(f"{name} must be <= {MAX_NODES} (the solver takes 24 {name}^2 bytes), "
+                         f"got {value}")  # fmt: skip
+    return value
+
+
 def positive_or_inf(name: str, value) -> float:
     """``value`` as a float that is > 0, ``inf`` allowed (e.g. an unbounded step)."""
     if isinstance(value, Real | np.floating) and value == math.inf:

@@ -9,10 +9,11 @@ from fractions import Fraction
 
 import numpy as np
 
+from hydrosleigh import _validate as check
 from hydrosleigh.analysis.level import LevelFrame
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function
 from hydrosleigh.integrate.state import State
-from hydrosleigh.model.sleigh import Sleigh
+from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
 __all__ = [
     "CRITICAL_RTOL",
@@ -43,13 +44,21 @@ class Regime(enum.Enum):
 
 
 def state_energy(sleigh: Sleigh, omega: float, v1: float) -> float:
-    """Reduced energy ``H(omega, v1)``."""
-    return float(energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2))
+    """Reduced energy ``H(omega, v1)``; velocities whose energy overflows are refused."""
+    sleigh = as_sleigh(sleigh)
+    omega, v1 = check.real("omega", omega), check.real("v1", v1)
+    h = float(energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2))
+    if not math.isfinite(h):
+        raise ValueError(
+            f"omega, v1 are too large: their energy H overflows (omega={omega!r}, v1={v1!r})"
+        )
+    return h
 
 
 def state_at_energy(sleigh: Sleigh, h: float, angle: float):
     """The state with ``(omega, v1)`` along ``(cos angle, sin angle)`` and energy ``h``."""
-    if not (h >= 0.0 and math.isfinite(h)):
+    h, angle = check.real("h", h), check.real("angle", angle)
+    if not h >= 0.0:
         raise ValueError(f"h must be a finite energy >= 0, got {h}")
     d = np.array([math.cos(angle), math.sin(angle)])
     scale = math.sqrt(h / state_energy(sleigh, d[0], d[1]))
@@ -63,7 +72,8 @@ def regime(sleigh: Sleigh, h: float) -> Regime:
     With ``alpha = 0`` too every state is an equilibrium; then ``h0 = 0`` and levels
     ``h > 0`` are reported supercritical.
     """
-    if not (h >= 0.0 and math.isfinite(h)):
+    sleigh, h = as_sleigh(sleigh), check.real("h", h)
+    if not h >= 0.0:
         raise ValueError(f"h must be a finite energy >= 0, got {h}")
     h0 = sleigh.h0
     if math.isinf(h0):
@@ -118,7 +128,7 @@ def equilibria(sleigh: Sleigh, h: float) -> tuple[Equilibrium, ...]:
     ``sin psi = sqrt(c^2 - a^2) / c`` takes ``c^2 - a^2 = 2 E (h - h0) / D`` in exact rational
     arithmetic, so that the two stay accurate however close ``h`` is to ``h0``.
     """
-    kind = regime(sleigh, h)
+    kind, h = regime(sleigh, h), check.real("h", h)
     if kind is Regime.SUBCRITICAL or sleigh.E == 0.0:
         return ()
     if kind is Regime.CRITICAL:
@@ -156,6 +166,8 @@ def linearization(sleigh: Sleigh, omega: float, v1: float) -> tuple[np.ndarray, 
     ``f = (L2 omega - M v1, J omega - L2 v1)``: one eigenvalue is 0 (along the line), the
     other ``n . f / D`` is negative at the stable equilibrium.
     """
+    state_energy(sleigh, omega, v1)  # checks the arguments
+    omega, v1 = float(omega), float(v1)
     J, M, L1, L2, Z, ra = sleigh.reduced_args
     D = sleigh.D
     s = float(equilibrium_function(omega, v1, L1, Z, ra))

@@ -41,7 +41,7 @@ from hydrosleigh.analysis.energies import (
 )
 from hydrosleigh.analysis.level import LevelFrame
 from hydrosleigh.analysis.path import ContactPath, integrate_uniform
-from hydrosleigh.integrate.state import as_state
+from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
 
@@ -389,15 +389,23 @@ def _log_cosh(y):
     return y + np.log1p(np.exp(-2.0 * y)) - math.log(2.0)
 
 
+def reduced_state(initial) -> State:
+    """``initial`` as a :class:`~hydrosleigh.State` of the reduced system: ``v2 = 0`` (the
+    fin's constraint), or a ``ValueError``."""
+    st = as_state(initial)
+    if st.v2 != 0.0:
+        raise ValueError(f"initial: the reduced system needs v2 = 0 (the fin's constraint), "
+                         f"got v2={st.v2}")  # fmt: skip
+    return st
+
+
 def exact_solution(sleigh: Sleigh, initial) -> ExactSolution:
     """The closed-form solution through ``initial`` (a State or ``(omega, v1, theta, x, y)``).
 
     Covers every case: ``h = 0`` (rest), a point on ``ell`` (relative equilibrium),
     ``alpha = 0``, ``Z = 0``, ``L1 = 0``, ``Z = L1 = 0`` (harmonic), and the three regimes.
     """
-    st = as_state(initial)
-    if st.v2 != 0.0:
-        raise ValueError(f"the reduced system needs v2 = 0, got v2={st.v2}")
+    st = reduced_state(initial)
     h = state_energy(sleigh, st.omega, st.v1)
     a = sleigh.rho_alpha
     s0, gap = _exact_invariants(sleigh, st.omega, st.v1)

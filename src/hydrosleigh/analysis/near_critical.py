@@ -14,14 +14,19 @@ from fractions import Fraction
 
 import numpy as np
 
+from hydrosleigh import _validate as check
 from hydrosleigh.analysis.planar import delta_theta
-from hydrosleigh.model.sleigh import Sleigh
+from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
 __all__ = ["energies_with_rotation", "energy_for_delta_theta"]
+
+MAX_COUNT = 10**6
+"""The most energies :func:`energies_with_rotation` returns at once."""
 
 
 def _gain(sleigh: Sleigh) -> float:
     """``K``: ``Delta theta = K (1 - sqrt(h0 / (h0 - h)))``."""
+    sleigh = as_sleigh(sleigh)
     if sleigh.rho_alpha == 0.0 or sleigh.E == 0.0:
         raise ValueError("Delta theta is constant here (alpha = 0 or Z = L1 = 0)")
     P = sleigh.M * sleigh.L1 + sleigh.L2 * sleigh.Z
@@ -38,12 +43,12 @@ def energy_for_delta_theta(sleigh: Sleigh, target):
     precision for small targets.
     """
     k = _gain(sleigh)
-    q = np.asarray(target, dtype=float) / k
+    q = check.reals("target", target) / k
     if np.any(~np.isfinite(q)) or np.any(q > 0):
         raise ValueError(
             f"target must be finite with the sign of Delta theta ({'-' if k > 0 else '+'}) here"
         )
-    return sleigh.h0 * (-q) * (2.0 - q) / (1.0 - q) ** 2
+    return sleigh.h0 * (-q / (1.0 - q)) * ((2.0 - q) / (1.0 - q))  # each factor <= 1, < 2
 
 
 def energies_with_rotation(
@@ -55,13 +60,17 @@ def energies_with_rotation(
     A rational ``rotation = p/q`` gives periodic motion, an integer gives unbounded (or
     periodic) motion, an irrational number quasi-periodic motion (Theorem 3.1).
     """
-    if not (0.0 < delta <= sleigh.h0):
-        raise ValueError(f"delta must satisfy 0 < delta <= h0 = {sleigh.h0}, got {delta}")
-    if count < 1:
-        raise ValueError(f"count must be >= 1, got {count}")
+    delta, count = check.real("delta", delta), check.count("count", count)
+    if count > MAX_COUNT:
+        raise ValueError(f"count must be <= {MAX_COUNT}, got {count}")
+    rotation = check.real("rotation", rotation)
+    h0 = as_sleigh(sleigh).h0
+    if not (h0 - delta < h0 and delta <= h0):  # h0 - delta is a float below h0
+        raise ValueError(f"delta must satisfy 0 < delta <= h0 = {h0} and h0 - delta < h0 in "
+                         f"floating point, got {delta}")  # fmt: skip
     sign = -math.copysign(1.0, _gain(sleigh))
     start = float(delta_theta(sleigh, sleigh.h0 - delta)) / (2.0 * math.pi)
-    frac = float(rotation) % 1.0
+    frac = rotation % 1.0
     # the rotation numbers beyond |start| that are = frac mod 1, in order of growing |.|
     if sign > 0:
         first = math.floor(start - frac) + 1 + frac

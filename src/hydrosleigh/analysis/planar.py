@@ -15,10 +15,11 @@ from fractions import Fraction
 
 import numpy as np
 
+from hydrosleigh import _validate as check
 from hydrosleigh.analysis.energies import Regime
-from hydrosleigh.analysis.exact import exact_solution
-from hydrosleigh.integrate.state import State, as_state
-from hydrosleigh.model.sleigh import Sleigh
+from hydrosleigh.analysis.exact import exact_solution, reduced_state
+from hydrosleigh.integrate.state import State
+from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
 __all__ = [
     "LimitCircles",
@@ -57,8 +58,7 @@ def period(sleigh: Sleigh, h):
 
     For ``Z = L1 = 0`` (no line of equilibria) ``T = 2 pi sqrt(D) / |rho alpha|``.
     """
-    h = np.asarray(h, dtype=float)
-    _check_subcritical(sleigh, h)
+    h = _subcritical(sleigh, h)
     if sleigh.E == 0.0:
         return 2.0 * np.pi * math.sqrt(sleigh.D) / abs(sleigh.rho_alpha) + 0.0 * h
     return math.sqrt(2.0) * np.pi * sleigh.D / np.sqrt(sleigh.E * (sleigh.h0 - h))
@@ -75,8 +75,7 @@ def delta_theta(sleigh: Sleigh, h):
     small ``h`` (and loses ``eps h0 / (h0 - h)`` near ``h0``, from ``h0 - h`` in floating
     point).
     """
-    h = np.asarray(h, dtype=float)
-    _check_subcritical(sleigh, h)
+    h = _subcritical(sleigh, h)
     if sleigh.E == 0.0:
         return 0.0 * h
     P = sleigh.M * sleigh.L1 + sleigh.L2 * sleigh.Z
@@ -85,13 +84,16 @@ def delta_theta(sleigh: Sleigh, h):
     return -k * h / (gap * (math.sqrt(sleigh.h0) + gap))
 
 
-def _check_subcritical(sleigh: Sleigh, h) -> None:
+def _subcritical(sleigh: Sleigh, h) -> np.ndarray:
+    """``h`` as a float array, refused unless every entry is a subcritical energy."""
+    sleigh, h = as_sleigh(sleigh), check.reals("h", h)
     if sleigh.rho_alpha == 0.0 and sleigh.E == 0.0:
         raise ValueError("alpha = Z = L1 = 0: every state is an equilibrium; no period")
     if sleigh.rho_alpha == 0.0:
         raise ValueError("alpha = 0: there is no subcritical regime (h0 = 0)")
     if np.any(~np.isfinite(h)) or np.any(h < 0) or np.any(h >= sleigh.h0):
         raise ValueError(f"h must satisfy 0 <= h < h0 = {sleigh.h0} (subcritical), got {h}")
+    return h
 
 
 @dataclass(frozen=True)
@@ -143,7 +145,7 @@ def monodromy(sleigh: Sleigh, initial: State | tuple) -> Monodromy:
     number of turns per period; the annulus radii are the extrema of ``|z(t) - Q|``, located
     and refined, not sampled.
     """
-    st = as_state(initial)
+    st = reduced_state(initial)
     sol = exact_solution(sleigh, State(st.omega, st.v1))
     if sol.regime is not Regime.SUBCRITICAL:
         raise ValueError(f"the monodromy needs h < h0; this state is {sol.regime.value}")
@@ -230,7 +232,7 @@ def limit_circles(sleigh: Sleigh, initial: State | tuple) -> LimitCircles:
     ``h -> h0``, where the tails last ``~ (h - h0)^(-1/2)`` (or decay like ``1/t`` at
     ``h = h0``).
     """
-    st = as_state(initial)
+    st = reduced_state(initial)
     sol = exact_solution(sleigh, st)
     if sol.kind in ("equilibrium", "uniform") or (sol.kind == "rest" and sleigh.rho_alpha == 0):
         eq_r = _radius(st.omega, st.v1)
@@ -275,7 +277,7 @@ def zero_circulation_distance(sleigh: Sleigh) -> float | None:
     It does not depend on the energy. ``None`` when ``Z = 0`` (the limit motions are
     straight lines).
     """
-    if sleigh.Z == 0.0:
+    if as_sleigh(sleigh).Z == 0.0:
         return None
     D, E, Z = sleigh.D, sleigh.E, sleigh.Z
     zeta = D * Z / E

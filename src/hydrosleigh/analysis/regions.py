@@ -27,11 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hydrosleigh import _validate as check
 from hydrosleigh.analysis.energies import CRITICAL_RTOL, Regime
-from hydrosleigh.analysis.exact import ON_LINE_RTOL, exact_solution
+from hydrosleigh.analysis.exact import ON_LINE_RTOL, exact_solution, reduced_state
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function
-from hydrosleigh.integrate.state import State, as_state
-from hydrosleigh.model.sleigh import Sleigh
+from hydrosleigh.integrate.state import State
+from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
 __all__ = ["LABELS", "Region", "region", "region_labels"]
 
@@ -79,7 +80,7 @@ def _close(h: float, level: float) -> bool:
 
 def region(sleigh: Sleigh, initial: State | tuple) -> Region:
     """The region of the initial state and its descriptors (section 3.1)."""
-    st = as_state(initial)
+    st = reduced_state(initial)
     sol = exact_solution(sleigh, State(st.omega, st.v1))
     h, reg = sol.h, sol.regime
     if sol.kind == "rest":
@@ -118,9 +119,15 @@ def region_labels(sleigh: Sleigh, omega, v1) -> np.ndarray:
     energy bands are decided in floating point: states within rounding error of ``h0, h1, h2``
     count as on the separatrix (0).
     """
-    omega, v1 = np.broadcast_arrays(np.asarray(omega, dtype=float), np.asarray(v1, dtype=float))
+    sleigh = as_sleigh(sleigh)
+    omega, v1 = np.broadcast_arrays(check.reals("omega", omega), check.reals("v1", v1))
     J, M, L1, L2, Z, a = sleigh.reduced_args
-    h = energy(omega, v1, J, M, L2)
+    with np.errstate(over="ignore", invalid="ignore"):
+        h = energy(omega, v1, J, M, L2)
+    if not np.all(np.isfinite(h)):
+        i = np.unravel_index(int(np.argmax(~np.isfinite(h))), h.shape)
+        raise ValueError(f"omega, v1 must be finite with a finite energy, got omega="
+                         f"{omega[i]!r}, v1={v1[i]!r}")  # fmt: skip
     s = equilibrium_function(omega, v1, L1, Z, a)
     on_line = np.abs(s) <= ON_LINE_RTOL * (np.abs(L1 * omega) + np.abs(Z * v1) + abs(a))
     origin_sign = math.copysign(1.0, a) if a != 0 else -1.0

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from hydrosleigh.analysis.energies import Regime, state_energy
+from hydrosleigh.analysis.exact import reduced_state
 from hydrosleigh.analysis.planar import limit_circles, monodromy
 from hydrosleigh.analysis.regions import region
-from hydrosleigh.integrate.state import State, as_state
+from hydrosleigh.integrate.state import State
 from hydrosleigh.model.sleigh import Sleigh
 
 __all__ = ["KEYS", "analyze"]
@@ -23,7 +24,7 @@ def analyze(sleigh: Sleigh, initial: State | tuple) -> dict:
     Keys that do not apply to the regime are ``None``; infinite values stay ``inf`` (the
     CLI writes them as JSON ``null``).
     """
-    st = as_state(initial)
+    st = reduced_state(initial)
     reg = region(sleigh, st)
     out = dict.fromkeys(KEYS)
     out.update(D=sleigh.D, E=sleigh.E, h0=sleigh.h0, h1=sleigh.h1, h2=sleigh.h2)

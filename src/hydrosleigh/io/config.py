@@ -308,7 +308,7 @@ _BODY: _Schema = {
     "mass": (check.positive, False),
     "inertia": (check.positive, False),
     "centre_of_mass": (check.point, False),
-    "nodes": (lambda name, value: check.count(name, value, minimum=32), False),
+    "nodes": (check.nodes, False),
     "tolerance": (check.tolerance, False),
 }
 _FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True)}
@@ -398,7 +398,10 @@ def _shape_and_flow(name: str, table: dict, base: Path | None, kutta: bool, solv
         solved = not isinstance(shape, Ellipse) or kutta
         check.shape_scale(f"[body] {', '.join(SHAPES[name][0])}", shape, solved=solved)
     except (TypeError, ValueError) as exc:
-        raise ConfigError(f"[body] {exc}" if not str(exc).startswith("[") else str(exc)) from None
+        message, keys = str(exc), tuple(SHAPES[name][0])
+        if not message.startswith(("[", *keys)):  # e.g. "Naca4: the shape has zero area"
+            message = f"{', '.join(keys)}: {message}"
+        raise ConfigError(message if message.startswith("[") else f"[body] {message}") from None
     flow = None
     if solved:
         try:

@@ -126,11 +126,15 @@ def fluid_coefficients(shape: Shape, *, nodes: int | None = None, tol: float = 1
     centre : complex
         Where ``alpha = beta = 0``.
     """
+    nodes = None if nodes is None else check.nodes("nodes", nodes)
+    tol = check.tolerance("tol", tol)
     if flow is None and isinstance(shape, Ellipse):
         return ellipse_added_inertia(shape.A, shape.B, 1.0), 0j
     if flow is None:
         check.shape_scale("shape", shape)
-        flow = PotentialFlow(shape, nodes=nodes, tol=check.tolerance("tol", tol))
+        flow = PotentialFlow(shape, nodes=nodes, tol=tol)
+    elif not isinstance(flow, PotentialFlow):
+        raise TypeError(f"flow must be a PotentialFlow or None, got {type(flow).__name__}")
     elif flow.shape is not shape:
         raise ValueError("flow: the solved flow is of another shape")
     return flow.added_inertia(1.0), complex(flow.centre_of_circulation)

@@ -211,7 +211,8 @@ class Sleigh:
                 )
         if not finite or body.mass < check.TINY:
             given = {"mass": body.mass, "inertia": body.inertia, "size": body.shape.size,
-                     "contact": body.contact, "rho": rho, "kappa": kappa}  # fmt: skip
+                     "centre_of_mass": body.centre_of_mass, "contact": body.contact,
+                     "rho": rho, "kappa": kappa}  # fmt: skip
             size, fate = ("large", "overflow") if not finite else ("small", "underflow")
             raise ValueError(
                 f"{', '.join(given)} are too {size}: the body's inertia tensor or circulation "
@@ -221,7 +222,10 @@ class Sleigh:
         try:
             return cls.from_tensor(tensor, rho=rho, alpha=alpha, beta=beta, kappa=kappa)
         except ValueError as exc:
-            raise ValueError(f"the body's tensor in the fin frame: {exc}") from None
+            raise ValueError(
+                f"the body's tensor in the fin frame: {exc} (it comes from the body's mass, "
+                "inertia and centre_of_mass, the fin's contact and angle, rho and the shape)"
+            ) from None
 
     @classmethod
     def ellipse(
@@ -346,6 +350,13 @@ class Sleigh:
         return P, Sleigh(
             J=diag[0, 0], M=diag[1, 1], L1=l1, L2=0.0, Z=z, rho=self.rho, alpha=self.alpha
         )
+
+
+def as_sleigh(value, name: str = "sleigh") -> Sleigh:
+    """``value`` if it is a :class:`Sleigh`, else a ``TypeError`` naming ``name``."""
+    if not isinstance(value, Sleigh):
+        raise TypeError(f"{name} must be a hydrosleigh.Sleigh, got {type(value).__name__}")
+    return value
 
 
 def _ratio(num: float, den: float) -> float:

@@ -176,9 +176,10 @@ def _fourier_modes(value) -> tuple[tuple[int, complex], ...]:
         items = list(value.items())
     else:
         try:
-            rows = np.asarray(value, dtype=float)
+            rows = check.reals("modes", value)
         except (TypeError, ValueError):
-            raise TypeError("modes must be a mapping {k: c_k} or rows [k, re, im]") from None
+            raise TypeError("modes must be a mapping {k: c_k} or rows [k, re, im] of real "
+                            "numbers") from None  # fmt: skip
         if rows.ndim != 2 or rows.shape[1] != 3:
             raise ValueError(f"modes as rows must have shape (n, 3), got {rows.shape}")
         items = [(r[0], complex(r[1], r[2])) for r in rows]
@@ -188,11 +189,7 @@ def _fourier_modes(value) -> tuple[tuple[int, complex], ...]:
             raise TypeError(f"modes: k must be an integer, got {k!r}")
         if not math.isfinite(k) or k != int(k):
             raise ValueError(f"modes: k must be an integer, got {k!r}")
-        if isinstance(c, bool) or not isinstance(c, complex | float | int | np.number):
-            raise TypeError(f"modes: c_{int(k)} must be a number, got {c!r}")
-        c = complex(c)
-        if not (math.isfinite(c.real) and math.isfinite(c.imag)):
-            raise ValueError(f"modes: c_{int(k)} must be finite, got {c}")
+        c = check.complex_number(f"modes: c_{int(k)}", c)
         if abs(c) > 1e50:
             raise ValueError(f"modes: c_{int(k)} is too large (|c| <= 1e50)")
         if int(k) in out:

@@ -18,15 +18,6 @@ from hydrosleigh.shapes._geometry import Arc, Shape, TrailingEdge
 __all__ = ["JoukowskiFoil", "KarmanTrefftzFoil", "Naca4"]
 
 
-def _complex(name: str, value) -> complex:
-    if isinstance(value, bool) or not isinstance(value, complex | float | int | np.number):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    value = complex(value)
-    if not (math.isfinite(value.real) and math.isfinite(value.imag)):
-        raise ValueError(f"{name} must be finite, got {value}")
-    return value
-
-
 @dataclass(frozen=True, eq=False)
 class KarmanTrefftzFoil(Shape):
     """The image of the circle through ``zeta = scale`` with centre ``centre`` under the
@@ -56,7 +47,7 @@ class KarmanTrefftzFoil(Shape):
     reoriented: bool = field(default=False, init=False)
 
     def __post_init__(self) -> None:
-        centre = _complex("centre", self.centre)
+        centre = check.complex_number("centre", self.centre)
         object.__setattr__(self, "centre", centre)
         object.__setattr__(self, "scale", check.length("scale", self.scale))
         tau = check.real("trailing_edge_angle", self.trailing_edge_angle)

@@ -159,9 +159,9 @@ class Axis:
         """Whether the ``num`` points are distinct in floating point, from their spacing
         (without computing them): it must exceed four rounding units of the largest."""
         start, stop, steps = self.start, self.stop, self.num - 1
-        if self.log:
+        if self.log:  # computed as powers: the logarithms' rounding counts too
             ratio = abs(math.log(stop / start)) / steps  # relative spacing of the points
-            return ratio > 4 * EPS
+            return ratio > 4 * EPS * (1.0 + abs(math.log(start)) + abs(math.log(stop)))
         spacing = abs(stop / steps - start / steps)
         return spacing > 4 * EPS * max(abs(start), abs(stop))
 
