@@ -60,29 +60,13 @@ from hydrosleigh.analysis import (
 )
 from hydrosleigh.cli import app
 from hydrosleigh.integrate import EnsembleError, WorkBudgetError, ensemble
-from hydrosleigh.io import ConfigError, load_config_text
+from hydrosleigh.io import EXAMPLE, ConfigError, load_config_text
 from hydrosleigh.model import Body, fluid_coefficients
 from hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil, Naca4, Polygon
 from hydrosleigh.sweep import Axis
 from hydrosleigh.sweep.spec import MAX_POINTS
 
-SLEIGH = """
-[sleigh]
-J = 2.5
-M = 1.2
-L1 = 0.4
-L2 = 0.2
-Z = -0.6
-N = 3.0
-rho = 1.0
-alpha = -0.9
-[initial]
-omega = 0.0
-v1 = 0.8
-[run]
-t_final = 2.0
-samples = 21
-"""
+SLEIGH = EXAMPLE.replace("t_final = 50.0", "t_final = 2.0").replace("= 2001", "= 21")
 FIN = """
 density = 1.0
 [fin]
@@ -453,8 +437,11 @@ def test_ensemble_refuses_from_the_header_exactly_past_the_budget(rows, samples)
 )
 def test_the_reported_budgets_refuse_up_front(tmp_path, argv, needle):
     (tmp_path / "c.toml").write_text(SLEIGH)
-    (tmp_path / "num.toml").write_text(sweep_text(
-        "c.toml", '"initial.energy_fraction" = { start = 0.01, stop = 0.9, num = 100000000 }'))
+    (tmp_path / "num.toml").write_text(
+        sweep_text(
+            "c.toml", '"initial.energy_fraction" = { start = 0.01, stop = 0.9, num = 100000000 }'
+        )
+    )
     (tmp_path / "count.toml").write_text(
         '[sweep]\nconfig = "c.toml"\nquantities = ["h0", "period"]\n[sweep.sample]\n'
         'count = 1000000000\n"initial.energy_fraction" = [0.01, 0.9]\n"initial.angle" = [0, 1]\n'

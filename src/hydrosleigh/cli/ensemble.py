@@ -14,6 +14,7 @@ from hydrosleigh.cli._common import print_table, reported, signals_as_exceptions
 
 __all__ = ["ensemble", "register"]
 
+
 def _read_initial(path: Path, samples: int) -> np.ndarray:
     """The states of the ``.npy`` file ``path``, checked from its header before the data is
     read: a regular file, not a ``.npz`` archive nor a pickle, an array of real numbers (float
