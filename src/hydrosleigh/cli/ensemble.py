@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 from pathlib import Path
 from typing import Annotated
 
@@ -11,8 +12,11 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli._common import print_table, reported, signals_as_exceptions
+from hydrosleigh.integrate import ENSEMBLE_SYSTEMS
 
 __all__ = ["ensemble", "register"]
+
+System = enum.StrEnum("System", {name: name for name in ENSEMBLE_SYSTEMS})
 
 
 def _read_initial(path: Path, samples: int) -> np.ndarray:
@@ -63,7 +67,7 @@ def ensemble(
     samples: Annotated[
         int, typer.Option(min=0, help="States at this many evenly spaced times (0: the end).")
     ] = 0,
-    system: Annotated[str, typer.Option(help="reduced or constrained.")] = "reduced",
+    system: Annotated[System, typer.Option(help="Equations to integrate.")] = System.reduced,
     overwrite: Annotated[
         bool, typer.Option("--overwrite", help="Replace an existing output file.")
     ] = False,
@@ -91,11 +95,11 @@ def ensemble(
         t_eval = np.linspace(0.0, r.t_final, samples) if samples else None
         with output_file(out, overwrite=overwrite) as tmp:
             result = run(cfg.sleigh, states, r.t_final, rtol=rtol, atol=r.atol, t_eval=t_eval,
-                         system=system)  # fmt: skip
+                         system=system.value)  # fmt: skip
             with open(tmp, "wb") as f:
                 np.save(f, result)
     table = Table(title=f"hydrosleigh ensemble → {out}", show_header=False)
-    table.add_row("trajectories", Text(f"{rows}, {system} system, t in [0, {r.t_final:g}]"))
+    table.add_row("trajectories", Text(f"{rows}, {system.value} system, t in [0, {r.t_final:g}]"))
     table.add_row("result", Text(f"shape {result.shape}"))
     table.add_row(
         "rtol, atol",

@@ -156,7 +156,9 @@ def check_result_size(states: int, times: int, max_values: int, hint: str) -> No
         )
 
 
-def _integrate(sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values) -> _Run:
+def _integrate(
+    sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values=MAX_VALUES
+) -> _Run:
     """Validate everything, then run the compiled kernel chunk by chunk."""
     if not isinstance(sleigh, Sleigh):
         raise TypeError(f"sleigh must be a hydrosleigh.Sleigh, got {type(sleigh).__name__}")
