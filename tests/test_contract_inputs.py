@@ -520,6 +520,12 @@ SHAPE_KEYS = {
 }
 
 
+def _in_toml(value) -> bool:
+    """Whether ``to_toml`` writes ``value`` as valid TOML (its strings escape characters
+    beyond the BMP as JSON surrogate pairs, which TOML refuses)."""
+    return not isinstance(value, str) or all(ord(c) < 0xD800 for c in value)
+
+
 @st.composite
 def body_edits(draw):
     """A body configuration with one entry (a key, or a cell of its rows or pair) made hostile,
@@ -529,7 +535,7 @@ def body_edits(draw):
     doc["body"] = {"shape": shape, **copy.deepcopy(SHAPE_KEYS[shape]), "density": 1.0}
     table = draw(st.sampled_from(["body", "body", "body", "fin", "fluid"]))
     key = draw(st.sampled_from(sorted(k for k in doc[table] if k != "shape")))
-    value = draw(st.one_of(st.text(max_size=3), st.booleans(), values))
+    value = draw(st.one_of(st.text(max_size=3), st.booleans(), values).filter(_in_toml))
     current = doc[table][key]
     if isinstance(current, list):
         i = draw(st.integers(0, len(current) - 1))
@@ -541,6 +547,8 @@ def body_edits(draw):
         return doc, (f"[{table}] {key}[{i}]", f"[{table}] {key}", key)
     doc[table][key] = value
     names = [f"[{table}] {key}", f"[body] {', '.join(SHAPE_KEYS[shape])}", key]
+    if table == "body":  # the sleigh's tensor, refused, names what it comes from
+        names += ["and the shape"]
     if key == "density":  # the body's mass and inertia come from it
         names += ["mass", "inertia"]
     if table == "fluid" and key == "rho":
