@@ -8,6 +8,7 @@ along the fin; the sleigh's equations are written in it (paper, section 3).
 from __future__ import annotations
 
 import cmath
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,6 +68,9 @@ class Body:
         """A body of uniform density (mass per unit area): mass, moment of inertia and centre
         of mass from the shape's area and second moments."""
         props = shape.mass_properties(check.positive("density", density))
+        if not (math.isfinite(props.mass) and math.isfinite(props.inertia)):
+            raise ValueError(f"density={density!r} is too large for the shape: the body's mass "
+                             "or inertia overflows; rescale the units")  # fmt: skip
         com = props.centroid
         return cls(shape, props.mass, props.inertia, (com.real, com.imag), contact, angle)
 
