@@ -157,13 +157,16 @@ class Axis:
 
     def _distinct(self) -> bool:
         """Whether the ``num`` points are distinct in floating point, from their spacing
-        (without computing them): it must exceed four rounding units of the largest."""
+        (without computing them): it must exceed four rounding units (``math.ulp``, which
+        counts subnormal numbers right) of the largest."""
         start, stop, steps = self.start, self.stop, self.num - 1
         if self.log:  # computed as powers: the logarithms' rounding counts too
             ratio = abs(math.log(stop / start)) / steps  # relative spacing of the points
-            return ratio > 4 * EPS * (1.0 + abs(math.log(start)) + abs(math.log(stop)))
+            low = min(start, stop)
+            return (ratio > 4 * EPS * (1.0 + abs(math.log(start)) + abs(math.log(stop)))
+                    and low * math.expm1(ratio) > 4 * math.ulp(low))  # fmt: skip
         spacing = abs(stop / steps - start / steps)
-        return spacing > 4 * EPS * max(abs(start), abs(stop))
+        return spacing > 4 * math.ulp(max(abs(start), abs(stop)))
 
     def __len__(self) -> int:
         return len(self.values) if self.values is not None else self.num
