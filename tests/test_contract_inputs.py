@@ -346,11 +346,13 @@ def test_a_body_is_solved_only_at_a_size_and_thickness_it_can_have(exponent, thi
 
 # ---- memory estimated before it is taken ---------------------------------------------------
 def _peak_kib(argv: list[str], cwd: Path) -> tuple[int, str, int]:
-    """Exit code, stderr and peak resident memory (KiB) of the CLI run in a fresh process."""
-    code = ("import resource, sys\nfrom typer.testing import CliRunner\n"
+    """Exit code, stderr and peak resident memory (KiB, ``VmHWM``: of this process alone,
+    unlike ``ru_maxrss``, which keeps the parent's across ``exec``) of the CLI run in a fresh
+    process."""
+    code = ("import re, sys\nfrom pathlib import Path\nfrom typer.testing import CliRunner\n"
             "from hydrosleigh.cli import app\nr = CliRunner().invoke(app, sys.argv[1:])\n"
-            "print(r.exit_code, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
-            "print(r.stderr, end='')\n")  # fmt: skip
+            "peak = re.search(r'VmHWM:\\s*(\\d+)', Path('/proc/self/status').read_text())[1]\n"
+            "print(r.exit_code, peak)\nprint(r.stderr, end='')\n")  # fmt: skip
     proc = subprocess.run([sys.executable, "-c", code, *argv], cwd=cwd, capture_output=True,
                           text=True, timeout=300, check=True)  # fmt: skip
     first, _, stderr = proc.stdout.partition("\n")
