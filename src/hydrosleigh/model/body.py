@@ -8,6 +8,7 @@ along the fin; the sleigh's equations are written in it (paper, section 3).
 from __future__ import annotations
 
 import cmath
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +54,7 @@ class Body:
     def __post_init__(self) -> None:
         if not isinstance(self.shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {self.shape!r}")
+        check.shape_scale("shape", self.shape, solved=False)
         object.__setattr__(self, "mass", check.positive("mass", self.mass))
         object.__setattr__(self, "inertia", check.positive("inertia", self.inertia))
         object.__setattr__(
@@ -66,6 +68,9 @@ class Body:
         """A body of uniform density (mass per unit area): mass, moment of inertia and centre
         of mass from the shape's area and second moments."""
         props = shape.mass_properties(check.positive("density", density))
+        if not (math.isfinite(props.mass) and math.isfinite(props.inertia)):
+            raise ValueError(f"density={density!r} is too large for the shape: the body's mass "
+                             "or inertia overflows; rescale the units")  # fmt: skip
         com = props.centroid
         return cls(shape, props.mass, props.inertia, (com.real, com.imag), contact, angle)
 
@@ -125,10 +130,15 @@ def fluid_coefficients(shape: Shape, *, nodes: int | None = None, tol: float = 1
     centre : complex
         Where ``alpha = beta = 0``.
     """
+    nodes = None if nodes is None else check.nodes("nodes", nodes)
+    tol = check.tolerance("tol", tol)
     if flow is None and isinstance(shape, Ellipse):
         return ellipse_added_inertia(shape.A, shape.B, 1.0), 0j
     if flow is None:
+        check.shape_scale("shape", shape)
         flow = PotentialFlow(shape, nodes=nodes, tol=tol)
+    elif not isinstance(flow, PotentialFlow):
+        raise TypeError(f"flow must be a PotentialFlow or None, got {type(flow).__name__}")
     elif flow.shape is not shape:
         raise ValueError("flow: the solved flow is of another shape")
     return flow.added_inertia(1.0), complex(flow.centre_of_circulation)

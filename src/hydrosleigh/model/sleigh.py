@@ -15,6 +15,8 @@ from hydrosleigh.shapes import Ellipse
 
 __all__ = ["Sleigh"]
 
+EPS = float(np.finfo(float).eps)
+
 
 @dataclass(frozen=True)
 class Sleigh:
@@ -197,9 +199,20 @@ class Sleigh:
             finite = bool(np.all(np.isfinite(tensor))) and math.isfinite(alpha + beta)
         except OverflowError:
             finite = False
+        fluid_mass = rho * body.shape.area  # of the fluid the body displaces
+        light = {"mass": (body.mass, fluid_mass),
+                 "inertia": (body.inertia, fluid_mass * body.shape.size**2)}  # fmt: skip
+        for name, (value, scale) in light.items():
+            if finite and value < EPS * scale:
+                raise ValueError(
+                    f"the body's {name}={value!r} is below eps = {EPS:.3g} times the fluid's "
+                    f"({scale:.3g}, from rho={rho!r} and the shape): it would be lost in "
+                    f"rounding; give {name} >= {EPS * scale:.3g} or rescale the units"
+                )
         if not finite or body.mass < check.TINY:
             given = {"mass": body.mass, "inertia": body.inertia, "size": body.shape.size,
-                     "contact": body.contact, "rho": rho, "kappa": kappa}  # fmt: skip
+                     "centre_of_mass": body.centre_of_mass, "contact": body.contact,
+                     "rho": rho, "kappa": kappa}  # fmt: skip
             size, fate = ("large", "overflow") if not finite else ("small", "underflow")
             raise ValueError(
                 f"{', '.join(given)} are too {size}: the body's inertia tensor or circulation "
@@ -209,7 +222,10 @@ class Sleigh:
         try:
             return cls.from_tensor(tensor, rho=rho, alpha=alpha, beta=beta, kappa=kappa)
         except ValueError as exc:
-            raise ValueError(f"the body's tensor in the fin frame: {exc}") from None
+            raise ValueError(
+                f"the body's tensor in the fin frame: {exc} (it comes from the body's mass, "
+                "inertia and centre_of_mass, the fin's contact and angle, rho and the shape)"
+            ) from None
 
     @classmethod
     def ellipse(
@@ -261,7 +277,12 @@ class Sleigh:
             contact=contact,
             angle=angle,
         )
-        return cls.from_body(body, rho=rho, kappa=kappa)  # fmt: skip
+        try:
+            return cls.from_body(body, rho=rho, kappa=kappa)
+        except ValueError as exc:
+            if density is None:
+                raise
+            raise ValueError(f"{exc} (the mass is density * pi A B, density={density!r})") from None
 
     # ---- derived quantities ---------------------------------------------------------------
     @property
@@ -329,6 +350,13 @@ class Sleigh:
         return P, Sleigh(
             J=diag[0, 0], M=diag[1, 1], L1=l1, L2=0.0, Z=z, rho=self.rho, alpha=self.alpha
         )
+
+
+def as_sleigh(value, name: str = "sleigh") -> Sleigh:
+    """``value`` if it is a :class:`Sleigh`, else a ``TypeError`` naming ``name``."""
+    if not isinstance(value, Sleigh):
+        raise TypeError(f"{name} must be a hydrosleigh.Sleigh, got {type(value).__name__}")
+    return value
 
 
 def _ratio(num: float, den: float) -> float:

@@ -18,15 +18,6 @@ from hydrosleigh.shapes._geometry import Arc, Shape, TrailingEdge
 __all__ = ["JoukowskiFoil", "KarmanTrefftzFoil", "Naca4"]
 
 
-def _complex(name: str, value) -> complex:
-    if isinstance(value, bool) or not isinstance(value, complex | float | int | np.number):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    value = complex(value)
-    if not (math.isfinite(value.real) and math.isfinite(value.imag)):
-        raise ValueError(f"{name} must be finite, got {value}")
-    return value
-
-
 @dataclass(frozen=True, eq=False)
 class KarmanTrefftzFoil(Shape):
     """The image of the circle through ``zeta = scale`` with centre ``centre`` under the
@@ -56,11 +47,9 @@ class KarmanTrefftzFoil(Shape):
     reoriented: bool = field(default=False, init=False)
 
     def __post_init__(self) -> None:
-        centre = _complex("centre", self.centre)
+        centre = check.complex_number("centre", self.centre)
         object.__setattr__(self, "centre", centre)
-        object.__setattr__(self, "scale", check.positive("scale", self.scale))
-        if self.scale > 1e50:
-            raise ValueError(f"scale must be <= 1e50, got {self.scale}")
+        object.__setattr__(self, "scale", check.length("scale", self.scale))
         tau = check.real("trailing_edge_angle", self.trailing_edge_angle)
         if not 0.0 <= tau < math.pi:
             raise ValueError(f"trailing_edge_angle must be in [0, pi), got {tau}")
@@ -206,9 +195,7 @@ class Naca4(Shape):
             raise ValueError(f"digits: the thickness (last two digits) must be > 0, got {d!r}")
         if d[0] != "0" and d[1] == "0":
             raise ValueError(f"digits: a cambered section needs the camber position > 0: {d!r}")
-        object.__setattr__(self, "chord", check.positive("chord", self.chord))
-        if self.chord > 1e50:
-            raise ValueError(f"chord must be <= 1e50, got {self.chord}")
+        object.__setattr__(self, "chord", check.length("chord", self.chord))
         self._check_boundary()
 
     @property
