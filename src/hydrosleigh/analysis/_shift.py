@@ -21,15 +21,23 @@ with ``c, s = cos chi, sin chi``, ``mu = K / lambda``, ``n1 = lambda^2 c^2 + s^2
 ``n2 = c^2 + mu^2 s^2``, ``X = chi + gamma2`` and ``psi~/2 = chi + gamma1``,
 ``gamma1 = atan((mu - 1) s c / (c^2 + mu s^2))``,
 ``gamma2 = -atan((lambda - 1) s c / (lambda c^2 + s^2))``. For each of the stretches
-``lambda = K^(0, 1/8, 1/4, 3/8, 1/2)`` the kernel places the poles relative to the period
+``lambda = K^(0, 1/6, 1/3, 1/2)`` the kernel places the poles relative to the period
 ``[chi0, chi0 + pi]`` that starts at the initial state, finds the ellipse that balances their
-distance against the growth of ``exp(i theta)`` inside it,
+distance against the growth of the integrand inside it,
 
-.. math:: N = \\min_{\\rho' < \\rho_{pole}} \\frac{L + b(\\rho')\\,\\lambda |\\omega|_{max}/\\nu}
-          {2 \\ln \\rho'}, \\qquad b(\\rho') = \\frac{\\pi}{4}(\\rho' - 1/\\rho'),
+.. math:: N = \\min_{\\rho' < \\rho_{pole}} \\frac{L + \\tfrac12 r \\sinh 2b + 2b}{2 \\ln \\rho'},
+          \\qquad b = \\frac{\\pi}{4}(\\rho' - 1/\\rho'), \\quad
+          r = \\lambda |\\omega|_{max}/\\nu,
 
-(``L = 40``, ``b`` the ellipse's half-height) and uses the stretch and the tabulated rule
-size (:data:`SIZES`) with the fewest nodes.
+(``L = 40``, ``b`` the ellipse's half-height, ``r`` the heading's largest rate in ``chi``) and
+uses the stretch and the tabulated rule size (:data:`SIZES`) with the fewest nodes. The
+growth is exact at ``K = 1``, where ``theta' = r cos(2 chi + phi)``: ``|Im theta|`` reaches
+``r sinh(2b) / 2`` and ``|v1 dt/dchi|`` grows like ``cosh 2b``. (A bound linear in ``b``,
+``b r``, holds for small ellipses only: at small ``h/h0`` with small ``L1, Z``, where the
+heading swings by ``r/2 >> 1`` radians a period and no pole is near, it chose half the nodes
+needed and lost up to ``1e-6`` of ``Delta z``.) The ellipses tried are fractions
+:data:`_SHRINK` of the poles' ``ln rho``, or of the heading's own best (a fit,
+:func:`_heading_radius`) where that is smaller.
 
 **Small energies.** ``Delta z = O(h)`` while ``v1 = O(sqrt h)``: the rule integrates
 ``v1 (exp(i (theta - theta0)) - 1)``, which is ``O(h)``, and adds the closed form of
@@ -76,6 +84,7 @@ from hydrosleigh.analysis._fastmath import (
     fma,
     inline,
     jit,
+    log,
     log1p,
     sincos,
     two_sum,
@@ -98,7 +107,8 @@ and the error grows to ``3.4e-13`` at ``1 - h/h0 ~ 1e-5``; the tests allow ``1e-
 DONE, NOT_DONE = 1, 0
 _DECAY = 40.0  # ln(1 / tolerance), with room
 _STRETCHES = (0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5)
-_SHRINK = (0.9, 0.7, 0.5, 0.3)  # ln rho' / ln rho_pole tried
+_SHRINK = (0.9, 0.7, 0.5, 0.3)  # ln rho' tried, over the poles' ln rho (or the heading's)
+_MAX_HEIGHT = 20.0  # the half-heights beyond give more nodes than any rule has
 
 
 @jit
@@ -189,20 +199,31 @@ def _angle_mod_pi(y, x):
 
 
 @inline
-def _nodes_for(log_rho, shrink, growth):
-    """Nodes on the ellipse ``ln rho' = shrink ln rho`` for the heading's ``growth``."""
-    log_r = shrink * log_rho
+def _nodes_for(log_r, rate):
+    """Nodes on the ellipse ``ln rho' = log_r`` for the heading's ``rate`` (radians per unit
+    of ``chi`` at most on the real line): ``b`` the ellipse's half-height, the growth
+    ``exp(rate sinh(2 b) / 2)`` of ``exp(i theta)`` and ``cosh(2 b)`` of ``v1 dt/dchi``."""
     e = expm1(log_r)  # r - 1
-    b = 0.25 * math.pi * e * (2.0 + e) / (1.0 + e)  # half-height of the ellipse
-    return (_DECAY + b * growth) / (2.0 * log_r)
+    b = min(0.25 * math.pi * e * (2.0 + e) / (1.0 + e), _MAX_HEIGHT)
+    g = expm1(2.0 * b)
+    sinh_2b = 0.5 * g * (2.0 + g) / (1.0 + g)
+    return (_DECAY + 0.5 * rate * sinh_2b + 2.0 * b) / (2.0 * log_r)
+
+
+@inline
+def _heading_radius(rate):
+    """``ln rho'`` of the fewest nodes for the heading alone (:func:`_nodes_for` without a
+    pole): a fit of the minimiser, within 26% of it for every ``rate``."""
+    cbrt = 1.0 + expm1(log(max(rate, 1e-300)) / 3.0)
+    return 1.0 / (0.4 + 0.52 * cbrt)
 
 
 @inline
 def _nodes_needed(kk, lam, chi0, rate):
     """Nodes the stretch ``lambda`` needs on ``[chi0, chi0 + pi]``, ``chi0`` in ``[0, pi)``:
     the poles inside the period (the passage's at ``pi``, the ghost's at ``pi/2`` or
-    ``3 pi/2``) against the heading's growth ``exp(b lambda rate)``. Branch-free: both poles
-    are computed, and selected."""
+    ``3 pi/2``) against the growth of the integrand (:func:`_nodes_for`, the heading's rate
+    ``lambda rate``). Branch-free: both poles are computed, and selected."""
     passage = _bernstein(math.pi, _atanh(lam / kk), chi0)
     ghost = _bernstein(0.5 * math.pi if chi0 <= 0.5 * math.pi else 1.5 * math.pi,
                        _atanh(1.0 / lam), chi0)  # fmt: skip
@@ -210,10 +231,11 @@ def _nodes_needed(kk, lam, chi0, rate):
     rho = min(rho, passage) if kk > lam else rho
     rho = min(rho, ghost) if lam > 1.0 else rho
     log_rho = min(log1p(rho - 1.0), 4.0 * _DECAY)  # no pole (K = 1 in floating point): capped
-    growth = rate * lam
-    fewer = min(_nodes_for(log_rho, _SHRINK[0], growth), _nodes_for(log_rho, _SHRINK[1], growth))
-    return min(fewer, min(_nodes_for(log_rho, _SHRINK[2], growth),
-                          _nodes_for(log_rho, _SHRINK[3], growth)))  # fmt: skip
+    rate = rate * lam
+    top = min(log_rho, _heading_radius(rate) / _SHRINK[1])  # the heading's best: 0.7 top
+    fewer = min(_nodes_for(_SHRINK[0] * top, rate), _nodes_for(_SHRINK[1] * top, rate))
+    return min(fewer, min(_nodes_for(_SHRINK[2] * top, rate),
+                          _nodes_for(_SHRINK[3] * top, rate)))  # fmt: skip
 
 
 @inline
