@@ -95,11 +95,38 @@ class Monodromies(NamedTuple):
     delta_x: np.ndarray
     delta_y: np.ndarray
     motion: np.ndarray
-    """Codes of :data:`MOTIONS` (Theorem 3.1)."""
+    """Codes of :data:`MOTIONS` (Theorem 3.1); ``-1`` without a period, or where refused."""
     scalar: np.ndarray
     """Rows whose shift came from the scalar analysis
     (:attr:`~hydrosleigh.analysis.ExactSolution.period_shift`, as in
     :func:`~hydrosleigh.analysis.monodromy`)."""
+    refused: np.ndarray
+    """Rows of :attr:`scalar` the scalar analysis refused (:data:`REFUSALS`): ``Delta x,
+    Delta y`` NaN and ``motion`` ``-1``, the other rows computed all the same."""
+
+
+REFUSALS = (ValueError, ArithmeticError)
+"""What the scalar analysis raises where it cannot compute a row: its quadrature budget
+(:data:`~hydrosleigh.analysis.path.MAX_PANELS`), a heading ill-conditioned in closed form near
+``Z = L1 = 0``, a guiding-centre series that does not converge. A fallback row that raises one
+is NaN and marked ``refused``; it never fails the other rows."""
+MONODROMY_ROWS = 1 << 16
+"""Rows :func:`monodromies` takes at a time, so that its work arrays (the constants, 23 floats
+a row, and about 25 more) stay below 32 MiB beyond the results (35 bytes a state) however many
+states (measured with tracemalloc: 22 MiB at every size)."""
+
+
+def _scalar_rows(rows: np.ndarray, value, fill):
+    """``value(i)`` for the fallback rows ``i``, ``fill`` where the scalar analysis refuses
+    (:data:`REFUSALS`), and which it refused."""
+    values, refused = [], np.zeros(rows.size, bool)
+    for k, i in enumerate(rows):
+        try:
+            values.append(value(i))
+        except REFUSALS:
+            values.append(fill)
+            refused[k] = True
+    return values, refused
 
 
 def _as_params(params, n: int) -> np.ndarray:
@@ -162,7 +189,9 @@ def _sleigh(p: np.ndarray, row: int) -> Sleigh:
     return Sleigh(J=J, M=M, L1=L1, L2=L2, Z=Z, rho=1.0, alpha=a)
 
 
-def _classified(params, omega, v1):
+def _classified(params, omega, v1, first: int = 0):
+    """Checked input and the invariants of every row (``first``: the index of row 0 in the
+    caller's arrays, for the message)."""
     kernels, _ = _kernels()
     omega, v1 = _as_states(omega, v1)
     p = _as_params(params, omega.size)
@@ -171,7 +200,7 @@ def _classified(params, omega, v1):
     kind, regime = np.empty(n, np.int64), np.empty(n, np.int64)
     kernels.invariants_many(p, omega, v1, h, gap, s0, kind, regime)
     if not np.isfinite(gap).all():  # 2h E/D overflows, and the closed forms with it
-        i = int(np.argmin(np.isfinite(gap)))
+        i = first + int(np.argmin(np.isfinite(gap)))
         raise ValueError(f"omega and v1 at index {i} are too large: the energy overflows")
     return p, omega, v1, (h, gap, s0, kind, regime)
 
@@ -258,9 +287,25 @@ def period_delta_theta(params, omega, v1) -> tuple[np.ndarray, np.ndarray]:
 
 def monodromies(params, omega, v1) -> Monodromies:
     """Period, ``Delta theta``, ``Delta x, Delta y`` and the planar motion of every state,
-    as :func:`~hydrosleigh.analysis.monodromy` (without the annulus)."""
+    as :func:`~hydrosleigh.analysis.monodromy` (without the annulus), in blocks of
+    :data:`MONODROMY_ROWS` states (bounded work memory)."""
+    omega, v1 = _as_states(omega, v1)
+    p = _as_params(params, omega.size)
+    n = omega.size
+    out = Monodromies(*(np.empty(n) for _ in range(4)), np.empty(n, np.int8),
+                      np.empty(n, bool), np.empty(n, bool))  # fmt: skip
+    for lo in range(0, n, MONODROMY_ROWS):
+        rows = slice(lo, min(lo + MONODROMY_ROWS, n))
+        block = _monodromies(p[rows] if p.shape[0] > 1 else p, omega[rows], v1[rows], lo)
+        for whole, part in zip(out, block, strict=True):
+            whole[rows] = part
+    return out
+
+
+def _monodromies(p, omega, v1, first: int) -> Monodromies:
+    """:func:`monodromies` of one block, whose row 0 is state ``first``."""
     kernels, shift = _kernels()
-    p, omega, v1, inv = _classified(params, omega, v1)
+    p, omega, v1, inv = _classified(p, omega, v1, first)
     n = omega.size
     period, turn = period_delta_theta(p, omega, v1)
     dx, dy, done = np.empty(n), np.empty(n), np.empty(n, np.int64)
@@ -270,13 +315,21 @@ def monodromies(params, omega, v1) -> Monodromies:
     kind = inv[3]
     dz = np.where(kind == kernels.REST, 0.0, dx + 1j * dy)
     scalar = np.isfinite(period) & (done != shift.DONE) & (kind != kernels.REST)
-    for i in np.flatnonzero(scalar):  # monodromy's Delta z, without its annulus
-        dz[i] = exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0)).period_shift
-    dz[~np.isfinite(period)] = complex(np.nan, np.nan)
+    rows = np.flatnonzero(scalar)
+
+    def shift_of(i):  # monodromy's Delta z, without its annulus
+        return exact_solution(_sleigh(p, i), (omega[i], v1[i], 0.0, 0.0, 0.0)).period_shift
+
+    nan = complex(np.nan, np.nan)
+    dz[rows], refused = _scalar_rows(rows, shift_of, nan)
+    dz[~np.isfinite(period)] = nan
     h, M = inv[0], p[:, 1]
     scale = period * np.maximum(np.maximum(abs(omega), abs(v1)), np.sqrt(2.0 * h / M))
     motion = _planar_motion(period, turn, dz, scale)
-    return Monodromies(period, turn, dz.real.copy(), dz.imag.copy(), motion, scalar)
+    motion[rows[refused]] = -1
+    mask = np.zeros(n, bool)
+    mask[rows[refused]] = True
+    return Monodromies(period, turn, dz.real, dz.imag, motion, scalar, mask)
 
 
 def _planar_motion(period, turn, dz, scale) -> np.ndarray:
@@ -397,9 +450,13 @@ class CentreDistances(NamedTuple):
     """Distance between the centres of the two limit circles (:func:`centre_distances`)."""
 
     distance: np.ndarray
-    """NaN for ``h < h0`` and where a limit is a straight line; 0 on ``ell`` (one circle)."""
+    """NaN for ``h < h0``, where a limit of a passage is a straight line and where refused;
+    0 on ``ell`` (both limits are the one motion, a circle or a line, as ``limit_circles``)."""
     scalar: np.ndarray
     """Rows computed by :func:`~hydrosleigh.analysis.limit_circles` instead."""
+    refused: np.ndarray
+    """Rows of :attr:`scalar` that ``limit_circles`` refused (:data:`REFUSALS`), NaN: e.g.
+    where the heading's closed form is ill-conditioned (``Z, L1`` near 0) above ``h0``."""
 
 
 def centre_distances(params, omega, v1) -> CentreDistances:
@@ -408,7 +465,8 @@ def centre_distances(params, omega, v1) -> CentreDistances:
     ``z + i (v1 / omega) exp(i theta)`` where the heteroclinic closed form has settled
     (``Y = +-20``, ``tanh Y = 1`` to rounding), ``z`` from :func:`contact_points` forwards
     and backwards. Rows :func:`limit_radii` leaves to ``region``, and rows whose contact
-    point the compiled panels give up, go to ``limit_circles``."""
+    point the compiled panels give up, go to ``limit_circles``; a row it refuses is NaN and
+    marked ``refused``."""
     from hydrosleigh.analysis import _contact  # loads numba
     from hydrosleigh.analysis.planar import limit_circles
 
@@ -417,7 +475,7 @@ def centre_distances(params, omega, v1) -> CentreDistances:
     kind, n = inv[3], omega.size
     distance = np.full(n, np.nan)
     still = np.isin(kind, [kernels.EQUILIBRIUM, kernels.UNIFORM])
-    distance[still & ~((omega == 0.0) & (v1 != 0.0))] = 0.0  # a circle; a line has no centre
+    distance[still] = 0.0  # one circle (or line) for both limits
     table = _constants(p, omega, v1, inv)
     radii, het, ends, state = _limit_radii(p, omega, v1, inv, table)
     curved = np.isfinite(radii.r_plus) & np.isfinite(radii.r_minus)
@@ -444,10 +502,16 @@ def centre_distances(params, omega, v1) -> CentreDistances:
     scalar = (
         np.isin(kind, [kernels.HOMOCLINIC, kernels.HETEROCLINIC]) & ~done & (curved | radii.scalar)
     )
-    for i in np.flatnonzero(scalar):
+    rows = np.flatnonzero(scalar)
+
+    def distance_of(i):
         found = limit_circles(_sleigh(p, i), (omega[i], v1[i])).distance
-        distance[i] = np.nan if found is None else found
-    return CentreDistances(distance, scalar)
+        return np.nan if found is None else found
+
+    distance[rows], refused = _scalar_rows(rows, distance_of, np.nan)
+    mask = np.zeros(n, bool)
+    mask[rows[refused]] = True
+    return CentreDistances(distance, scalar, mask)
 
 
 def region_numbers(params, omega, v1) -> np.ndarray:

@@ -197,10 +197,19 @@ VECTORISED = ("period", "delta_theta", "delta_x", "delta_y", "planar_motion", "r
 
 
 def _vectorised(sleigh: Sleigh, w, v, names: Sequence[str]) -> dict[str, np.ndarray]:
-    """The :data:`VECTORISED` ``names`` of the defined states ``w, v``."""
+    """The :data:`VECTORISED` ``names`` of the defined states ``w, v``.
+
+    Raises
+    ------
+    ValueError
+        If the scalar analysis refused a state (``refused``): the sweep then computes the
+        design point by point and gives that point status ``refused``.
+    """
     values: dict[str, np.ndarray] = {}
+    refused = np.zeros(w.shape, bool)
     if {"period", "delta_theta", "delta_x", "delta_y", "planar_motion"} & set(names):
         m = vectorised.monodromies(sleigh, w, v)
+        refused |= m.refused
         # a relative equilibrium has no period: a circle, or a straight line (as ``analyze``)
         kind = vectorised.invariants(sleigh, w, v).kind
         still = np.isin(kind, [vectorised.KINDS.index(k) for k in ("equilibrium", "uniform")])
@@ -213,7 +222,13 @@ def _vectorised(sleigh: Sleigh, w, v, names: Sequence[str]) -> dict[str, np.ndar
         r = vectorised.limit_radii(sleigh, w, v)
         values.update(r_plus=r.r_plus, r_minus=r.r_minus)
     if "centre_distance" in names:
-        values["centre_distance"] = vectorised.centre_distances(sleigh, w, v).distance
+        d = vectorised.centre_distances(sleigh, w, v)
+        values["centre_distance"] = d.distance
+        refused |= d.refused
+    if refused.any():
+        i = int(np.argmax(refused))
+        raise ValueError(f"the analysis refused {int(refused.sum())} state(s), the first "
+                         f"(omega, v1) = ({float(w[i])!r}, {float(v[i])!r})")  # fmt: skip
     return {n: values[n] for n in names}
 
 
