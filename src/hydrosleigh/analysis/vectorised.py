@@ -15,7 +15,9 @@ Rows the fast path cannot take to full precision go to the scalar analysis, and 
 says which (``scalar``): the motion at times whose angle is beyond
 :data:`~hydrosleigh.analysis._fastmath.SINCOS_LIMIT` radians, and the shift of states so
 close to ``h0`` (for the reference sleigh ``1 - h/h0 < 3e-4``) that the rounding of the
-heading could reach ``1e-13`` of it.
+heading could reach ``1e-13`` of it. Where the scalar analysis refuses a row's shift
+(:func:`monodromies`) or centre distance (:func:`centre_distances`), the row is NaN and
+marked ``refused`` (:data:`REFUSALS`); the other rows are computed all the same.
 """
 
 from __future__ import annotations
