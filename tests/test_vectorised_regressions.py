@@ -1,11 +1,13 @@
 """Regressions of analysis.vectorised (issue 13, part 3): the exact reproducers, and searches
 where the compiled paths went wrong.
 
-* ``centre_distances`` on ``ell`` with ``omega = 0`` (a straight line): 0, as
-  ``limit_circles``;
+* on ``ell`` with ``omega = 0`` (a straight line): no centre distance in ``limit_circles``
+  either (it gave 0 with no centres);
 * ``monodromies`` at small ``h/h0`` with small ``L1, Z``, where the heading swings by many
   radians a period: the rule size now bounds its growth off the real axis;
-* a row the scalar analysis refuses is NaN and marked ``refused``, never the batch's error;
+* ``limit_circles`` where the heading is a quadrature (``Z, L1`` near 0): computed over the
+  tails, no longer refused; a row the scalar analysis refuses is NaN and marked ``refused``,
+  never the batch's error;
 * ``monodromies`` works in blocks: its work memory does not grow with the number of states.
 """
 
@@ -22,14 +24,20 @@ from hypothesis import strategies as st
 from test_vectorised import SHIFT_RTOL
 
 from hydrosleigh import Sleigh
-from hydrosleigh.analysis import exact_solution, limit_circles, monodromy, state_at_energy
+from hydrosleigh.analysis import (
+    analyze,
+    exact_solution,
+    limit_circles,
+    monodromy,
+    state_at_energy,
+)
 from hydrosleigh.analysis import path as path_module
 from hydrosleigh.analysis import vectorised as vec
 
 REFERENCE = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, N=3.0, rho=1.0, alpha=-0.9)
 ILL_CONDITIONED = (0.0983727511149758, 20.98888100127477, 0.0, -0.08224176957828147,
                    -0.042511619780455694, -0.07827487180899322)  # fmt: skip
-"""``L1 = 0``, ``Z ~ 0.04``: above ``h0`` the heading's closed form is ill-conditioned."""
+"""``L1 = 0``, ``Z ~ 0.04``: the heading's closed form is ill-conditioned (a quadrature)."""
 ILL_STATE = (-5.20845597621179, -1.8444697421980334)  # h/h0 = 1.067
 
 
@@ -43,19 +51,25 @@ def _one(values) -> np.ndarray:
 
 
 @pytest.mark.parametrize("case", SIGN_CASES, ids=case_id)
-def test_centre_distance_of_a_straight_equilibrium_is_that_of_limit_circles(case):
-    """On ``ell`` at ``omega = 0`` the sleigh moves on one straight line: both limits are that
-    motion, and ``limit_circles`` gives distance 0 (the issue: the compiled path gave NaN)."""
+def test_a_straight_equilibrium_has_no_centre_distance_in_any_path(case):
+    """On ``ell`` at ``omega = 0`` the sleigh moves on a straight line, which has no centre:
+    ``limit_circles`` gave distance 0 with centres ``None`` (the issue: the compiled path's
+    NaN differed from it); now all three paths say no distance."""
     sleigh = sleigh_for(case)
     v1 = -sleigh.rho_alpha / sleigh.Z  # L1 omega + Z v1 + rho alpha = 0 at omega = 0
+    lc = limit_circles(sleigh, (0.0, v1))
+    assert lc.distance is None and lc.centre_plus is None and math.isinf(lc.r_plus)
+    assert analyze(sleigh, (0.0, v1))["centre_distance"] is None
     got = vec.centre_distances(sleigh, _one(0.0), _one(v1))
-    assert got.distance[0] == limit_circles(sleigh, (0.0, v1)).distance == 0.0
-    assert not got.scalar[0] and not got.refused[0]
+    assert np.isnan(got.distance[0]) and not got.scalar[0] and not got.refused[0]
+    circle = (0.3, -(sleigh.L1 * 0.3 + sleigh.rho_alpha) / sleigh.Z)  # on ell, a circle
+    assert limit_circles(sleigh, circle).distance == 0.0
+    assert vec.centre_distances(sleigh, _one(circle[0]), _one(circle[1])).distance[0] == 0.0
 
 
 def test_the_reported_straight_equilibrium():
-    got = vec.centre_distances(REFERENCE, _one(0.0), _one(-1.5))
-    assert got.distance[0] == limit_circles(REFERENCE, (0.0, -1.5)).distance == 0.0
+    assert limit_circles(REFERENCE, (0.0, -1.5)).distance is None
+    assert np.isnan(vec.centre_distances(REFERENCE, _one(0.0), _one(-1.5)).distance[0])
 
 
 def _compare_monodromies(params, states) -> float:
@@ -131,16 +145,36 @@ def test_a_refused_monodromy_row_is_nan_and_the_others_computed(monkeypatch):
         assert a[0] == b[0]
 
 
-def test_a_refused_centre_distance_is_nan_and_the_batch_goes_on():
-    """``limit_circles`` refuses the issue's state (its heading's closed form loses more than
-    1e-12 rad, and the tails need it); the row is NaN and ``refused``, the others computed."""
-    with pytest.raises(ValueError, match="ill-conditioned"):
-        limit_circles(_sleigh(ILL_CONDITIONED), ILL_STATE)
+def _with_the_ill_conditioned_row():
+    """The issue's state between two states of the reference sleigh above ``h0``."""
     good = [state_at_energy(REFERENCE, f * REFERENCE.h0, 0.4) for f in (1.5, 2.5)]
     reference = np.array(REFERENCE.reduced_args)
     params = np.array([reference, ILL_CONDITIONED, reference])
     w = np.array([good[0].omega, ILL_STATE[0], good[1].omega])
     v = np.array([good[0].v1, ILL_STATE[1], good[1].v1])
+    return params, w, v
+
+
+@pytest.mark.slow
+def test_the_centre_distance_where_the_heading_is_a_quadrature():
+    """The issue's state: ``limit_circles`` refused it (the heading's closed form loses more
+    than 1e-12 rad there, and the tails needed it); now the heading is a quadrature over the
+    tails (about 18 s). DOP853 of the reduced system and the contact point at rtol 1e-13,
+    settled at ``|Y| = 16`` and ``19``, gives 21.913799449398 and 21.913799449404 (the issue's
+    two references 21.91379944940); the heading's rounding, ``1.1e-12`` rad, bounds the rest."""
+    params, w, v = _with_the_ill_conditioned_row()
+    got = vec.centre_distances(params, w, v)
+    assert got.scalar[1] and not got.refused.any()
+    assert abs(got.distance[1] - 21.91379944940) <= 1e-11 * 21.91379944940
+
+
+def test_a_refused_centre_distance_is_nan_and_the_batch_goes_on(monkeypatch):
+    """With a work budget the quadrature heading of the tails exceeds, ``limit_circles``
+    refuses the issue's state: the row is NaN and ``refused``, the others computed."""
+    params, w, v = _with_the_ill_conditioned_row()
+    monkeypatch.setattr(path_module, "MAX_PANELS", 100_000)
+    with pytest.raises(ValueError, match="MAX_PANELS = 100000"):
+        limit_circles(_sleigh(ILL_CONDITIONED), ILL_STATE)
     got = vec.centre_distances(params, w, v)
     assert got.refused.tolist() == [False, True, False] and np.isnan(got.distance[1])
     for i in (0, 2):

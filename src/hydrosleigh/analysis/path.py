@@ -163,10 +163,11 @@ class ContactPath:
         if sol.period is not None:
             self.passage = -k["X0"] / k["nu"]
             self._build_periodic()
-        elif self.with_drift:
+        else:
             a, sd = sol.frame.a, sol.frame.sqrt_d
             self.passage = k["w0"] * sd / a if "w0" in k else -k["Y0"] / k["mu"]
-            self._build_aperiodic()
+            if self.with_drift:  # else built by limit_centres: the work grows with the tails
+                self._build_aperiodic()
 
     # ---- evaluation ------------------------------------------------------------------------
     def __call__(self, t) -> np.ndarray:
@@ -237,7 +238,7 @@ class ContactPath:
         """Panels for each cell between consecutive ``times`` (monotone, starting at t_p)."""
         sol = self.sol
         mid = 0.5 * (times[1:] + times[:-1])
-        phi, phi_mid = sol.turn(times), sol.turn(mid)
+        phi, phi_mid = np.split(sol.turn(np.concatenate([times, mid])), [times.size])
         dpsi = sol._phase(times).dpsi
         change = np.abs(phi_mid - phi[:-1]) + np.abs(phi[1:] - phi_mid) + np.abs(np.diff(dpsi))
         with np.errstate(invalid="ignore"):  # cells far out on a tail may be never used
@@ -469,12 +470,10 @@ class ContactPath:
     # ---- results -----------------------------------------------------------------------------
     def limit_centres(self) -> dict[int, complex | None]:
         """Centres of the limit circles (``+1``: ``t -> +inf``, ``-1``), pose included;
-        ``None`` for a straight limit motion."""
-        if self.edges is None:
-            raise ValueError(
-                "the limit circles need the heading in closed form, which is ill-conditioned "
-                "here (Z and L1 close to 0); integrate with a scipy method instead"
-            )
+        ``None`` for a straight limit motion. Where the heading is a quadrature (no accurate
+        primitive) the cells and windows of the tails are built here, on first use."""
+        if self.edges is None:  # the heading is a quadrature: the tails' cells and windows now
+            self._build_aperiodic()
         if self.unresolved:
             raise ArithmeticError("the guiding-centre series does not converge on a tail")
         out = dict.fromkeys((1, -1))

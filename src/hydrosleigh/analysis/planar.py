@@ -228,14 +228,18 @@ def limit_circles(sleigh: Sleigh, initial: State | tuple) -> LimitCircles:
     (:mod:`hydrosleigh.analysis.guiding`), reached from the initial point by quadrature over
     the passage (:class:`~hydrosleigh.analysis.path.ContactPath`). The work does not grow as
     ``h -> h0``, where the tails last ``~ (h - h0)^(-1/2)`` (or decay like ``1/t`` at
-    ``h = h0``).
+    ``h = h0``). Near ``Z = L1 = 0``, where the heading's closed form is ill-conditioned
+    (:attr:`~hydrosleigh.analysis.ExactSolution.primitive_is_accurate`), the heading is a
+    quadrature from ``t = 0`` and the work grows with the tails (up to ``Y = +-80``, checked
+    against :data:`~hydrosleigh.analysis.path.MAX_PANELS` first).
     """
     st = as_state(initial)
     sol = exact_solution(sleigh, st)
     if sol.kind in ("equilibrium", "uniform") or (sol.kind == "rest" and sleigh.rho_alpha == 0):
         eq_r = _radius(st.omega, st.v1)
         centre = _centre(complex(st.x, st.y), st.theta, eq_r)
-        return LimitCircles(eq_r, eq_r, st.omega, st.omega, centre, centre, 0.0)
+        distance = None if centre is None else 0.0  # one circle; a straight line, no centre
+        return LimitCircles(eq_r, eq_r, st.omega, st.omega, centre, centre, distance)
     if sol.regime is Regime.SUBCRITICAL:
         raise ValueError("limit circles need h >= h0; this state is subcritical (periodic)")
     eqs = sol.limits

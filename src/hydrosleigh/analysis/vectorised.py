@@ -109,9 +109,9 @@ class Monodromies(NamedTuple):
 
 REFUSALS = (ValueError, ArithmeticError)
 """What the scalar analysis raises where it cannot compute a row: its quadrature budget
-(:data:`~hydrosleigh.analysis.path.MAX_PANELS`), a heading ill-conditioned in closed form near
-``Z = L1 = 0``, a guiding-centre series that does not converge. A fallback row that raises one
-is NaN and marked ``refused``; it never fails the other rows."""
+(:data:`~hydrosleigh.analysis.path.MAX_PANELS`; near ``Z = L1 = 0``, where the heading is a
+quadrature, the work grows with the span), a guiding-centre series that does not converge. A
+fallback row that raises one is NaN and marked ``refused``; it never fails the other rows."""
 MONODROMY_ROWS = 1 << 16
 """Rows :func:`monodromies` takes at a time, so that its work arrays (the constants, 23 floats
 a row, and about 25 more) stay below 32 MiB beyond the results (35 bytes a state) however many
@@ -452,13 +452,13 @@ class CentreDistances(NamedTuple):
     """Distance between the centres of the two limit circles (:func:`centre_distances`)."""
 
     distance: np.ndarray
-    """NaN for ``h < h0``, where a limit of a passage is a straight line and where refused;
-    0 on ``ell`` (both limits are the one motion, a circle or a line, as ``limit_circles``)."""
+    """NaN for ``h < h0``, where a limit is a straight line (on ``ell`` too) and where
+    refused; 0 on ``ell`` (one circle)."""
     scalar: np.ndarray
     """Rows computed by :func:`~hydrosleigh.analysis.limit_circles` instead."""
     refused: np.ndarray
     """Rows of :attr:`scalar` that ``limit_circles`` refused (:data:`REFUSALS`), NaN: e.g.
-    where the heading's closed form is ill-conditioned (``Z, L1`` near 0) above ``h0``."""
+    its work budget, where the heading is a quadrature (``Z, L1`` near 0)."""
 
 
 def centre_distances(params, omega, v1) -> CentreDistances:
@@ -477,7 +477,7 @@ def centre_distances(params, omega, v1) -> CentreDistances:
     kind, n = inv[3], omega.size
     distance = np.full(n, np.nan)
     still = np.isin(kind, [kernels.EQUILIBRIUM, kernels.UNIFORM])
-    distance[still] = 0.0  # one circle (or line) for both limits
+    distance[still & ~((omega == 0.0) & (v1 != 0.0))] = 0.0  # a circle; a line has no centre
     table = _constants(p, omega, v1, inv)
     radii, het, ends, state = _limit_radii(p, omega, v1, inv, table)
     curved = np.isfinite(radii.r_plus) & np.isfinite(radii.r_minus)
