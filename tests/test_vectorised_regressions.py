@@ -222,3 +222,14 @@ def test_blocks_give_the_rows_of_one_call(monkeypatch):
     w[30] = 1e200
     with pytest.raises(ValueError, match="index 30"):
         vec.monodromies(params, w, v)
+
+
+def test_a_sweep_leaves_a_refused_state_to_its_point_by_point_status(monkeypatch):
+    """The sweep's evaluator raises for a design with a refused state, so that the sweep
+    computes that design point by point and gives the state status ``refused``."""
+    from hydrosleigh.sweep.quantities import evaluate
+
+    monkeypatch.setattr(path_module, "MAX_PANELS", 100_000)
+    w, v = _one(ILL_STATE[0]), _one(ILL_STATE[1])
+    with pytest.raises(ValueError, match="refused 1 state"):
+        evaluate(_sleigh(ILL_CONDITIONED), w, v, ["centre_distance"])
