@@ -94,8 +94,11 @@ from hydrosleigh.analysis._fastmath import (
     wide_vectors,
 )
 
-SIZES = np.array([16, 20, 24, 32, 40, 48, 64, 80, 96, 128, 160, 192, 256, 320, 384, 512])
-"""The Gauss-Legendre rule sizes (:func:`legendre_rule`); more nodes are panels of the last."""
+SIZES = np.array([16, 20, 24, 28, 32, 36, 40, 44, 48, 56, 64, 72, 80, 96, 112, 128, 160, 192,
+                  256, 320, 384, 512])  # fmt: skip
+"""The Gauss-Legendre rule sizes (:func:`legendre_rule`); more nodes are panels of the last.
+Steps of 1/8 to 1/4 up to 128 nodes, where most rows fall, so that rounding the nodes needed
+up to a size costs little."""
 MAX_PANELS = 8
 """Panels of the largest rule per period at most: beyond (for the reference sleigh about
 ``1 - h/h0 < 1e-4``, where :data:`SHIFT_RTOL` has already sent it there) the row is left to
