@@ -122,8 +122,9 @@ def _small_rows(draw, count: int):
 @given(st.data())
 def test_hypothesis_small_energies_and_small_l1_z_match_monodromy(data):
     """Over 2000 such rows (seeded) 305 were off by more than 1e-12 before, the worst by 1e-6;
-    now the worst is 4.9e-14 (and 1.2e-13 over 3000 rows of any ``L1, Z`` and ``h/h0`` up to
-    0.999). The tolerance is the fast path's own (``SHIFT_RTOL`` of test_vectorised)."""
+    now the worst is 3.8e-14 over 5000 (and 1.1e-13 over 3000 rows of any ``L1, Z`` and
+    ``h/h0`` up to 0.999). The tolerance is the fast path's own (``SHIFT_RTOL`` of
+    test_vectorised)."""
     params, states = _small_rows(data.draw, 10)
     assert _compare_monodromies(params, states) <= SHIFT_RTOL
 

@@ -36,8 +36,8 @@ growth is exact at ``K = 1``, where ``theta' = r cos(2 chi + phi)``: ``|Im theta
 ``b r``, holds for small ellipses only: at small ``h/h0`` with small ``L1, Z``, where the
 heading swings by ``r/2 >> 1`` radians a period and no pole is near, it chose half the nodes
 needed and lost up to ``1e-6`` of ``Delta z``; now the worst over 5000 random states with
-``h/h0`` in ``[1e-6, 1e-2]`` and ``|L1|, |Z| <= 0.2`` is ``4.9e-14`` of ``|Delta z|``, and
-``1.2e-13`` over 3000 with any ``L1, Z`` and ``h/h0 <= 0.999``, against
+``h/h0`` in ``[1e-6, 1e-2]`` and ``|L1|, |Z| <= 0.2`` is ``3.8e-14`` of ``|Delta z|``, and
+``1.1e-13`` over 3000 with any ``L1, Z`` and ``h/h0 <= 0.999``, against
 :func:`~hydrosleigh.analysis.monodromy`.) The ellipses tried are fractions
 :data:`_SHRINK` of the poles' ``ln rho``, or of the heading's own best (a fit,
 :func:`_heading_radius`) where that is smaller.
