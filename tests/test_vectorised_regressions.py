@@ -160,7 +160,7 @@ def _with_the_ill_conditioned_row():
 def test_the_centre_distance_where_the_heading_is_a_quadrature():
     """The issue's state: ``limit_circles`` refused it (the heading's closed form loses more
     than 1e-12 rad there, and the tails needed it); now the heading is a quadrature over the
-    tails (about 18 s). DOP853 of the reduced system and the contact point at rtol 1e-13,
+    tails (5 s unloaded). DOP853 of the reduced system and the contact point at rtol 1e-13,
     settled at ``|Y| = 16`` and ``19``, gives 21.913799449398 and 21.913799449404 (the issue's
     two references 21.91379944940); the heading's rounding, ``1.1e-12`` rad, bounds the rest."""
     params, w, v = _with_the_ill_conditioned_row()
