@@ -1,26 +1,14 @@
-"""The boundary integral equations for the exterior flow, and close evaluation.
+"""The boundary integral equation of the exterior flow on panels, and its evaluation.
 
 A complex potential ``w = phi + i psi``, analytic outside the body and zero at infinity, with
-``psi`` prescribed on the body up to a constant ``C``, is found in one of two ways; both use
-the trapezoidal rule in the mesh parameter and the Cauchy matrix
-``C_ij = zeta'_j h/(zeta_j - z_i)``.
-
-*Density* (for boundaries with corners, or not analytic): ``w = -i F`` with ``F`` the Cauchy
-integral of a real density ``mu``. The limit from outside,
-``F_e(z0) = (1/2 pi i) oint (mu(zeta) - mu(z0))/(zeta - z0) dzeta``, gives
-``psi_e = -Re F_e = (1/2 - K) mu`` with the double-layer kernel ``K = Im(zeta'/(zeta - z0))
-/(2 pi)``; the bordered system ``(1/2 - K) mu - C = psi_data``, ``oint mu ds = 0`` fixes
-``mu`` and ``C``. The diagonal of ``K`` is minus the sum of its row (``K`` applied to a
-constant is exactly ``1/2``), which keeps the constants in the discrete null space and needs
-no curvature. The right-hand side needs no quadrature, which makes this form the more
-accurate one next to corners and thin wedges.
-
-*Boundary values* (for one periodic analytic arc): the trace of such a ``w`` satisfies
-``(1/2 pi i) oint (w(zeta) - w(z0))/(zeta - z0) dzeta + w(z0) = 0``. Its real part is the
-second-kind equation ``(1/2 + K) phi = -(1/2 pi) oint (psi - psi(z0)) Re(dzeta/(zeta - z0))``
-for ``phi`` itself, its imaginary part gives ``C``. Here the unknown is the potential, which
-is analytic in the parameter even at a cusp such as a Joukowski trailing edge (where the
-density of the first form is not), and close parts of the boundary are corrected exactly.
+``psi`` prescribed on the body up to a constant ``C``, is ``w = -i F`` with ``F`` the Cauchy
+integral of a real density ``mu``. The limit from outside gives ``psi = (1/2 - K) mu`` with
+the double-layer kernel ``K = Im(dzeta/(zeta - z0))/(2 pi)``, smooth on a smooth arc; its null
+space (the constants) is removed by adding ``E mu = oint mu ds``: ``(1/2 - K + E) mu = psi``
+has one solution, and ``C = -E mu``. The right-hand side needs no quadrature. On the boundary
+``phi = -(1/2 pi) Re oint (mu(zeta) - mu(z0)) dzeta/(zeta - z0)`` (a smooth integrand), and
+off it ``w(z) = -(1/2 pi) oint mu dzeta/(zeta - z)``: Gauss-Legendre on far panels, exact
+integrals of the panel polynomial on near ones (:func:`_panels.cauchy_matrix`).
 """
 
 from __future__ import annotations
@@ -32,228 +20,345 @@ from functools import cached_property
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
-from hydrosleigh.flow._mesh import Mesh
+from hydrosleigh.flow._panels import Panels, cauchy_matrix
+from hydrosleigh.flow._rcip import Block, compress
+from hydrosleigh.shapes import Shape
+from hydrosleigh.shapes._geometry import _largest_remainder
 
-__all__ = ["BoundarySolver", "barycentric"]
+__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes", "refined"]
 
 TWO_PI = 2.0 * math.pi
-_CHUNK = 4096
+ORDER = 16
+_CHUNK = 2048
+_TURN = 0.35  # largest turning of the tangent over a panel, radians
+_BASE = 12  # panels on the perimeter at least
+_GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
+
+
+_THIN = 0.8  # corners sharper than this (radians) are graded in the mesh, not compressed
+
+
+@dataclass(frozen=True)
+class Corner:
+    """Where arc ``before`` ends and arc ``after`` starts; ``angle`` is the interior angle.
+    ``levels`` of dyadic panels resolve it: compressed by RCIP, or for a thin wedge (whose
+    sides are too close for the compression's two panels) in the mesh itself."""
+
+    before: int
+    after: int
+    angle: float
+    levels: int
+
+    @property
+    def compressed(self) -> bool:
+        return self.angle >= _THIN
+
+
+def _direction(shape: Shape, k: int, at_end: bool) -> complex:
+    """The tangent (direction of travel) at an end of arc ``k``; a chord where ``z'`` is zero
+    or infinite there."""
+    arc = shape.arcs[k]
+    d = complex(arc.evaluate(np.array([1.0 if at_end else 0.0]))[1][0])
+    if d != 0.0 and np.isfinite(d):
+        return d
+    eps = 1e-4
+    if arc.relative is not None:
+        d = complex(arc.relative(np.array([eps]), at_end)[0])
+        return -d if at_end else d
+    p = arc.evaluate(np.array([1.0 - eps, 1.0] if at_end else [0.0, eps]))[0]
+    return complex(p[1] - p[0])
+
+
+def _vanishing(shape: Shape, k: int, at_end: bool) -> float:
+    """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of arc ``k`` (1 unless
+    ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge)."""
+    arc = shape.arcs[k]
+    x = np.array([1e-4, 2e-4])
+    if arc.relative is not None:
+        d = np.abs(arc.relative(x, at_end))
+    else:
+        p = arc.evaluate(np.concatenate([[1.0], 1.0 - x]) if at_end else np.concatenate([[0.0], x]))[0]
+        d = np.abs(p[1:] - p[0])
+    return float(np.clip(np.log2(d[1] / d[0]), 1.0, 4.0))
+
+
+def _levels(angle: float) -> int:
+    """Dyadic levels at a corner of interior angle ``angle``. The density there behaves like
+    ``r^beta`` with ``beta`` the least non-integer of ``k pi/(2 pi - angle)`` and
+    ``k pi/angle``, with a coefficient of the order of ``|pi - angle|/pi``; the innermost
+    panel's share of the error is about that times its length to the power ``1 + beta``.
+    Where the tangent is continuous only the smoothness of the junction is left (a jump of
+    curvature, like ``r^2 log r``)."""
+    strength = abs(angle - math.pi) / math.pi
+    if strength < 1e-9:
+        beta, strength = 2.0, 1e-2
+    else:
+        exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
+        if angle > 0.0:
+            exps += [k * math.pi / angle for k in (1, 2, 3)]
+        exps = [e for e in exps if abs(e - round(e)) > 1e-6]
+        beta = min(exps) if exps else 2.0
+    return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
+
+
+def corners(shape: Shape) -> list[Corner]:
+    """The corners of the boundary (a cusp of a periodic arc counts as one)."""
+    arcs = len(shape.arcs)
+    out = []
+    if shape.periodic:
+        te = shape.trailing_edge
+        if te is None:
+            return []
+        q = min(_vanishing(shape, 0, False), _vanishing(shape, 0, True))
+        return [Corner(0, 0, te.angle, math.ceil(_levels(te.angle) / q))]
+    for k in range(arcs):
+        before = (k - 1) % arcs
+        t_in = _direction(shape, before, True)
+        t_out = _direction(shape, k, False)
+        turn = float(np.angle(t_out / t_in))
+        angle = math.pi - turn
+        q = min(_vanishing(shape, before, True), _vanishing(shape, k, False))
+        out.append(Corner(before, k, angle, max(2, math.ceil(_levels(angle) / q))))
+    return out
+
+
+def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
+    """Split panels of one arc until none turns by more than ``_TURN``."""
+    x = np.cos(math.pi * (np.arange(9) + 0.5) / 9)  # inside: z' may vanish at an end
+    for _ in range(40):
+        a, b = ends[:-1], ends[1:]
+        s = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * x[None, :]
+        dz = shape.arcs[arc].evaluate(s)[1]
+        turn = np.abs(np.angle(dz / dz[:, :1])).max(axis=1)
+        bad = turn > _TURN
+        if not bad.any():
+            return ends
+        ends = np.union1d(ends, 0.5 * (a[bad] + b[bad]))
+    return ends
+
+
+def _extra(c: Corner) -> int:
+    """Panels a corner adds on each side of it."""
+    return 1 if c.compressed else c.levels + 1
+
+
+def minimum_nodes(shape: Shape) -> int:
+    """The fewest nodes of a mesh: two panels an arc and the corners' own."""
+    return ORDER * (2 * len(shape.arcs) + 2 * sum(_extra(c) for c in corners(shape)))
+
+
+def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None) -> Panels:
+    """The coarse mesh: panels following arc length and the turning of the tangent, or
+    exactly ``nodes`` nodes with the panels away from the corners spread by arc length; at a
+    compressed corner the two panels next to it on either side have the same length, at a
+    thin one the panels halve towards it."""
+    lengths = shape._arc_lengths
+    shares = lengths / lengths.sum()
+    cs = corners(shape)
+    if nodes is not None:
+        spare = nodes // ORDER - minimum_nodes(shape) // ORDER
+        counts = _largest_remainder(spare + 2 * len(shares), shares, 2)
+    arcs, a, b = [], [], []
+    for k in range(len(shape.arcs)):
+        n = max(2, math.ceil(_BASE * shares[k])) if nodes is None else int(counts[k])
+        ends = np.linspace(0.0, 1.0, n + 1)
+        if nodes is None:
+            ends = _split(shape, k, ends)
+        for c in cs:
+            steps = 2.0 ** -np.arange(1, _extra(c) + 1)
+            if c.after == k:
+                ends = np.union1d(ends, ends[1] * steps)
+            if c.before == k:
+                ends = np.union1d(ends, 1.0 - (1.0 - ends[-2]) * steps)
+        arcs.append(np.full(ends.size - 1, k))
+        a.append(ends[:-1])
+        b.append(ends[1:])
+    return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), ORDER,
+                  centre, scale)  # fmt: skip
+
+
+def refined(p: Panels) -> Panels:
+    """Every panel split in two (so the corners get one level more)."""
+    mid = 0.5 * (p.a + p.b)
+    arc = np.repeat(p.arc, 2)
+    a = np.column_stack([p.a, mid]).ravel()
+    b = np.column_stack([mid, p.b]).ravel()
+    return Panels(p.shape, arc, a, b, p.order, p.centre, p.scale)
+
+
+def memory(nodes: int) -> int:
+    """Bytes the solver holds for ``nodes`` coarse boundary nodes (the complex Cauchy matrix,
+    the system and its factors)."""
+    return 40 * nodes * nodes
+
+
+def _subset(p: Panels, keep: np.ndarray) -> Panels:
+    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale)
+
+
+def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``."""
+    return m.real @ mu_src - m.real.sum(axis=1)[:, None] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
 class BoundarySolver:
-    """The discretised exterior problem on one mesh, factored once."""
+    """The discretised exterior problem on one coarse mesh, compressed at the corners and
+    factored once."""
 
-    mesh: Mesh
+    panels: Panels
 
     @cached_property
     def cauchy(self) -> np.ndarray:
-        """``C[i, j] = zeta'_j h / (zeta_j - z_i)`` (zero on the diagonal), the trapezoidal
-        rule for ``oint mu(zeta) dzeta/(zeta - z_i)``, corrected where another part of the
-        boundary passes close to ``z_i`` (:func:`_correct_close_parts`)."""
-        mesh = self.mesh
-        w = mesh.dz * mesh.h
-        d = mesh.differences()
-        np.fill_diagonal(d, 1.0)
-        d[d == 0.0] = np.inf  # nodes that rounding put on top of each other carry no weight
-        c = w[None, :] / d
-        np.fill_diagonal(c, 0.0)
-        _correct_close_parts(mesh, c, np.abs(d))
-        return c
+        p = self.panels
+        return cauchy_matrix(p, p.z, own=p.panel)
 
-    @property
-    def direct(self) -> bool:
-        """True for the boundary-value form (one periodic analytic arc)."""
-        shape = self.mesh.shape
-        return shape.periodic and shape.arcs[0].analytic
+    @cached_property
+    def blocks(self) -> list[Block]:
+        p = self.panels
+        out = []
+        first = {k: int(np.argmax(p.arc == k)) for k in range(len(p.shape.arcs))}
+        last = {k: p.count - 1 - int(np.argmax(p.arc[::-1] == k)) for k in first}
+        for c in corners(p.shape):
+            if not c.compressed:
+                continue
+            panels = [last[c.before] - 1, last[c.before], first[c.after], first[c.after] + 1]
+            nodes = (np.array(panels)[:, None] * p.order + np.arange(p.order)).ravel()
+            out.append(compress(p, nodes, c.levels))
+        return out
 
     @cached_property
     def _lu(self):
-        n = self.mesh.size
+        p = self.panels
         k = self.cauchy.imag / TWO_PI
-        if self.direct:
-            a = np.eye(n) + k
-            a[np.arange(n), np.arange(n)] -= k.sum(axis=1)
-        else:
-            a = np.empty((n + 1, n + 1))
-            a[:n, :n] = -k
-            a[np.arange(n), np.arange(n)] = k.sum(axis=1)
-            a[:n, n] = -1.0
-            a[n, :n] = self.mesh.speed * self.mesh.h
-            a[n, n] = 0.0
-        return lu_factor(a, check_finite=False)
+        k[np.diag_indices_from(k)] = p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
+        a = -2.0 * k
+        for blk in self.blocks:
+            a[np.ix_(blk.nodes, blk.nodes)] = 0.0
+        a += 2.0 * p.arclength[None, :]
+        for blk in self.blocks:
+            a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
+        a[np.diag_indices_from(a)] += 1.0
+        return lu_factor(a, overwrite_a=True, check_finite=False)
 
-    def solve(self, psi: np.ndarray, dpsi: np.ndarray) -> np.ndarray:
-        """Boundary values of the ``w`` (rows: nodes, one column per right-hand side) whose
-        stream function on the body is ``psi`` plus a constant; ``dpsi = d psi/dt``."""
-        c = self.cauchy
-        h = self.mesh.h
-        sums = c.sum(axis=1)[:, None]
-        n = self.mesh.size
-        if not self.direct:
-            rhs = np.zeros((n + 1, psi.shape[1]))
-            rhs[:n] = psi
-            mu = lu_solve(self._lu, rhs, check_finite=False)[:n]
-            dmu = self.mesh.derivative(mu).real
-            return -(c @ mu - mu * sums + h * dmu) / TWO_PI
-        rhs = -((c.real @ psi) - psi * sums.real + h * dpsi) / TWO_PI
-        phi = lu_solve(self._lu, rhs, check_finite=False)
-        dphi = self.mesh.derivative(phi).real
-        # the imaginary part of the identity: psi + C is the trace, C the same at every node
-        rest = (c.imag @ psi) - psi * sums.imag - (c.real @ phi) + phi * sums.real - h * dphi
-        constant = (self.mesh.speed / self.mesh.speed.sum()) @ (-psi - rest / TWO_PI)
-        return phi + 1j * (psi + constant)
+    def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
+        and the weighted density (the density itself away from the corners)."""
+        tilde = lu_solve(self._lu, 2.0 * psi, check_finite=False)
+        hat = tilde.copy()
+        for blk in self.blocks:
+            hat[blk.nodes] = blk.R @ tilde[blk.nodes]
+        return tilde, hat
 
+    @cached_property
+    def fine(self) -> Panels:
+        """The graded mesh: the coarse panels away from the corners, the levels at them."""
+        p = self.panels
+        arc, a, b = [p.arc[self._plain]], [p.a[self._plain]], [p.b[self._plain]]
+        for blk in self.blocks:
+            arc.append(blk.fine[0])
+            a.append(blk.fine[1])
+            b.append(blk.fine[2])
+        arc, a, b = np.concatenate(arc), np.concatenate(a), np.concatenate(b)
+        order = np.lexsort((a, arc))
+        self.__dict__["_fine_order"] = order
+        return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale)
 
-def _analytic(mesh: Mesh) -> bool:
-    return mesh.shape.periodic and mesh.shape.arcs[0].analytic
+    @cached_property
+    def _plain(self) -> np.ndarray:
+        """Coarse panels in no corner block."""
+        p = self.panels
+        keep = np.ones(p.count, bool)
+        for blk in self.blocks:
+            keep[blk.nodes[:: p.order] // p.order] = False
+        return keep
 
+    def density(self, tilde: np.ndarray, hat: np.ndarray) -> np.ndarray:
+        """The density on the graded mesh (:attr:`fine`)."""
+        p = self.panels
+        plain = np.repeat(self._plain, p.order)
+        parts = [hat[plain].reshape(-1, p.order, hat.shape[1])]
+        for blk in self.blocks:
+            parts.append(blk.reconstruct(tilde[blk.nodes]).reshape(-1, p.order, hat.shape[1]))
+        self.fine  # noqa: B018  (sets the order)
+        return np.concatenate(parts)[self._fine_order].reshape(-1, hat.shape[1])
 
-def _close_poles(mesh: Mesh, flagged: np.ndarray, dist: np.ndarray, goal: np.ndarray):
-    """Roots ``tau = t_j + delta`` of ``zeta(tau) = goal_i`` near the runs of flagged nodes of
-    each row ``i``: Newton's method on the arc continued to complex parameters, from the
-    closest node ``j`` of each run. Returns ``(row, node, delta)`` of the converged roots that
-    matter (``N |Im tau| < 40``)."""
-    rows, cols = np.nonzero(flagged)
-    if rows.size == 0:
-        empty = np.zeros(0, dtype=int)
-        return empty, empty, np.zeros(0, dtype=complex)
-    new_run = np.ones(rows.size, dtype=bool)
-    new_run[1:] = (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1] + 1)
-    run = np.cumsum(new_run) - 1
-    best = np.full(run[-1] + 1, np.inf)
-    np.minimum.at(best, run, dist[rows, cols])
-    closest = dist[rows, cols] == best[run]
-    first = np.unique(run[closest], return_index=True)[1]
-    row, node = rows[closest][first], cols[closest][first]
-    delta = np.zeros(row.size, dtype=complex)
-    for _ in range(40):
-        position, rate = mesh.continued(node, delta)
-        step = (position - goal[row]) / rate
-        delta = delta - step
-        if np.all(np.abs(step) < 1e-15 * (1.0 + np.abs(delta))):
-            break
-    keep = (np.abs(step) < 1e-12) & (np.abs(delta.imag) < 40.0 / mesh.size)
-    return row[keep], node[keep], delta[keep]
+    @cached_property
+    def _corner_parts(self):
+        """Per block: its graded panels, their Cauchy matrix on themselves and the one of the
+        coarse panels outside the block on them."""
+        p = self.panels
+        out = []
+        for blk in self.blocks:
+            own = Panels(p.shape, *blk.fine, p.order, p.centre, p.scale)
+            outside = np.ones(p.count, bool)
+            outside[blk.nodes[:: p.order] // p.order] = False
+            rest = np.repeat(outside, p.order)
+            out.append((own, cauchy_matrix(own, own.z, own=own.panel),
+                        cauchy_matrix(_subset(p, outside), own.z), rest))  # fmt: skip
+        return out
 
+    def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
+        """The density and ``w = phi + i psi`` at the nodes of the graded mesh, for the data
+        ``psi_fine`` there."""
+        p, f = self.panels, self.fine
+        mu = self.density(tilde, hat)
+        phi = np.empty(mu.shape)
+        plain_nodes = np.nonzero(np.repeat(self._plain, p.order))[0]
+        # fine nodes of the plain coarse panels, in the fine order
+        where = np.argsort(self._fine_order)
+        count = int(self._plain.sum())
+        sections = [where[:count]]
+        start = count
+        for blk in self.blocks:
+            n = blk.fine[0].size
+            sections.append(where[start : start + n])
+            start += n
+        rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
+        c = self.cauchy[plain_nodes]
+        phi[rows] = _phi(c, hat, hat[plain_nodes])
+        for sec, (own, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
+            rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
+            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
+        phi += f.weight[:, None] * f.derivative(mu)
+        phi *= -1.0 / TWO_PI
+        constant = -(p.arclength @ hat)
+        return mu, phi + 1j * (psi_fine + constant[None, :])
 
-def _trapezoid_error(mesh: Mesh, node: np.ndarray, delta: np.ndarray) -> np.ndarray:
-    """Rows ``E`` with ``T - I = E @ f``: the error of the periodic trapezoidal rule for
-    ``oint f(t) zeta'(t)/(zeta(t) - z) dt`` from the pole at ``tau = t_node + delta``, a root of
-    ``zeta(tau) = z``, for nodal values ``f`` (their trigonometric interpolant continued).
-
-    The pole has residue ``f(tau)``; the rule on ``t_j = t_0 + j h`` errs by
-    ``2 pi i f(tau) q/(1 - q)``, ``q = exp(i N (tau - t_0))``, for ``Im tau > 0`` and by
-    ``-2 pi i f(tau) q/(1 - q)``, ``q = exp(-i N (tau - t_0))``, below, up to terms
-    exponentially small in the distance to other singularities (Davis 1959; Trefethen and
-    Weideman, SIAM Review 56, 2014). ``exp(i N (t_node - t_0)) = 1``, so ``q`` depends on
-    ``delta`` alone and has no cancellation.
-    """
-    n = mesh.size
-    sign = np.where(delta.imag > 0.0, 1.0, -1.0)
-    phase = sign * n * delta
-    ratio = np.exp(0.5j * phase) / (-2j * np.sin(0.5 * phase))  # q / (1 - q)
-    # cardinal functions sin(N x)/(N tan x) (N even) or sin(N x)/(N sin x) at
-    # x = ((j - l) h + delta)/2, with sin(N x) = (-1)^(j - l) sin(N delta/2) exactly
-    steps = node[:, None] - np.arange(n)[None, :]
-    x = 0.5 * (steps * mesh.h + delta[:, None])
-    top = np.where(steps % 2 == 0, 1.0, -1.0) * np.sin(0.5 * n * delta)[:, None]
-    cardinal = top / (np.tan(x) if n % 2 == 0 else np.sin(x)) / n
-    return (sign * 2j * math.pi * ratio)[:, None] * cardinal
-
-
-def _correct_close_parts(mesh: Mesh, c: np.ndarray, dist: np.ndarray) -> None:
-    """Correct rows of the Cauchy matrix for nodes close to another part of the boundary
-    (the two sides of a cusp, a thin body, a narrow gap), on a periodic analytic arc.
-
-    There ``zeta'(t)/(zeta(t) - z_i)`` has a pole at a complex ``tau`` with a small imaginary
-    part and the trapezoidal rule errs by :func:`_trapezoid_error`, linear in the nodal
-    density: the correction goes into the matrix. The flagged nodes are closer than ``6.4``
-    spacings (``N |Im tau| < 40``) and more than twice their distance away along the
-    boundary. Where the arc is not analytic (corners, spline knots) it cannot be continued;
-    there the graded mesh does the work.
-    """
-    if not _analytic(mesh):
-        return
-    n = mesh.size
-    spacing = mesh.speed * mesh.h
-    along = np.cumsum(spacing) - 0.5 * spacing
-    gap = np.abs(along[None, :] - along[:, None])
-    gap = np.minimum(gap, along[-1] + 0.5 * spacing[-1] - gap)
-    flagged = (dist < 6.4 * spacing[None, :]) & (gap > 2.0 * dist)
-    np.fill_diagonal(flagged, False)
-    row, node, delta = _close_poles(mesh, flagged, dist, mesh.offset)
-    # not the row's own parameter
-    separation = ((node - row + n // 2) % n - n // 2) * mesh.h + delta
-    own = np.abs(separation) < 0.5 * mesh.h
-    row, node, delta = row[~own], node[~own], delta[~own]
-    np.subtract.at(c, row, _trapezoid_error(mesh, node, delta))
-
-
-def barycentric(mesh: Mesh, targets: np.ndarray, values: np.ndarray, rates: np.ndarray):
-    """Close evaluation of functions analytic outside the body and zero at infinity.
-
-    For nodal values ``f_j`` of such a function the globally compensated barycentric Cauchy
-    formula (Ioakimidis; Helsing and Ojala 2008; Barnett, Wu and Veerapaneni 2015, exterior
-    form)
-
-    .. math:: f(z) = \\frac{\\sum_j f_j w_j/(\\zeta_j - z)}{\\sum_j w_j/(\\zeta_j - z) - 2\\pi i},
-              \\qquad w_j = \\zeta'_j h
-
-    is as accurate next to the boundary as the nodal values: the error of both sums from the
-    pole of the nearest part of the boundary is the same multiple of ``f(z)`` and 1. A pole
-    across the body (a target next to a cusp or a thin part, ``Im tau > 0``) continues ``f``
-    through the body, not to ``f(z)``: on a periodic analytic arc those errors are removed
-    from both sums (:func:`_trapezoid_error`). ``values`` are ``w`` at the nodes, ``rates``
-    ``dw/dt``, so that ``dw/dz`` needs ``f_j w_j = (dw/dt)_j h``.
-
-    Returns ``(w, dw/dz, winding, ratio, nearest)``: the sums' estimate of the winding number,
-    the distance to the nearest node over that node's spacing (points closer than a few
-    spacings need another inside test) and that node.
-    """
-    wt = mesh.dz * mesh.h
-    cols = values.shape[1]
-    stacked = np.concatenate([values * wt[:, None], rates * mesh.h, wt[:, None]], axis=1)
-    m = targets.size
-    w = np.empty((m, cols), dtype=complex)
-    dw = np.empty((m, cols), dtype=complex)
-    winding = np.empty(m, dtype=complex)
-    ratio = np.empty(m)
-    spacing = mesh.speed * mesh.h
-    analytic = _analytic(mesh)
-    nearest = np.empty(m, dtype=int)
-    for start in range(0, m, _CHUNK):
-        tz = targets[start : start + _CHUNK]
-        d = mesh.z[None, :] - tz[:, None]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = 1.0 / d
-        dist = np.abs(d)
-        near = np.argmin(dist, axis=1)
-        lines = np.arange(tz.size)
-        hit = np.nonzero(dist[lines, near] == 0.0)[0]  # targets on a node
-        r[hit] = np.where(np.isfinite(r[hit]), r[hit], 0.0)
-        sums = r @ stacked
-        if analytic:
-            row, node, delta = _close_poles(mesh, dist < 6.4 * spacing, dist, tz - mesh.anchor[0])
-            # poles across the body; the nearest part of the boundary is compensated already
-            across = (delta.imag > 1e-12) & (node != near[row])
-            row, node, delta = row[across], node[across], delta[across]
-            if row.size:
-                err = _trapezoid_error(mesh, node, delta)
-                slope = mesh.continued(node, delta)[1]
-                fix = np.concatenate(
-                    [err @ values, (err @ rates) / slope[:, None], err.sum(axis=1)[:, None]], axis=1
-                )
-                np.subtract.at(sums, row, fix)
-        den = sums[:, -1] - TWO_PI * 1j
-        sl = slice(start, start + tz.size)
-        with np.errstate(divide="ignore", invalid="ignore"):  # den = 0 only inside the body
-            w[sl] = sums[:, :cols] / den[:, None]
-            dw[sl] = sums[:, cols : 2 * cols] / den[:, None]
-        winding[sl] = sums[:, -1] / (TWO_PI * 1j)
-        nearest[sl] = near
-        ratio[sl] = dist[lines, near] / spacing[near]
-        if hit.size:
-            w[start + hit] = values[near[hit]]
-            dw[start + hit] = rates[near[hit]] / mesh.dz[near[hit], None]
-    return w, dw, winding, ratio, nearest
+    def evaluate(self, targets: np.ndarray, hat: np.ndarray, mu_fine: np.ndarray | None):
+        """``w``, ``dw/dzeta`` and the winding number of the boundary at points (scaled frame)
+        off the boundary; a point on the boundary counts as outside (the limits from the
+        fluid). Points near a corner block see its graded panels."""
+        p = self.panels
+        m = targets.size
+        cols = hat.shape[1]
+        w = np.empty((m, cols), complex)
+        dw = np.empty((m, cols), complex)
+        winding = np.empty(m)
+        for start in range(0, m, _CHUNK):
+            sl = slice(start, start + _CHUNK)
+            c, dc = cauchy_matrix(p, targets[sl], derivative=True)
+            w[sl] = -(c @ hat) / TWO_PI
+            dw[sl] = -(dc @ hat) / TWO_PI
+            winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
+        if self.blocks and mu_fine is not None:
+            self.fine  # noqa: B018  (sets the order)
+            inverse = np.argsort(self._fine_order)
+            count = int(self._plain.sum())
+            start = count
+            for blk, (own, _, _, rest) in zip(self.blocks, self._corner_parts, strict=True):
+                n = blk.fine[0].size
+                sec = inverse[start : start + n]
+                start += n
+                inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
+                near_rows, near_cols = p.near_pairs(targets)
+                close = np.unique(near_rows[np.isin(near_cols, inner)])
+                if close.size == 0:
+                    continue
+                fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
+                a, da = cauchy_matrix(own, targets[close], derivative=True)
+                sub = _subset(p, ~np.isin(np.arange(p.count), blk.nodes[:: p.order] // p.order))
+                b, db = cauchy_matrix(sub, targets[close], derivative=True)
+                w[close] = -(a @ mu_fine[fine_rows] + b @ hat[rest]) / TWO_PI
+                dw[close] = -(da @ mu_fine[fine_rows] + db @ hat[rest]) / TWO_PI
+        return w, dw, winding

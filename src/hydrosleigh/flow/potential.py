@@ -20,22 +20,19 @@ from functools import cached_property
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow._boundary import BoundarySolver, barycentric
-from hydrosleigh.flow._mesh import Mesh
+from hydrosleigh.flow._boundary import ORDER, BoundarySolver, memory, mesh, minimum_nodes, refined
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
-from hydrosleigh.shapes._geometry import _largest_remainder
 
 __all__ = ["ConvergenceError", "Field", "PotentialFlow"]
 
 TWO_PI = 2.0 * math.pi
-_MIN_PER_ARC = 16
-_TIP_NODES = 8  # nodes next to a cusp left out of the Kutta fit (the operator is nearly
-_TIP_WINDOW = 0.6  # singular there); the fit spans |t - t_te| < _TIP_WINDOW
+_MEMORY = 2 * 1024**3  # bytes the solver may hold by default
+_TIP_WINDOW = 0.1  # the Kutta fit at a cusp spans |s - s_te| < _TIP_WINDOW of the arc
 
 
 class ConvergenceError(RuntimeError):
-    """The self-convergence estimate did not reach the tolerance within ``max_nodes``."""
+    """The error estimate did not reach the tolerance within the node budget."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,55 +52,60 @@ class Field:
     pressure: np.ndarray | None
 
 
+def _data(z: np.ndarray) -> np.ndarray:
+    """The stream functions on the body of the modes omega, v1, v2 and of the bounded part of
+    the circulatory flow, at points of the scaled frame (its origin inside the body)."""
+    return np.column_stack([-0.5 * np.abs(z) ** 2, z.imag, -z.real, np.log(np.abs(z)) / TWO_PI])
+
+
 @dataclass(frozen=True, eq=False)
 class _Resolution:
-    """The flow on one mesh: boundary values of the modes and derived coefficients."""
+    """The flow on one mesh. Everything is in the scaled frame ``zeta = (z - c)/L``
+    (``c = shape.interior_point``, ``L = shape.size``) but the tensor and the centre."""
 
-    mesh: Mesh
     solver: BoundarySolver
-    w: np.ndarray  # (N, 4): omega, v1, v2 modes and the bounded part of the circulatory flow
-    rates: np.ndarray  # d w / dt of the same columns
-    w_total: np.ndarray  # the same with the circulatory flow whole, log(z - zc)/(2 pi i) added
-    rates_total: np.ndarray
+    hat: np.ndarray  # weighted density on the coarse nodes (four columns)
+    mu: np.ndarray  # density on the graded mesh
+    w: np.ndarray  # w = phi + i psi on the graded mesh (bounded part of the circulatory flow)
     tensor: np.ndarray  # added inertia for rho = 1, shape frame
-    centre: complex  # centre of circulation
-    asymmetry: float  # |I - I^T| / |I| in scaled units
+    centre: complex
+    asymmetry: float
 
 
-def _resolve(shape: Shape, counts: tuple[int, ...], grading: int, zc: complex) -> _Resolution:
-    mesh = Mesh(shape, counts, grading)
-    solver = BoundarySolver(mesh)
-    z, dz = mesh.z, mesh.dz
-    x, y = z.real, z.imag
-    psi = np.column_stack([-(x * x + y * y) / 2.0, y, -x, np.log(np.abs(z - zc)) / TWO_PI])
-    dpsi = np.column_stack(
-        [-(np.conj(z) * dz).real, dz.imag, -dz.real, (dz / (z - zc)).real / TWO_PI]
-    )
-    w = solver.solve(psi, dpsi)
-    rates = mesh.derivative(w)
-    # -rho oint phi_i dpsi_j
-    raw = -(w[:, :3].real.T @ dpsi[:, :3]) * mesh.h
-    size = shape.size
+def _columns(size: float, centre: complex) -> np.ndarray:
+    """``T`` with ``w_shape = w_scaled @ T`` for the columns omega, v1, v2 and circulation:
+    ``psi_omega = -|z|^2/2`` is ``L^2 psi'_omega + L (x_c psi'_2 - y_c psi'_1)`` plus a
+    constant, ``psi_1 = L psi'_1``, ``psi_2 = L psi'_2``."""
+    t = np.diag([size * size, size, size, 1.0])
+    t[1, 0] = -size * centre.imag
+    t[2, 0] = size * centre.real
+    return t
+
+
+def _resolve(solver: BoundarySolver, size: float, centre: complex) -> _Resolution:
+    coarse, fine = solver.panels, solver.fine
+    tilde, hat = solver.solve(_data(coarse.z))
+    mu, w = solver.boundary(tilde, hat, _data(fine.z))
+    dz = fine.dz
+    dpsi = np.column_stack([-(np.conj(fine.z) * dz).real, dz.imag, -dz.real])
+    t = _columns(size, centre)[:3, :3]
+    raw = t.T @ (-(w[:, :3].real.T @ (dpsi * fine.weight[:, None]))) @ t
     scale = np.array([size * size, size, size])
     scaled = raw / np.outer(scale, scale)
     asymmetry = float(np.abs(scaled - scaled.T).max() / np.abs(scaled).max())
-    # w_0 = log(z - zc)/(2 pi i) + (1/2 pi i z) oint w_b dzeta + ... = log z/(2 pi i) + q/z
-    # + ...; the centre of circulation is c = -2 pi i q = oint z dphi_0 (see docs/fluid.md)
-    centre = complex(zc - (dz * mesh.h) @ w[:, 3])
-    w_total, rates_total = w.copy(), rates.copy()
-    w_total[:, 3] += np.log(z - zc) / (TWO_PI * 1j)
-    rates_total[:, 3] += dz / (TWO_PI * 1j * (z - zc))
-    return _Resolution(
-        mesh, solver, w, rates, w_total, rates_total, 0.5 * (raw + raw.T), centre, asymmetry
-    )
+    # w_0 = log(z - c)/(2 pi i) + a/(z - c) + ...: the centre of circulation is c - 2 pi i a,
+    # a = L (1/2 pi) oint mu dzeta (see docs/fluid.md)
+    a = size * (hat[:, 3] @ (coarse.dz * coarse.weight)) / TWO_PI
+    return _Resolution(solver, hat, mu, w, 0.5 * (raw + raw.T), complex(centre - TWO_PI * 1j * a),
+                       asymmetry)  # fmt: skip
 
 
 def _difference(a: _Resolution, b: _Resolution, size: float) -> float:
-    """Self-convergence measure between two resolutions (see ``PotentialFlow.error``)."""
+    """The change between two resolutions (see ``PotentialFlow.error``)."""
     scale = np.array([size * size, size, size])
     ta, tb = a.tensor / np.outer(scale, scale), b.tensor / np.outer(scale, scale)
     tensor = np.abs(ta - tb).max() / np.abs(ta).max()
-    return float(max(tensor, abs(a.centre - b.centre) / size, a.asymmetry))
+    return float(max(tensor, abs(a.centre - b.centre) / size, a.asymmetry, b.asymmetry))
 
 
 _LARGEST = 1e100  # parameters beyond this would overflow in squares (pressure, tensors)
@@ -160,91 +162,110 @@ def _targets(name: str, z) -> np.ndarray:
 class PotentialFlow:
     """The solved exterior potential flow of a rigid body.
 
-    A boundary integral equation for the stream function, discretised by the Nystrom method
-    on a trapezoidal rule in one global parameter (graded at corners), factored once; every
-    mode, the circulatory flow and point vortices are right-hand sides. See ``docs/fluid.md``.
+    A second-kind boundary integral equation for the stream function, discretised by the
+    Nystrom method on panels of 16 Gauss-Legendre nodes, compressed at corners by RCIP and
+    factored once; every mode, the circulatory flow and point vortices are right-hand sides.
+    See ``docs/fluid.md``.
 
     Parameters
     ----------
     shape
         A :class:`hydrosleigh.shapes.Shape`.
     nodes
-        Number of boundary nodes. ``None`` doubles the resolution from ``max(64, 16 * arcs)``
-        until the self-convergence estimate is below ``tol`` (or raises
-        :class:`ConvergenceError` beyond ``max_nodes``).
+        Number of coarse boundary nodes (a multiple of 16, at least the corners' own): the
+        panels away from the corners are spread by arc length. ``None`` starts from panels
+        that follow the arc length and the turning of the tangent and splits every panel
+        until the error estimate is below ``tol``.
     tol
-        Target of the self-convergence estimate when ``nodes`` is ``None``.
+        Target of the error estimate when ``nodes`` is ``None``.
     max_nodes
-        Largest resolution tried (memory grows as ``24 N^2`` bytes).
-    grading
-        Order ``p`` of Kress's substitution at corners.
+        Largest number of coarse nodes tried; ``None``: as many as a memory budget of 2 GiB
+        allows (the solver holds about ``40 N^2`` bytes). A ``nodes`` beyond the budget is
+        refused before anything is allocated.
 
     Attributes
     ----------
     nodes
-        Number of boundary nodes used.
+        Number of coarse boundary nodes (the unknowns) of the returned solution.
     error
-        Self-convergence estimate: the largest of the change of the added-inertia tensor
-        (entries scaled by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest
-        entry) and of the centre of circulation (relative to ``L``) between ``N/2`` and ``N``
-        nodes, and of the asymmetry of the computed tensor. It estimates the error of the
-        ``N/2`` solution, so it is pessimistic for the ``N`` returned.
+        Error estimate: the largest of the change of the added-inertia tensor (entries scaled
+        by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
+        centre of circulation (relative to ``L``) and, for a foil, of the Kutta circulations of
+        unit motions (scaled alike), between the returned mesh and the one with every panel
+        merged with its neighbour (half the panels), and of the asymmetry of both tensors.
+        Panel quadratures converge geometrically in the panel size, so the change measures
+        the error of the coarser solution and bounds that of the returned one
+        (``tests/test_flow_convergence.py`` checks it against independent references).
     """
 
     def __init__(
         self,
         shape: Shape,
         nodes: int | None = None,
-        tol: float = 1e-12,
+        tol: float = 1e-10,
         *,
-        max_nodes: int = 2048,
-        grading: int = 6,
+        max_nodes: int | None = None,
     ) -> None:
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
         self.shape = shape
-        self.grading = check.count("grading", grading, minimum=2)
-        if self.grading > 12:
-            raise ValueError(f"grading must be <= 12, got {self.grading}")
         self.tol = check.positive("tol", tol)
-        arcs = len(shape.arcs)
-        smallest = _MIN_PER_ARC * arcs
-        max_nodes = check.count("max_nodes", max_nodes, minimum=2 * smallest)
-        zc = shape.interior_point
-        lengths = shape._arc_lengths
-        fractions = lengths / lengths.sum()
-
-        def counts(total: int) -> tuple[int, ...]:
-            if shape.periodic:
-                return (total,)
-            return tuple(int(c) for c in _largest_remainder(total, fractions, _MIN_PER_ARC))
-
+        smallest = minimum_nodes(shape)
+        budget = int(math.sqrt(_MEMORY / memory(1)))
+        if max_nodes is not None:
+            budget = check.count("max_nodes", max_nodes, minimum=smallest)
+        size, centre = shape.size, shape.interior_point
         if nodes is not None:
-            nodes = check.count("nodes", nodes, minimum=2 * smallest)
-            fine = counts(nodes)
-            coarse = tuple(c // 2 for c in fine)
-            a = _resolve(shape, fine, self.grading, zc)
-            b = _resolve(shape, coarse, self.grading, zc)
-            self._res, self.error = a, _difference(a, b, shape.size)
+            nodes = check.count("nodes", nodes, minimum=smallest)
+            if nodes % ORDER:
+                raise ValueError(f"nodes must be a multiple of {ORDER}, got {nodes}")
+            if nodes > budget:
+                raise ValueError(
+                    f"nodes={nodes} needs about {memory(nodes) / 1e9:.3g} GB, beyond the budget "
+                    f"of {budget} nodes ({_MEMORY / 1e9:.3g} GB, or max_nodes)"
+                )
+            half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
+            fine = _resolve(BoundarySolver(mesh(shape, centre, size, nodes)), size, centre)
+            coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
+            self._res, self.error = fine, self._estimate(fine, coarse)
         else:
-            base = counts(max(64, smallest))
-            previous = _resolve(shape, base, self.grading, zc)
-            factor, estimate = 2, math.inf
+            panels = mesh(shape, centre, size)
+            if panels.size > budget:
+                raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
+            previous = _resolve(BoundarySolver(panels), size, centre)
+            estimate = math.inf
             while True:
-                fine = tuple(factor * c for c in base)
-                if sum(fine) > max_nodes:
-                    raise ConvergenceError(
-                        f"PotentialFlow: the self-convergence estimate is {estimate:.2e} at "
-                        f"{sum(previous.mesh.counts)} nodes, above tol={self.tol:g}; raise "
-                        f"max_nodes (now {max_nodes}) or tol"
-                    )
-                current = _resolve(shape, fine, self.grading, zc)
-                estimate = _difference(current, previous, shape.size)
+                panels = refined(panels)
+                if panels.size > budget:
+                    raise ConvergenceError(self._refusal(estimate, previous.solver.panels.size,
+                                                         budget))  # fmt: skip
+                current = _resolve(BoundarySolver(panels), size, centre)
+                estimate = self._estimate(current, previous)
                 if estimate < self.tol:
                     break
-                previous, factor = current, factor * 2
+                previous = current
             self._res, self.error = current, estimate
-        self.nodes = self._res.mesh.size
+        self.nodes = self._res.solver.panels.size
+
+    def _refusal(self, estimate: float, nodes: int, budget: int) -> str:
+        name = repr(self.shape)
+        name = name if len(name) <= 60 else name[:57] + "..."
+        return (f"PotentialFlow({name}): the error estimate is {estimate:.1e} at {nodes} nodes, "
+                f"above tol={self.tol:g}, and the next mesh would exceed {budget} nodes; raise "
+                "max_nodes or tol")  # fmt: skip
+
+    def _estimate(self, fine: _Resolution, coarse: _Resolution) -> float:
+        change = _difference(fine, coarse, self.shape.size)
+        if self.shape.trailing_edge is not None:
+            a, b = self._kutta_unit(fine), self._kutta_unit(coarse)
+            change = max(change, float(np.abs(a - b).max() / np.abs(a).max()))
+        return change
+
+    def _kutta_unit(self, res: _Resolution) -> np.ndarray:
+        """Kutta circulations of unit omega, v1, v2, scaled by ``L^2, L, L``."""
+        s = _singular(self.shape, res)
+        size = self.shape.size
+        return (-(s[:3] / s[3]).real) / np.array([size * size, size, size])
 
     def __repr__(self) -> str:
         return f"PotentialFlow({self.shape!r}, nodes={self.nodes}, error={self.error:.1e})"
@@ -285,40 +306,44 @@ class PotentialFlow:
 
     # ---- fields ---------------------------------------------------------------------------
     def inside(self, z) -> np.ndarray:
-        """True for points (shape frame) inside the body, where the fields are NaN (points
-        within ``1e-10 * size`` of the boundary count as outside)."""
+        """True for points (shape frame) inside the body, where the fields are NaN: the
+        winding number of the boundary, with the panels' exact integrals near them, so exact
+        at any distance from the boundary (points on it count as outside)."""
         z = _targets("z", z)
-        flat = z.ravel()
-        empty = self._res.w[:, :0]
-        _, _, winding, ratio, nearest = barycentric(self._res.mesh, flat, empty, empty)
-        return self._inside(flat, winding, ratio, nearest).reshape(z.shape)
+        return self._evaluate(z.ravel(), np.zeros((self._res.hat.shape[0], 0)), None)[2].reshape(
+            z.shape)
 
-    def _inside(self, z, winding, ratio, nearest) -> np.ndarray:
-        """Inside the body and farther than ``1e-10 * size`` from its boundary. Far from the
-        nodes the winding number of the Cauchy sums decides; near them the side of the
-        closest boundary point (Newton on the arc), and at a corner the shape's polygon."""
-        out = np.abs(winding - 1.0) < 0.5
-        close = np.nonzero(ratio < 4.0)[0]
-        if close.size:
-            distance, side = self._res.mesh.closest_points(z[close], nearest[close])
-            corner = side == 0.0
-            side[corner] = np.where(self.shape.contains(z[close][corner]), 1.0, -1.0)
-            out[close] = (side > 0.0) & (distance > 1e-10 * self.shape.size)
-        return out
+    def _evaluate(self, z: np.ndarray, hat: np.ndarray, mu: np.ndarray | None):
+        """``w``, ``dw/dz`` (scaled frame columns) and the inside mask at shape-frame points."""
+        size, centre = self.shape.size, self.shape.interior_point
+        zeta = (z - centre) / size
+        w, dw, winding = self._res.solver.evaluate(zeta, hat, mu)
+        return w, dw / size, np.abs(winding - 1.0) < 0.5
 
     def _modes(self, z_body: np.ndarray):
         """``w`` and ``dw/dz`` of the three Kirchhoff modes and of the unit circulatory flow
         at body points (rows), NaN inside the body."""
         res = self._res
         flat = z_body.ravel()
-        w, dw, winding, ratio, nearest = barycentric(res.mesh, flat, res.w, res.rates)
-        inside = self._inside(flat, winding, ratio, nearest)
+        w, dw, inside = self._evaluate(flat, res.hat, res.mu)
+        t = _columns(self.shape.size, self.shape.interior_point)
+        w, dw = w @ t, dw @ t
         offset = flat[~inside] - self.shape.interior_point
         w[~inside, 3] += np.log(offset) / (TWO_PI * 1j)
         dw[~inside, 3] += 1.0 / (TWO_PI * 1j * offset)
         w[inside] = np.nan
         dw[inside] = np.nan
         return w, dw
+
+    def _boundary_values(self):
+        """Nodes ``z``, ``dz/du``, weights, ``w`` (the circulatory flow whole) and ``dw/du`` on
+        the graded mesh, in the shape frame."""
+        res = self._res
+        fine = res.solver.fine
+        size, centre = self.shape.size, self.shape.interior_point
+        w = res.w @ _columns(size, centre)
+        w[:, 3] += np.log(fine.z) / (TWO_PI * 1j)
+        return centre + size * fine.z, size * fine.dz, fine.weight, w, fine.derivative(w)
 
     @staticmethod
     def _frame(z, pose):
@@ -409,26 +434,21 @@ class PotentialFlow:
     def force(self, xi, xi_dot, kappa: float = 0.0, rho: float = 1.0) -> np.ndarray:
         """``(torque, F1, F2)`` that the pressure exerts on the body, shape frame (torque
         about the origin): ``F = -oint p n ds``, ``torque = -oint p (X n2 - Y n1) ds``, by the
-        trapezoidal rule on the boundary nodes.
+        Gauss rule on the graded mesh.
 
-        Spectrally accurate on smooth boundaries, about ``1e-10`` on a foil with its Kutta
-        circulation, slowly convergent (like ``N^-2``) where the velocity is singular (a convex
-        corner, a trailing edge without the Kutta circulation; at a cusp the pressure of such a
-        flow is not integrable at all). See ``docs/fluid.md``.
+        Spectrally accurate on smooth boundaries and on foils with their Kutta circulation;
+        where the velocity is singular (a convex corner, a trailing edge without the Kutta
+        circulation) the pressure is barely integrable or not at all, and the sum converges
+        slowly. See ``docs/fluid.md``.
         """
         rho = _scalar("rho", rho, positive=True)
         coef = self._coefficients(xi, kappa)
         rate = _vector("xi_dot", xi_dot, 3)
-        res = self._res
-        # next to a graded corner the velocity (dw/dt)/(dz/dt) is a ratio of two vanishing
-        # numbers: nodes whose weight is below 1e-8 of the largest are left out
-        keep = np.abs(res.mesh.dz) > 1e-8 * np.abs(res.mesh.dz).max()
-        z, dz, h = res.mesh.z[keep], res.mesh.dz[keep], res.mesh.h
-        w, rates = res.w_total[keep], res.rates_total[keep]
+        z, dz, weight, w, rates = self._boundary_values()
         with _no_overflow("xi, xi_dot, kappa, rho"):
             p = self._bernoulli(z, w, rates / dz[:, None], coef, rate, rho)
-            f = 1j * np.sum(p * dz) * h
-            torque = float(np.sum(p * (np.conj(z) * dz).real) * h)
+            f = 1j * np.sum(p * dz * weight)
+            torque = float(np.sum(p * (np.conj(z) * dz).real * weight))
         return np.array([torque, f.real, f.imag])
 
     def _coefficients(self, xi, kappa) -> np.ndarray:
@@ -438,56 +458,23 @@ class PotentialFlow:
     # ---- the Kutta condition ----------------------------------------------------------------
     @cached_property
     def _singular(self) -> np.ndarray:
-        """The coefficient of the singular part of the velocity at the trailing edge, for each
-        column (three modes, unit circulation); the Kutta condition makes their combination
-        vanish.
-
-        On a periodic analytic arc (a cusp, ``z - z_te ~ (t - t_te)^2``) the velocity
-        ``(dw/dt)/(dz/dt)`` is finite exactly when ``dw/dt = 0`` at the edge: the coefficient
-        is ``dw/dt`` there, from the trigonometric interpolant. At a graded wedge of interior
-        angle ``tau`` it is the coefficient of ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in
-        a least-squares fit of ``w`` at the nodes within ``0.2 size`` of the edge by the
-        powers ``(z - z_te)^(j nu + k)`` up to 6 (the expansion of a function analytic in the
-        wedge's exterior, its branch cut inside the body).
-        """
-        te = self.shape.trailing_edge
-        if te is None:
+        if self.shape.trailing_edge is None:
             raise ValueError(
                 f"{type(self.shape).__name__} has no sharp trailing edge: the Kutta condition "
                 "needs one (a foil)"
             )
-        res = self._res
-        mesh = res.mesh
-        if self.shape.periodic:
-            w = res.w_total
-            x = np.angle(np.exp(1j * (mesh.t - TWO_PI * te.s)))  # t - t_te in (-pi, pi]
-            fit = (np.abs(x) > _TIP_NODES * mesh.h) & (np.abs(x) < _TIP_WINDOW)
-            degree = min(24, int(fit.sum()) // 3)
-            basis = np.polynomial.chebyshev.chebvander(x[fit] / _TIP_WINDOW, degree)
-            coef, *_ = np.linalg.lstsq(basis, w[fit], rcond=None)
-            slope = np.polynomial.chebyshev.chebder(np.eye(degree + 1))  # d/dx of each T_k
-            return (np.polynomial.chebyshev.chebval(0.0, slope) @ coef) / _TIP_WINDOW
-        nu = math.pi / (2.0 * math.pi - te.angle)
-        radius = 0.2 * self.shape.size
-        local = (mesh.z - te.point) / te.direction
-        start = int(np.sum(mesh.counts[: te.arc]))
-        upper = (np.arange(mesh.size) - start) % mesh.size < mesh.size // 2
-        near = np.abs(local) < radius
-        arg = np.where(
-            upper, np.mod(np.angle(local), TWO_PI), np.mod(np.angle(local), TWO_PI) - TWO_PI
-        )
-        rho, arg = np.abs(local[near]) / radius, arg[near]
-        exponents = sorted(
-            {round(j * nu + k, 12) for j in range(12) for k in range(6) if j * nu + k <= 6.0}
-        )
-        basis = np.column_stack([rho**a * np.exp(1j * a * arg) for a in exponents])
-        coef, *_ = np.linalg.lstsq(basis, res.w_total[near], rcond=None)
-        return coef[exponents.index(round(nu, 12))]
+        return _singular(self.shape, self._res) @ _columns(self.shape.size,
+                                                           self.shape.interior_point)
 
     def kutta_circulation(self, xi) -> float:
         """The circulation ``kappa`` that makes the velocity finite at the trailing edge for
         the body velocity ``xi`` (the Kutta condition). Raises ``ValueError`` for shapes
         without a sharp trailing edge."""
+        if self.shape.trailing_edge is None:
+            raise ValueError(
+                f"{type(self.shape).__name__} has no sharp trailing edge: the Kutta condition "
+                "needs one (a foil)"
+            )
         coef = self._coefficients(xi, 0.0)
         s = self._singular
         return float((-(s[:3] @ coef[:3]) / s[3]).real)
@@ -500,25 +487,68 @@ class PotentialFlow:
         zv = complex(zv)
         if self.inside(np.array([zv]))[0]:
             raise ValueError(f"z_vortex must be outside the body, got {zv}")
-        res = self._res
-        z = res.mesh.z
-        dz = res.mesh.dz
-        w = res.solver.solve(
-            (np.log(np.abs(z - zv)) / TWO_PI)[:, None], ((dz / (z - zv)).real / TWO_PI)[:, None]
-        )
-        return zv, w, res.mesh.derivative(w)
+        solver = self._res.solver
+        size, centre = self.shape.size, self.shape.interior_point
+        v = (zv - centre) / size
+        coarse = solver.panels
+        tilde, hat = solver.solve((np.log(np.abs(coarse.z - v)) / TWO_PI)[:, None])
+        mu = solver.density(tilde, hat)
+        return zv, hat, mu
 
     def vortex_flow(self, z, z_vortex):
         """``(w, u + i v)`` of the flow of a unit point vortex at ``z_vortex`` (counter-clockwise)
         outside the body, with the body a streamline and no circulation around it:
         ``w = log(z - z_v)/(2 pi i) + w_b`` with ``w_b`` bounded and zero at infinity."""
         z = _targets("z", z)
-        zv, wv, rates = self._vortex(z_vortex)
+        zv, hat, mu = self._vortex(z_vortex)
         flat = z.ravel()
-        w, dw, winding, ratio, nearest = barycentric(self._res.mesh, flat, wv, rates)
-        inside = self._inside(flat, winding, ratio, nearest)
-        w = w[:, 0] + np.log(np.where(inside, zv + 1.0, flat) - zv) / (TWO_PI * 1j)
-        dw = dw[:, 0] + 1.0 / (TWO_PI * 1j * (np.where(inside, zv + 1.0, flat) - zv))
+        w, dw, inside = self._evaluate(flat, hat, mu)
+        far = np.where(inside, zv + 1.0, flat) - zv
+        w = w[:, 0] + np.log(far) / (TWO_PI * 1j)
+        dw = dw[:, 0] + 1.0 / (TWO_PI * 1j * far)
         w[inside] = np.nan
         dw[inside] = np.nan
         return w.reshape(z.shape), np.conj(dw).reshape(z.shape)
+
+
+def _singular(shape: Shape, res: _Resolution) -> np.ndarray:
+    """The coefficient of the singular part of the velocity at the trailing edge, for each
+    column (three modes, unit circulation; scaled frame); the Kutta condition makes their
+    combination vanish.
+
+    At a cusp (``z - z_te ~ (s - s_te)^2``) the velocity ``(dw/ds)/(dz/ds)`` is finite
+    exactly when ``dw/ds = 0`` at the edge: the coefficient is ``dw/ds`` there, from a
+    Chebyshev fit of ``w`` over ``|s - s_te| < 0.1``. At a wedge of interior angle ``tau``
+    it is the coefficient of ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in a least-squares
+    fit of ``w`` at the nodes within ``0.2 size`` of the edge by the powers
+    ``(z - z_te)^(j nu + k)`` up to 6 (the expansion of a function analytic in the wedge's
+    exterior, its branch cut inside the body).
+    """
+    te = shape.trailing_edge
+    fine = res.solver.fine
+    w = res.w.copy()
+    w[:, 3] += np.log(fine.z) / (TWO_PI * 1j)
+    if te.angle == 0.0:
+        x = np.where(fine.s < 0.5, fine.s, fine.s - 1.0)  # s - s_te
+        fit = np.abs(x) < _TIP_WINDOW
+        degree = min(30, int(fit.sum()) // 3)
+        basis = np.polynomial.chebyshev.chebvander(x[fit] / _TIP_WINDOW, degree)
+        coef, *_ = np.linalg.lstsq(basis, w[fit], rcond=None)
+        slope = np.polynomial.chebyshev.chebder(np.eye(degree + 1))  # d/dx of each T_k
+        return (np.polynomial.chebyshev.chebval(0.0, slope) @ coef) / _TIP_WINDOW
+    nu = math.pi / (2.0 * math.pi - te.angle)
+    radius = 0.2
+    edge = (te.point - shape.interior_point) / shape.size
+    local = (fine.z - edge) / te.direction
+    length = fine.arclength
+    along = np.cumsum(length) - 0.5 * length  # from the start of arc 0: the edge
+    upper = along < 0.5 * length.sum()
+    near = np.abs(local) < radius
+    arg = np.where(upper, np.mod(np.angle(local), TWO_PI), np.mod(np.angle(local), TWO_PI) - TWO_PI)
+    rho, arg = np.abs(local[near]) / radius, arg[near]
+    exponents = sorted(
+        {round(j * nu + k, 12) for j in range(12) for k in range(6) if j * nu + k <= 6.0}
+    )
+    basis = np.column_stack([rho**a * np.exp(1j * a * arg) for a in exponents])
+    coef, *_ = np.linalg.lstsq(basis, w[near], rcond=None)
+    return coef[exponents.index(round(nu, 12))]

@@ -231,7 +231,7 @@ class Naca4(Shape):
         _, _, t = self._parameters
         a0, a1, a2, a3, a4 = _THICKNESS
         cos_b, sin_b = np.cos(beta), np.sin(beta)
-        x, x1, x2 = 0.5 * (1.0 - cos_b), 0.5 * sin_b, 0.5 * cos_b
+        x, x1, x2 = np.sin(0.5 * beta) ** 2, 0.5 * sin_b, 0.5 * cos_b  # x = (1 - cos)/2 exactly
         r, r1, r2 = np.sin(0.5 * beta), 0.5 * np.cos(0.5 * beta), -0.25 * np.sin(0.5 * beta)
         poly = a1 * x + a2 * x**2 + a3 * x**3 + a4 * x**4
         dpoly = a1 + 2 * a2 * x + 3 * a3 * x**2 + 4 * a4 * x**3

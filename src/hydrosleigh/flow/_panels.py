@@ -1,0 +1,342 @@
+"""Panels of Gauss-Legendre nodes on the boundary of a shape, and exact Cauchy integrals of
+polynomial densities over them (Helsing and Ojala 2008).
+
+The boundary is cut into panels, intervals ``[a, b]`` of the parameter ``s`` of one arc, each
+carrying ``order`` Gauss-Legendre nodes. Every quantity is in the *scaled frame*
+``zeta = (z - centre)/scale`` (``scale = shape.size``), so that no result depends on the
+magnitude of the coordinates. Near a corner the panels halve in length towards it (dyadic
+grading); elsewhere their length follows the arc length and the turning of the tangent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache, cached_property
+
+import numpy as np
+from numpy.polynomial import legendre
+
+from hydrosleigh.shapes import Shape
+
+__all__ = ["Panels", "cauchy_matrix", "gauss"]
+
+TWO_PI = 2.0 * math.pi
+NEAR = 1.6  # a target within NEAR half-chords of a panel's midpoint is integrated exactly
+
+
+@cache
+def gauss(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on ``[-1, 1]``."""
+    return legendre.leggauss(order)
+
+
+@cache
+def _projection(order: int) -> np.ndarray:
+    """Legendre coefficients from values at the Gauss nodes."""
+    x, w = gauss(order)
+    basis = legendre.legvander(x, order - 1)
+    return (basis * w[:, None]).T * ((2 * np.arange(order) + 1) / 2.0)[:, None]
+
+
+@cache
+def _differentiation(order: int) -> np.ndarray:
+    x, _ = gauss(order)
+    slope = np.column_stack([
+        legendre.legval(x, legendre.legder(np.eye(order)[k])) for k in range(order)
+    ])  # fmt: skip
+    return slope @ _projection(order)
+
+
+@dataclass(frozen=True, eq=False)
+class Panels:
+    """Panels ``(arc[k], a[k], b[k])`` with ``order`` Gauss-Legendre nodes each.
+
+    ``z`` are the nodes (scaled frame), ``dz = dz/du`` and ``d2z`` the derivatives in the
+    panel's own parameter ``u`` in ``[-1, 1]``, ``weight`` the Gauss weights in ``u``:
+    ``dz * weight`` integrates ``dzeta``, ``|dz| * weight`` arc length.
+    """
+
+    shape: Shape
+    arc: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    order: int
+    centre: complex
+    scale: float
+
+    @property
+    def count(self) -> int:
+        return int(self.arc.size)
+
+    @property
+    def size(self) -> int:
+        return self.count * self.order
+
+    @cached_property
+    def _nodes(self):
+        """Nodes as ``anchor + offset``: the anchor of a panel is the nearer end of its arc
+        where the arc gives offsets from its ends (``Arc.relative``), else 0. Next to a corner
+        or a cusp absolute coordinates lose the digits that the distances need; the offsets
+        keep them."""
+        x, w = gauss(self.order)
+        half = 0.5 * (self.b - self.a)
+        s = (0.5 * (self.a + self.b))[:, None] + half[:, None] * x[None, :]
+        ends = np.column_stack([self.a, self.b])
+        anchor = np.zeros(self.count, complex)
+        offset = np.empty(s.shape, complex)
+        end_offset = np.empty((self.count, 2), complex)
+        dz = np.empty(s.shape, complex)
+        d2z = np.empty(s.shape, complex)
+        for k, arc in enumerate(self.shape.arcs):
+            here = np.nonzero(self.arc == k)[0]
+            if here.size == 0:
+                continue
+            zk, d1, d2 = arc.evaluate(s[here])
+            dz[here], d2z[here] = d1, d2
+            if arc.relative is None:
+                offset[here] = zk
+                end_offset[here] = arc.evaluate(ends[here])[0]
+                continue
+            start, stop = arc.evaluate(np.array([0.0, 1.0]))[0]
+            if self.shape.periodic:
+                stop = start  # one point: one anchor, or rounding would part the sides
+            first = 0.5 * (self.a[here] + self.b[here]) < 0.5
+            anchor[here] = np.where(first, start, stop)
+            f, b = here[first], here[~first]
+            offset[f] = arc.relative(s[f], False)
+            offset[b] = arc.relative(1.0 - s[b], True)
+            end_offset[f] = arc.relative(ends[f], False)
+            end_offset[b] = arc.relative(1.0 - ends[b], True)
+        h = half[:, None]
+        shift = (anchor - self.centre) / self.scale
+        return (
+            shift,
+            (offset / self.scale),
+            (dz * h / self.scale).ravel(),
+            (d2z * h * h / self.scale).ravel(),
+            np.tile(w, self.count),
+            end_offset / self.scale,
+        )
+
+    @property
+    def anchor(self) -> np.ndarray:
+        """Anchor of each panel (scaled frame)."""
+        return self._nodes[0]
+
+    @cached_property
+    def node_anchor(self) -> np.ndarray:
+        return np.repeat(self.anchor, self.order)
+
+    @cached_property
+    def offset(self) -> np.ndarray:
+        """Offset of each node from its panel's anchor."""
+        return self._nodes[1].ravel()
+
+    @cached_property
+    def z(self) -> np.ndarray:
+        return self.node_anchor + self.offset
+
+    @property
+    def dz(self) -> np.ndarray:
+        return self._nodes[2]
+
+    @property
+    def d2z(self) -> np.ndarray:
+        return self._nodes[3]
+
+    @property
+    def weight(self) -> np.ndarray:
+        return self._nodes[4]
+
+    def differences(self, targets: np.ndarray | None) -> np.ndarray:
+        """``zeta_j - z_i`` for the nodes ``zeta_j`` (columns) and the points ``targets``, or
+        the nodes themselves (``None``), nodes of one anchor differenced by their offsets."""
+        if targets is None:
+            a = self.node_anchor
+            return (a[None, :] - a[:, None]) + (self.offset[None, :] - self.offset[:, None])
+        return (self.node_anchor[None, :] - targets[:, None]) + self.offset[None, :]
+
+    @cached_property
+    def panel(self) -> np.ndarray:
+        """Panel index of each node."""
+        return np.repeat(np.arange(self.count), self.order)
+
+    @cached_property
+    def arclength(self) -> np.ndarray:
+        """Arc-length weights of the nodes."""
+        return np.abs(self.dz) * self.weight
+
+    @cached_property
+    def s(self) -> np.ndarray:
+        """Arc parameter of each node."""
+        x, _ = gauss(self.order)
+        half = 0.5 * (self.b - self.a)
+        return ((0.5 * (self.a + self.b))[:, None] + half[:, None] * x[None, :]).ravel()
+
+    @cached_property
+    def local(self):
+        """Per panel: midpoint ``m`` (its offset from the anchor), half chord ``h`` and the
+        nodes ``tau = (z - m)/h``."""
+        ends = self._nodes[5]
+        m = 0.5 * (ends[:, 0] + ends[:, 1])
+        h = 0.5 * (ends[:, 1] - ends[:, 0])
+        tau = (self._nodes[1] - m[:, None]) / h[:, None]
+        return m, h, tau
+
+    @cached_property
+    def _vandermonde_inverse(self) -> np.ndarray:
+        """``V^-1`` with ``V[j, k] = P_k(tau_j)`` of each panel: coefficients in Legendre
+        polynomials of the complex ``tau`` from values (well conditioned, the ``tau_j`` being
+        close to the Gauss nodes)."""
+        tau = self.local[2]
+        v = np.empty(tau.shape + (self.order,), complex)
+        v[..., 0] = 1.0
+        v[..., 1] = tau
+        for k in range(1, self.order - 1):
+            v[..., k + 1] = ((2 * k + 1) * tau * v[..., k] - k * v[..., k - 1]) / (k + 1)
+        return np.linalg.inv(v)
+
+    @cached_property
+    def _shape_coefficients(self) -> np.ndarray:
+        """Legendre coefficients in ``u`` of ``tau(u)`` of each panel (rows)."""
+        return self.local[2] @ _projection(self.order).T
+
+    @property
+    def differentiation(self) -> np.ndarray:
+        """``D`` with ``(D f)_j = df/du`` at the nodes of a panel from its nodal values."""
+        return _differentiation(self.order)
+
+    def derivative(self, values: np.ndarray) -> np.ndarray:
+        """``d/du`` of nodal values (first axis) panel by panel."""
+        shaped = values.reshape(self.count, self.order, -1)
+        out = np.einsum("jk,pkc->pjc", self.differentiation, shaped)
+        return out.reshape(values.shape)
+
+    def _lens(self, panel: np.ndarray, tau0: np.ndarray) -> np.ndarray:
+        """``+1``/``-1`` where ``tau0`` lies between the panel's curve and its chord (the curve
+        bulging down/up), else 0. A point on the curve counts as on the fluid's side (the
+        right of the counter-clockwise boundary): the integrals are then the exterior limits.
+
+        The curve's point above or below ``tau0`` comes from Newton's method on the panel's
+        polynomial ``tau(u)``, which is the arc to the accuracy of the nodes."""
+        out = np.zeros(tau0.size)
+        maybe = np.nonzero(np.abs(tau0.real) < 1.0)[0]
+        if maybe.size == 0:
+            return out
+        c = self._shape_coefficients[panel[maybe]].T  # (degree, pairs)
+        d = legendre.legder(c)
+        goal = tau0.real[maybe]
+        u = goal.copy()
+        for _ in range(30):
+            step = (legendre.legval(u, c, tensor=False).real - goal) / legendre.legval(
+                u, d, tensor=False
+            ).real
+            u = np.clip(u - step, -1.0, 1.0)
+            if np.all(np.abs(step) < 1e-15):
+                break
+        bulge = legendre.legval(u, c, tensor=False).imag
+        y = tau0.imag[maybe]
+        on = np.abs(y - bulge) <= 1e-13 * (1.0 + np.abs(bulge))
+        up = bulge > 0.0
+        inside = np.where(up, (y > 0.0) & ((y < bulge) | on), (y < 0.0) & (y > bulge) & ~on)
+        out[maybe] = np.where(inside, np.where(up, -1.0, 1.0), 0.0)
+        return out
+
+    def near_weights(self, panel: np.ndarray, target: np.ndarray, derivative: bool = False,
+                     anchor: np.ndarray | None = None):
+        """Weights ``W`` (pairs, order) with ``int_panel f dzeta/(zeta - z) = W @ f`` exactly for
+        ``f`` a polynomial of degree ``< order`` in ``zeta`` (and, with ``derivative``, also
+        ``int f dzeta/(zeta - z)^2``): Helsing and Ojala's method with Legendre polynomials
+        of ``tau`` for the basis; the moments ``r_k = int P_k(tau) dtau/(tau - tau0)`` follow
+        from Bonnet's recursion, ``r_0`` a logarithm on the branch of the curve
+        (:meth:`_lens`). A target may be given as ``anchor + target`` (an offset)."""
+        m, h, _ = self.local
+        base = -self.anchor[panel] if anchor is None else anchor - self.anchor[panel]
+        tau0 = (base + (target - m[panel])) / h[panel]
+        n = self.order
+        r = np.empty((tau0.size, n), complex)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r[:, 0] = np.log(1.0 - tau0) - np.log(-1.0 - tau0)
+            r[:, 0] += TWO_PI * 1j * self._lens(panel, tau0)
+            r[:, 1] = tau0 * r[:, 0] + 2.0
+            for k in range(1, n - 1):
+                r[:, k + 1] = ((2 * k + 1) * tau0 * r[:, k] - k * r[:, k - 1]) / (k + 1)
+        vinv = self._vandermonde_inverse[panel]
+        w = np.einsum("pkj,pk->pj", vinv, r)
+        if not derivative:
+            return w
+        q = np.empty_like(r)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q[:, 0] = -1.0 / (1.0 - tau0) + 1.0 / (-1.0 - tau0)
+            q[:, 1] = r[:, 0] + tau0 * q[:, 0]
+            for k in range(1, n - 1):
+                q[:, k + 1] = ((2 * k + 1) * (r[:, k] + tau0 * q[:, k]) - k * q[:, k - 1]) / (k + 1)
+        return w, np.einsum("pkj,pk->pj", vinv, q) / h[panel][:, None]
+
+    def near_pairs(self, targets: np.ndarray, own: np.ndarray | None = None):
+        """``(target, panel)`` pairs with the target within ``NEAR`` half chords of the panel's
+        midpoint (a target's own panel, ``own``, left out)."""
+        m, h, _ = self.local
+        m = m + self.anchor
+        radius = NEAR * np.abs(h)
+        # a coarse screen by boxes, then the exact test
+        lo_x, hi_x = m.real - radius, m.real + radius
+        order = np.argsort(lo_x)
+        lo_sorted = lo_x[order]
+        reach = np.maximum.accumulate(hi_x[order])
+        rows, cols = [], []
+        tx = targets.real
+        first = np.searchsorted(reach, tx, side="left")
+        last = np.searchsorted(lo_sorted, tx, side="right")
+        count = np.maximum(last - first, 0)
+        if count.sum():
+            rows = np.repeat(np.arange(targets.size), count)
+            start = np.repeat(first - np.cumsum(count) + count, count)
+            cols = order[np.arange(count.sum()) + start]
+            keep = np.abs(targets[rows] - m[cols]) < radius[cols]
+            rows, cols = rows[keep], cols[keep]
+        else:
+            rows = cols = np.zeros(0, int)
+        if own is not None:
+            keep = cols != own[rows]
+            rows, cols = rows[keep], cols[keep]
+        return rows, cols
+
+
+def _target(panels: Panels, targets, rows, own):
+    """Offsets and anchors of the targets ``rows`` for :meth:`Panels.near_weights`."""
+    if own is None:
+        return targets[rows], None
+    return panels.offset[rows], panels.node_anchor[rows]
+
+
+def cauchy_matrix(panels: Panels, targets: np.ndarray, own: np.ndarray | None = None,
+                  derivative: bool = False):
+    """``M`` with ``sum_j M[i, j] f_j = oint f dzeta/(zeta - z_i)`` for densities ``f``
+    polynomial on each panel: the Gauss rule, exact weights on near panels. ``own`` gives the
+    panel of a target that is a node (its own panel keeps the Gauss weights and a zero on the
+    diagonal). With ``derivative``, also the matrix of ``oint f dzeta/(zeta - z_i)^2``."""
+    wz = panels.dz * panels.weight
+    d = panels.differences(None if own is not None else targets)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = 1.0 / d
+    m = r * wz[None, :]
+    dm = m * r if derivative else None
+    rows, cols = panels.near_pairs(targets, own)
+    if own is not None:  # the targets are the nodes
+        np.fill_diagonal(m, 0.0)
+        if derivative:
+            np.fill_diagonal(dm, 0.0)
+    if rows.size:
+        order = panels.order
+        idx = cols[:, None] * order + np.arange(order)[None, :]
+        if derivative:
+            t, anchor = _target(panels, targets, rows, own)
+            w, dw = panels.near_weights(cols, t, True, anchor)
+            dm[rows[:, None], idx] = dw
+        else:
+            t, anchor = _target(panels, targets, rows, own)
+            w = panels.near_weights(cols, t, False, anchor)
+        m[rows[:, None], idx] = w
+    return (m, dm) if derivative else m

@@ -1,0 +1,173 @@
+"""Recursively compressed inverse preconditioning (RCIP) at the corners.
+
+At a corner the density is singular and needs panels halving towards it, dozens of levels
+deep; RCIP (J. Helsing, *Solving integral equations on piecewise smooth boundaries using the
+RCIP method: a tutorial*, 2018) solves on the coarse mesh instead. For the second-kind
+equation ``(I + K) rho = g``, split ``K = K* + K°`` with ``K*`` the interaction of the four
+coarse panels next to a corner (two on each side) with themselves. With
+``rho~ = (I + K*) rho`` the equation becomes ``(I + K° R) rho~ = g`` on the coarse mesh, with
+the compressed inverse ``R = P_W^T (I + K*_fine)^-1 P`` (``P`` interpolates from the coarse
+panels to the graded ones, ``P_W`` is its weighted counterpart), computed level by level:
+
+    R_i = P_W^T (F{R_(i-1)^-1} + I° + K°_i)^-1 P,   F{R_0^-1} = I* + K*_1,
+
+on six panels per level (three on each side, halving towards the corner). The fine density
+follows by running the levels backwards: ``rho_fine = (I + K*_fine)^-1 P rho~``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+from numpy.polynomial import legendre
+
+from hydrosleigh.flow._panels import Panels, cauchy_matrix, gauss
+
+__all__ = ["Block", "compress", "double_layer"]
+
+TWO_PI = 2.0 * math.pi
+
+
+def double_layer(p: Panels) -> np.ndarray:
+    """``-2 K`` on the mesh's nodes (the operator of ``(1 - 2K) mu = 2 psi``), with the exact
+    diagonal ``Im(z''/(2 z'))`` and exact near-panel weights."""
+    k = cauchy_matrix(p, p.z, own=p.panel).imag / TWO_PI
+    k[np.diag_indices_from(k)] = p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
+    return -2.0 * k
+
+
+def _halves(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """``Q`` (2 order x order): values at the Gauss nodes of the two halves of a panel from
+    those of the panel, and its weighted transpose ``Q_W = W^-1 Q^T W_halves``."""
+    x, w = gauss(order)
+    coef = np.linalg.solve(legendre.legvander(x, order - 1), np.eye(order))
+    q = np.vstack([legendre.legvander(0.5 * (x - 1.0), order - 1) @ coef,
+                   legendre.legvander(0.5 * (x + 1.0), order - 1) @ coef])  # fmt: skip
+    qw = (q * np.concatenate([w, w])[:, None] / 2.0).T / w[:, None]
+    return q, qw
+
+
+@dataclass(frozen=True, eq=False)
+class Block:
+    """The compressed corner: ``nodes`` (64 coarse node indices in boundary order), ``R``,
+    and the levels kept for the reconstruction."""
+
+    nodes: np.ndarray
+    R: np.ndarray
+    steps: list
+    fine: tuple[np.ndarray, np.ndarray, np.ndarray]  # arc, a, b of the graded panels
+
+    def reconstruct(self, tilde: np.ndarray) -> np.ndarray:
+        """The density on the graded panels (boundary order) from ``rho~`` on ``nodes``."""
+        n = len(self.steps)
+        o = tilde.shape[0] // 4
+        outer_a, outer_b = [], []
+        x = tilde
+        for i in range(n - 1, -1, -1):
+            solve, back = self.steps[i]
+            y = solve @ x
+            if back is None:
+                inner = y
+                break
+            outer_a.append(y[:o])
+            outer_b.append(y[5 * o :])
+            x = back @ y[o : 5 * o]
+        return np.concatenate(outer_a + [inner] + outer_b[::-1])
+
+
+def _level_kernels(local: Panels, levels: int) -> np.ndarray:
+    """``-2 K`` on each level's six panels (``(levels, 6 order, 6 order)``), all levels in one
+    pass: Gauss weights, exact diagonals, exact weights for near panels of the same level."""
+    order = local.order
+    size = 6 * order
+    anchor = local.node_anchor.reshape(levels, size)
+    offset = local.offset.reshape(levels, size)
+    wz = (local.dz * local.weight).reshape(levels, size)
+    d = (anchor[:, None, :] - anchor[:, :, None]) + (offset[:, None, :] - offset[:, :, None])
+    idx = np.arange(size)
+    d[:, idx, idx] = 1.0
+    m = wz[:, None, :] / d
+    m[:, idx, idx] = 0.0
+    rows, cols = local.near_pairs(local.z, own=local.panel)
+    same = rows // size == cols // 6
+    rows, cols = rows[same], cols[same]
+    if rows.size:
+        w = local.near_weights(cols, local.offset[rows], False, local.node_anchor[rows])
+        lev = rows // size
+        m[lev[:, None], (rows % size)[:, None],
+          ((cols % 6) * order)[:, None] + np.arange(order)[None, :]] = w  # fmt: skip
+    k = m.imag / TWO_PI
+    k[:, idx, idx] = (local.weight * (local.d2z / (2.0 * local.dz)).imag).reshape(
+        levels, size) / TWO_PI
+    return -2.0 * k
+
+
+@cache
+def _operators(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """``P`` (type c to type b: the two inner coarse panels halved) and ``P_W^T``."""
+    q, qw = _halves(order)
+    o = order
+    prolong = np.zeros((6 * o, 4 * o))
+    restrict = np.zeros((4 * o, 6 * o))
+    prolong[:o, :o] = prolong[5 * o :, 3 * o :] = np.eye(o)
+    restrict[:o, :o] = restrict[3 * o :, 5 * o :] = np.eye(o)
+    prolong[o : 3 * o, o : 2 * o] = prolong[3 * o : 5 * o, 2 * o : 3 * o] = q
+    restrict[o : 2 * o, o : 3 * o] = restrict[2 * o : 3 * o, 3 * o : 5 * o] = qw
+    return prolong, restrict
+
+
+_CACHE: dict = {}
+_CACHE_SIZE = 64
+
+
+def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
+    """The compressed inverse of the corner whose four coarse panels hold ``nodes`` (in
+    boundary order: two on the arc ending at the corner, two on the arc leaving it)."""
+    order = p.order
+    panels = nodes[::order] // order
+    arc_a, arc_b = int(p.arc[panels[0]]), int(p.arc[panels[3]])
+    h_a, h_b = 1.0 - float(p.a[panels[1]]), float(p.b[panels[2]])
+    edges = np.append(2.0 ** np.arange(1.0, -levels - 1.0, -1.0), 0.0)  # 2, 1, ..., 0
+    fine_a, fine_b = 1.0 - h_a * edges, h_b * edges[::-1]
+    arc = np.array([arc_a] * (levels + 2) + [arc_b] * (levels + 2))
+    fine = (arc, np.concatenate([fine_a[:-1], fine_b[:-1]]),
+            np.concatenate([fine_a[1:], fine_b[1:]]))  # fmt: skip
+    d = 2.0 ** (np.arange(1, levels + 1) - levels)[:, None]
+    a = np.hstack([1.0 - h_a * 2 * d, 1.0 - h_a * d, 1.0 - h_a * 0.5 * d, 0 * d, h_b * 0.5 * d,
+                   h_b * d])  # fmt: skip
+    b = np.hstack([1.0 - h_a * d, 1.0 - h_a * 0.5 * d, 1.0 + 0 * d, h_b * 0.5 * d, h_b * d,
+                   h_b * 2 * d])  # fmt: skip
+    local = Panels(p.shape, np.tile([arc_a] * 3 + [arc_b] * 3, levels), a.ravel(), b.ravel(),
+                   order, p.centre, p.scale)  # fmt: skip
+    key = None
+    if not np.any(local.d2z):  # straight sides: the same wedge at every scale
+        dz = local.dz.reshape(levels, 6 * order)
+        ratio = abs(dz[-1, 0]) / abs(dz[-1, -1])
+        turn = np.angle(dz[-1, -1] / dz[-1, 0])
+        key = (round(float(turn), 13), round(float(ratio), 13), levels, order)
+        if key in _CACHE:
+            r, steps = _CACHE[key]
+            return Block(nodes, r, steps, fine)
+    kernels = _level_kernels(local, levels)
+    prolong, restrict = _operators(order)
+    inner = slice(order, 5 * order)
+    steps = []
+    r = None
+    for i in range(levels):
+        m = kernels[i]
+        m[np.diag_indices_from(m)] += 1.0
+        back = None
+        if r is not None:
+            back = np.linalg.inv(r)
+            m[inner, inner] = back
+        solve = np.linalg.solve(m, prolong)
+        r = restrict @ solve
+        steps.append((solve, back))
+    if key is not None:
+        _CACHE[key] = (r, steps)
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.pop(next(iter(_CACHE)))
+    return Block(nodes, r, steps, fine)
