@@ -25,13 +25,14 @@ from hydrosleigh.flow._rcip import Block, compress
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
-__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes", "refined"]
+__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
 _CHUNK = 2048
-_TURN = 0.35  # largest turning of the tangent over a panel, radians
+_TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
+_OPEN = 1e-15  # the part of the boundary left out at a corner where z' vanishes
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
@@ -48,10 +49,19 @@ class Corner:
     after: int
     angle: float
     levels: int
+    vanishing: float = 1.0  # z - z_corner ~ s^vanishing on the arcs
 
     @property
     def compressed(self) -> bool:
         return self.angle >= _THIN
+
+    @property
+    def open(self) -> bool:
+        """The innermost panels are left out: where ``z' ~ s`` vanishes at the corner the arc
+        continued through it folds back onto a side, a pole next to those panels that their
+        Gauss rule cannot integrate; the levels are then as many as leave out less than
+        ``1e-13`` of the size."""
+        return not self.compressed and abs(self.vanishing - 2.0) < 0.01
 
 
 def _direction(shape: Shape, k: int, at_end: bool) -> complex:
@@ -90,7 +100,7 @@ def _levels(angle: float) -> int:
     Where the tangent is continuous only the smoothness of the junction is left (a jump of
     curvature, like ``r^2 log r``)."""
     strength = abs(angle - math.pi) / math.pi
-    if strength < 1e-9:
+    if strength < 1e-3:
         beta, strength = 2.0, 1e-2
     else:
         exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
@@ -110,7 +120,7 @@ def corners(shape: Shape) -> list[Corner]:
         if te is None:
             return []
         q = min(_vanishing(shape, 0, False), _vanishing(shape, 0, True))
-        return [Corner(0, 0, te.angle, math.ceil(_levels(te.angle) / q))]
+        return [_corner(0, 0, te.angle, q)]
     for k in range(arcs):
         before = (k - 1) % arcs
         t_in = _direction(shape, before, True)
@@ -118,8 +128,15 @@ def corners(shape: Shape) -> list[Corner]:
         turn = float(np.angle(t_out / t_in))
         angle = math.pi - turn
         q = min(_vanishing(shape, before, True), _vanishing(shape, k, False))
-        out.append(Corner(before, k, angle, max(2, math.ceil(_levels(angle) / q))))
+        out.append(_corner(before, k, angle, q))
     return out
+
+
+def _corner(before: int, after: int, angle: float, q: float) -> Corner:
+    c = Corner(before, after, angle, max(2, math.ceil(_levels(angle) / q)), q)
+    if c.open:
+        return Corner(before, after, angle, math.ceil(-math.log2(_OPEN) / q) - 4, q)
+    return c
 
 
 def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
@@ -139,7 +156,7 @@ def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
 
 def _extra(c: Corner) -> int:
     """Panels a corner adds on each side of it."""
-    return 1 if c.compressed else c.levels + 1
+    return 1 if c.compressed else c.levels + (0 if c.open else 1)
 
 
 def minimum_nodes(shape: Shape) -> int:
@@ -147,9 +164,11 @@ def minimum_nodes(shape: Shape) -> int:
     return ORDER * (2 * len(shape.arcs) + 2 * sum(_extra(c) for c in corners(shape)))
 
 
-def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None) -> Panels:
+def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
+         refine: int = 0) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent, or
-    exactly ``nodes`` nodes with the panels away from the corners spread by arc length; at a
+    exactly ``nodes`` nodes with the panels away from the corners spread by arc length; then
+    every such panel split ``refine`` times and the corners given ``refine`` levels more. At a
     compressed corner the two panels next to it on either side have the same length, at a
     thin one the panels halve towards it."""
     lengths = shape._arc_lengths
@@ -164,26 +183,21 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None) 
         ends = np.linspace(0.0, 1.0, n + 1)
         if nodes is None:
             ends = _split(shape, k, ends)
+        for _ in range(refine):
+            ends = np.union1d(ends, 0.5 * (ends[1:] + ends[:-1]))
         for c in cs:
-            steps = 2.0 ** -np.arange(1, _extra(c) + 1)
+            steps = 2.0 ** -np.arange(1, (1 if c.compressed else c.levels + refine + 1) + 1)
             if c.after == k:
                 ends = np.union1d(ends, ends[1] * steps)
+                ends = ends[1:] if c.open else ends
             if c.before == k:
                 ends = np.union1d(ends, 1.0 - (1.0 - ends[-2]) * steps)
+                ends = ends[:-1] if c.open else ends
         arcs.append(np.full(ends.size - 1, k))
         a.append(ends[:-1])
         b.append(ends[1:])
     return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), ORDER,
-                  centre, scale)  # fmt: skip
-
-
-def refined(p: Panels) -> Panels:
-    """Every panel split in two (so the corners get one level more)."""
-    mid = 0.5 * (p.a + p.b)
-    arc = np.repeat(p.arc, 2)
-    a = np.column_stack([p.a, mid]).ravel()
-    b = np.column_stack([mid, p.b]).ravel()
-    return Panels(p.shape, arc, a, b, p.order, p.centre, p.scale)
+                  centre, scale, refine)  # fmt: skip
 
 
 def memory(nodes: int) -> int:
@@ -193,7 +207,7 @@ def memory(nodes: int) -> int:
 
 
 def _subset(p: Panels, keep: np.ndarray) -> Panels:
-    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale)
+    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale, p.depth)
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
@@ -224,7 +238,7 @@ class BoundarySolver:
                 continue
             panels = [last[c.before] - 1, last[c.before], first[c.after], first[c.after] + 1]
             nodes = (np.array(panels)[:, None] * p.order + np.arange(p.order)).ravel()
-            out.append(compress(p, nodes, c.levels))
+            out.append(compress(p, nodes, c.levels + p.depth))
         return out
 
     @cached_property

@@ -64,6 +64,7 @@ class Panels:
     order: int
     centre: complex
     scale: float
+    depth: int = 0  # levels the corners get beyond their own (a refined mesh)
 
     @property
     def count(self) -> int:

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow._boundary import ORDER, BoundarySolver, memory, mesh, minimum_nodes, refined
+from hydrosleigh.flow._boundary import ORDER, BoundarySolver, memory, mesh, minimum_nodes
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
 
@@ -28,7 +28,6 @@ __all__ = ["ConvergenceError", "Field", "PotentialFlow"]
 
 TWO_PI = 2.0 * math.pi
 _MEMORY = 2 * 1024**3  # bytes the solver may hold by default
-_TIP_WINDOW = 0.1  # the Kutta fit at a cusp spans |s - s_te| < _TIP_WINDOW of the arc
 
 
 class ConvergenceError(RuntimeError):
@@ -190,9 +189,9 @@ class PotentialFlow:
     error
         Error estimate: the largest of the change of the added-inertia tensor (entries scaled
         by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
-        centre of circulation (relative to ``L``) and, for a foil, of the Kutta circulations of
-        unit motions (scaled alike), between the returned mesh and the one with every panel
-        merged with its neighbour (half the panels), and of the asymmetry of both tensors.
+        centre of circulation (relative to ``L``) between the returned mesh and the one with
+        half its panels (every panel merged with its neighbour, the corners one level less),
+        and of the asymmetry of both tensors.
         Panel quadratures converge geometrically in the panel size, so the change measures
         the error of the coarser solution and bounds that of the returned one
         (``tests/test_flow_convergence.py`` checks it against independent references).
@@ -227,20 +226,21 @@ class PotentialFlow:
             half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
             fine = _resolve(BoundarySolver(mesh(shape, centre, size, nodes)), size, centre)
             coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
-            self._res, self.error = fine, self._estimate(fine, coarse)
+            self._res, self.error = fine, _difference(fine, coarse, size)
         else:
             panels = mesh(shape, centre, size)
             if panels.size > budget:
                 raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
             previous = _resolve(BoundarySolver(panels), size, centre)
-            estimate = math.inf
+            estimate, depth = math.inf, 0
             while True:
-                panels = refined(panels)
+                depth += 1
+                panels = mesh(shape, centre, size, refine=depth)
                 if panels.size > budget:
                     raise ConvergenceError(self._refusal(estimate, previous.solver.panels.size,
                                                          budget))  # fmt: skip
                 current = _resolve(BoundarySolver(panels), size, centre)
-                estimate = self._estimate(current, previous)
+                estimate = _difference(current, previous, size)
                 if estimate < self.tol:
                     break
                 previous = current
@@ -253,19 +253,6 @@ class PotentialFlow:
         return (f"PotentialFlow({name}): the error estimate is {estimate:.1e} at {nodes} nodes, "
                 f"above tol={self.tol:g}, and the next mesh would exceed {budget} nodes; raise "
                 "max_nodes or tol")  # fmt: skip
-
-    def _estimate(self, fine: _Resolution, coarse: _Resolution) -> float:
-        change = _difference(fine, coarse, self.shape.size)
-        if self.shape.trailing_edge is not None:
-            a, b = self._kutta_unit(fine), self._kutta_unit(coarse)
-            change = max(change, float(np.abs(a - b).max() / np.abs(a).max()))
-        return change
-
-    def _kutta_unit(self, res: _Resolution) -> np.ndarray:
-        """Kutta circulations of unit omega, v1, v2, scaled by ``L^2, L, L``."""
-        s = _singular(self.shape, res)
-        size = self.shape.size
-        return (-(s[:3] / s[3]).real) / np.array([size * size, size, size])
 
     def __repr__(self) -> str:
         return f"PotentialFlow({self.shape!r}, nodes={self.nodes}, error={self.error:.1e})"
@@ -342,8 +329,10 @@ class PotentialFlow:
         fine = res.solver.fine
         size, centre = self.shape.size, self.shape.interior_point
         w = res.w @ _columns(size, centre)
-        w[:, 3] += np.log(fine.z) / (TWO_PI * 1j)
-        return centre + size * fine.z, size * fine.dz, fine.weight, w, fine.derivative(w)
+        rates = fine.derivative(w)
+        w[:, 3] += (np.log(fine.z) + math.log(size)) / (TWO_PI * 1j)
+        rates[:, 3] += fine.dz / (TWO_PI * 1j * fine.z)
+        return centre + size * fine.z, size * fine.dz, fine.weight, w, rates
 
     @staticmethod
     def _frame(z, pose):
@@ -516,39 +505,26 @@ def _singular(shape: Shape, res: _Resolution) -> np.ndarray:
     column (three modes, unit circulation; scaled frame); the Kutta condition makes their
     combination vanish.
 
-    At a cusp (``z - z_te ~ (s - s_te)^2``) the velocity ``(dw/ds)/(dz/ds)`` is finite
-    exactly when ``dw/ds = 0`` at the edge: the coefficient is ``dw/ds`` there, from a
-    Chebyshev fit of ``w`` over ``|s - s_te| < 0.1``. At a wedge of interior angle ``tau``
-    it is the coefficient of ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in a least-squares
-    fit of ``w`` at the nodes within ``0.2 size`` of the edge by the powers
-    ``(z - z_te)^(j nu + k)`` up to 6 (the expansion of a function analytic in the wedge's
-    exterior, its branch cut inside the body).
+    At a wedge of interior angle ``tau`` (``0`` for a cusp) it is the coefficient of ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in a least-squares
+    fit of ``w`` at points of the fluid within ``0.05 size`` of the edge (five radii, 25
+    angles) by the powers ``(z - z_te)^(j nu + k)`` up to 8 (the expansion of a function
+    analytic in the wedge's exterior, its branch cut inside the body).
     """
     te = shape.trailing_edge
-    fine = res.solver.fine
-    w = res.w.copy()
-    w[:, 3] += np.log(fine.z) / (TWO_PI * 1j)
-    if te.angle == 0.0:
-        x = np.where(fine.s < 0.5, fine.s, fine.s - 1.0)  # s - s_te
-        fit = np.abs(x) < _TIP_WINDOW
-        degree = min(30, int(fit.sum()) // 3)
-        basis = np.polynomial.chebyshev.chebvander(x[fit] / _TIP_WINDOW, degree)
-        coef, *_ = np.linalg.lstsq(basis, w[fit], rcond=None)
-        slope = np.polynomial.chebyshev.chebder(np.eye(degree + 1))  # d/dx of each T_k
-        return (np.polynomial.chebyshev.chebval(0.0, slope) @ coef) / _TIP_WINDOW
     nu = math.pi / (2.0 * math.pi - te.angle)
-    radius = 0.2
+    radius = 0.05
     edge = (te.point - shape.interior_point) / shape.size
-    local = (fine.z - edge) / te.direction
-    length = fine.arclength
-    along = np.cumsum(length) - 0.5 * length  # from the start of arc 0: the edge
-    upper = along < 0.5 * length.sum()
-    near = np.abs(local) < radius
-    arg = np.where(upper, np.mod(np.angle(local), TWO_PI), np.mod(np.angle(local), TWO_PI) - TWO_PI)
-    rho, arg = np.abs(local[near]) / radius, arg[near]
+    half = math.pi - 0.5 * te.angle  # the fluid's half sector
+    rho, arg = np.meshgrid([0.15, 0.3, 0.5, 0.75, 1.0], half * np.linspace(-0.95, 0.95, 25))
+    rho, arg = rho.ravel(), arg.ravel()
+    points = edge + radius * rho * np.exp(1j * arg) * te.direction
+    w, _, winding = res.solver.evaluate(points, res.hat, res.mu)
+    fluid = np.abs(winding) < 0.5  # a cambered foil's surface can cross the sector
+    w, rho, arg = w[fluid], rho[fluid], arg[fluid]
+    w[:, 3] += np.log(points[fluid]) / (TWO_PI * 1j)
     exponents = sorted(
         {round(j * nu + k, 12) for j in range(12) for k in range(6) if j * nu + k <= 6.0}
     )
     basis = np.column_stack([rho**a * np.exp(1j * a * arg) for a in exponents])
-    coef, *_ = np.linalg.lstsq(basis, w[near], rcond=None)
+    coef, *_ = np.linalg.lstsq(basis, w, rcond=None)
     return coef[exponents.index(round(nu, 12))]

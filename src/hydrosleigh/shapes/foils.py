@@ -255,12 +255,38 @@ class Naca4(Shape):
         c = self.chord
         return c * z, c * z1, c * z2
 
+    def _edge_offset(self, eps, upper: bool) -> np.ndarray:
+        """``z - z_te`` at ``beta = pi - eps`` on the back of a surface, without cancellation:
+        ``x - 1 = -sin^2(eps/2)`` and the thickness and the mean line as polynomials in it
+        (both vanish at the edge)."""
+        m, p, t = self._parameters
+        a0, a1, a2, a3, a4 = _THICKNESS
+        e = np.sin(0.5 * np.asarray(eps, dtype=float)) ** 2
+        x = 1.0 - e
+        # (1 - e)^k - 1 for k = 1..4, then sqrt(1 - e) - 1
+        powers = [-e, e * (e - 2.0), -e * (3.0 - e * (3.0 - e)), e * (e * (6.0 - e * (4.0 - e)) - 4.0)]
+        yt = 5 * t * (-a0 * e / (1.0 + np.sqrt(x)) + a1 * powers[0] + a2 * powers[1]
+                      + a3 * powers[2] + a4 * powers[3])  # fmt: skip
+        yc, g, _ = self._mean_line(x, False)
+        if m > 0.0:
+            yc = m / (1.0 - p) ** 2 * e * (2.0 * (1.0 - p) - e)
+        normal = (-g + 1j) / np.sqrt(1 + g * g)
+        sign = 1.0 if upper else -1.0
+        return self.chord * (-e + 1j * yc + sign * yt * normal)
+
     def _arc(self, b0: float, b1: float, upper: bool, front: bool) -> Arc:
         def evaluate(s):
             z, z1, z2 = self._surface(b0 + (b1 - b0) * np.asarray(s, dtype=float), upper, front)
             return z, z1 * (b1 - b0), z2 * (b1 - b0) ** 2
 
-        return Arc(evaluate)
+        def relative(x, at_end):
+            x = np.asarray(x, dtype=float)
+            if (b1 if at_end else b0) == math.pi:  # the trailing edge
+                return self._edge_offset(abs(b1 - b0) * x, upper)
+            end = 1.0 if at_end else 0.0
+            return evaluate(end - x if at_end else x)[0] - evaluate(np.array(end))[0]
+
+        return Arc(evaluate, relative=relative)
 
     @property
     def arcs(self) -> tuple[Arc, ...]:
