@@ -1,17 +1,13 @@
-"""The potential-flow solver (:mod:`hydrosleigh.flow`): time and accuracy, in the same run.
+"""The potential-flow solver (:mod:`hydrosleigh.flow`): the default solve per shape, against
+the solver of the ``main`` branch, in the same run.
 
-Run ``python benchmarks/bench_flow.py [--quick]``. Four sections, each against a baseline:
-
-a. ``PotentialFlow(Ellipse(2, 1), nodes=256)`` (shape, mesh, two resolutions, LU, all
-   coefficients) vs the closed form ``ellipse_added_inertia``: time ratio and error.
-b. A regular octagon to a self-convergence estimate of 1e-8 (``nodes=None, tol=1e-8``) vs the
-   same nodes without grading worth the name (``grading=2``): error against the
-   Schwarz-Christoffel closed form of its added mass.
-c. A measured outline of 1000 points on the ellipse ``A = 2, B = 1`` (spline, 1024 nodes) vs
-   the closed form of the ellipse: time and error (the spline's own O(h^4) error included).
-d. Velocity on a 400 x 400 grid around the 256-node ellipse (close evaluation) vs the plain
-   trapezoidal Cauchy sum on the same nodes: time ratio, and the error of both against the
-   exact flow of the ellipse (from its conformal map) at the grid points outside it.
+Run ``python benchmarks/bench_flow.py [--quick] [--base main]``. For every shape the default
+``PotentialFlow(shape)`` (panels, RCIP, ``tol=1e-10``) is timed and its error measured
+against an independent reference where one exists (closed form, conformal map,
+Schwarz-Christoffel map); then the solver of ``--base`` (checked out by ``git archive`` into
+a temporary folder and run in a subprocess, so that both are today's code and machine) is
+timed with its defaults and with ``tol=1e-10, max_nodes=4096``. A last section times a
+series of NACA four-digit sections (the work of a sweep over the shape).
 
 Timings are medians over repeats (``time.perf_counter``); set ``OPENBLAS_NUM_THREADS=1`` on a
 busy machine (printed below).
@@ -20,125 +16,161 @@ busy machine (printed below).
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
+import subprocess
+import sys
+import tarfile
+import tempfile
 import time
+from io import BytesIO
+from pathlib import Path
 
 import numpy as np
 from _timing import timed
-from scipy.special import gamma
 
-from hydrosleigh.flow import PotentialFlow
-from hydrosleigh.model import ellipse_added_inertia
-from hydrosleigh.shapes import Ellipse, Outline, Polygon
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
 
+# the shapes, as source text, so that the old solver builds the same ones
+SHAPES = {
+    "ellipse 2:1": "Ellipse(2.0, 1.0)",
+    "ellipse 100:1": "Ellipse(1.0, 0.01)",
+    "Fourier curve": "FourierCurve({1: 1.0, 0: 0.3 - 0.2j, 2: 0.1j, -2: 0.12, 3: 0.03})",
+    "triangle": "Polygon(np.exp(2j * np.pi * np.arange(3) / 3))",
+    "quadrilateral": "Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])",
+    "square": "Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)])",
+    "NACA 0012": "Naca4('0012')",
+    "NACA 2412": "Naca4('2412')",
+    "Karman-Trefftz 17 deg": "KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3)",
+    "Joukowski": "JoukowskiFoil(-0.1 + 0.12j, 1.0)",
+    "outline, 1000 points": "Outline(np.c_[2 * np.cos(2 * np.pi * np.arange(1000) / 1000), "
+    "np.sin(2 * np.pi * np.arange(1000) / 1000)])",
+}
+_IMPORTS = (
+    "import numpy as np\nfrom hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil, "
+    "KarmanTrefftzFoil, Naca4, Outline, Polygon\n"
+)
 
-def rel(a, b):
-    return float(np.abs(a - b).max() / np.abs(b).max())
-
-
-def header(text: str) -> None:
-    print(f"\n== {text}")
-
-
-def bench_ellipse(repeat: int) -> None:
-    header("a. Ellipse(2, 1), 256 nodes: the whole solve")
-    want = ellipse_added_inertia(2.0, 1.0, 1.0)
-    t_lib, _, f = timed(lambda: PotentialFlow(Ellipse(2.0, 1.0), nodes=256), repeat)
-    t_cf, _, _ = timed(lambda: ellipse_added_inertia(2.0, 1.0, 1.0), repeat)
-    print(
-        f"   PotentialFlow : {t_lib * 1e3:8.2f} ms  (target < 20 ms); error estimate {f.error:.1e}"
-    )
-    print(f"   closed form   : {t_cf * 1e6:8.2f} us;  ratio solver/closed form {t_lib / t_cf:.3g}")
-    print(f"   max relative error of the tensor: {rel(f.added_inertia(), want):.1e}")
-
-
-def bench_octagon(repeat: int) -> None:
-    header("b. regular octagon to a self-convergence estimate of 1e-8")
-    n, vertex = 8, 1.0
-    C = vertex * gamma(1 + 1 / n) / (gamma(1 - 1 / n) * gamma(1 + 2 / n))
-    exact = 2 * math.pi * C * C - n / 2 * vertex**2 * math.sin(2 * math.pi / n)
-    octagon = Polygon(vertex * np.exp(2j * np.pi * np.arange(n) / n))
-    t_lib, _, f = timed(lambda: PotentialFlow(octagon, tol=1e-8), repeat)
-    t_flat, _, g = timed(lambda: PotentialFlow(octagon, nodes=f.nodes, grading=2), repeat)
-    err = abs(f.added_inertia()[1, 1] - exact) / exact
-    err_flat = abs(g.added_inertia()[1, 1] - exact) / exact
-    print(f"   grading 6, auto : {t_lib:8.3f} s  (target < 1 s), {f.nodes} nodes, estimate "
-          f"{f.error:.1e}, added-mass error {err:.1e}")  # fmt: skip
-    print(f"   grading 2, same : {t_flat:8.3f} s, added-mass error {err_flat:.1e}")
-    print(f"   ratio of times {t_lib / t_flat:.3g}, of errors {err / err_flat:.2g}")
+_OLD = """
+import json, sys, time
+from hydrosleigh.flow import ConvergenceError, PotentialFlow
+out = {}
+for name, text in json.loads(sys.argv[1]).items():
+    shape = eval(text)
+    for label, kw in (("default", {}), ("1e-10", {"tol": 1e-10, "max_nodes": 4096})):
+        t0 = time.perf_counter()
+        try:
+            f = PotentialFlow(shape, **kw)
+            out[name + "|" + label] = [time.perf_counter() - t0, f.nodes, f.error]
+        except ConvergenceError as exc:
+            out[name + "|" + label] = [time.perf_counter() - t0, None, str(exc)[:60]]
+print(json.dumps(out))
+"""
 
 
-def bench_outline(repeat: int) -> None:
-    header("c. measured outline: 1000 points of the ellipse A = 2, B = 1, 1024 nodes")
-    th = 2 * np.pi * np.arange(1000) / 1000
-    points = np.c_[2 * np.cos(th), np.sin(th)]
-    want = ellipse_added_inertia(2.0, 1.0, 1.0)
+def references() -> dict:
+    """Independent references: the ellipse's closed form, conformal maps of the foils and
+    the Schwarz-Christoffel map of the regular polygons (translational added mass)."""
+    from conformal import ConformalBody
+    from scipy.special import gamma
 
-    def solve():
-        return PotentialFlow(Outline(points), nodes=1024)
+    from hydrosleigh.model import ellipse_added_inertia
 
-    t_lib, _, f = timed(solve, repeat)
-    t_cf, _, _ = timed(lambda: ellipse_added_inertia(2.0, 1.0, 1.0), repeat)
-    print(f"   Outline + PotentialFlow : {t_lib:8.3f} s  (target < 0.5 s); estimate {f.error:.1e}")
-    print(f"   closed form             : {t_cf * 1e6:8.2f} us; ratio {t_lib / t_cf:.3g}")
-    print(f"   error against the ellipse (spline included): {rel(f.added_inertia(), want):.1e}")
+    def joukowski(zc, lam=1.0, terms=60):
+        r = abs(lam - zc)
+        a = np.zeros(terms + 2, complex)
+        a[0], a[1] = r, zc
+        a[2:] = lam**2 * (-zc) ** np.arange(terms) / r ** np.arange(1, terms + 1)
+        return ConformalBody(a).added_inertia()
+
+    def regular(n, vertex):
+        c = vertex * gamma(1 + 1 / n) / (gamma(1 - 1 / n) * gamma(1 + 2 / n))
+        return 2 * math.pi * c * c - n / 2 * vertex**2 * math.sin(2 * math.pi / n)
+
+    return {
+        "ellipse 2:1": ("tensor", ellipse_added_inertia(2.0, 1.0, 1.0)),
+        "ellipse 100:1": ("tensor", ellipse_added_inertia(1.0, 0.01, 1.0)),
+        "Joukowski": ("tensor", joukowski(-0.1 + 0.12j)),
+        "triangle": ("mass", regular(3, 1.0)),
+        "square": ("mass", regular(4, math.sqrt(2.0))),
+        "outline, 1000 points": ("tensor", ellipse_added_inertia(2.0, 1.0, 1.0)),
+    }
 
 
-def exact_ellipse_velocity(A, B, xi, z):
-    """``u + i v`` of the ellipse's Kirchhoff flow from its map ``z = c eta + d/eta``
-    (``c, d = (A + B)/2, (A - B)/2``): the stream functions ``Y, -X, -(X^2 + Y^2)/2`` on
-    ``|eta| = 1`` give ``W = -(c - d)/eta, -i (c + d)/eta, -i c d/eta^2`` (Milne-Thomson,
-    *Theoretical Hydrodynamics*, 9.5)."""
-    c, d = (A + B) / 2, (A - B) / 2
-    root = np.sqrt(z * z - 4 * c * d)
-    eta = np.where(np.abs(z + root) >= np.abs(z - root), z + root, z - root) / (2 * c)
-    omega, v1, v2 = xi
-    dw_deta = omega * 2j * c * d / eta**3 + v1 * (c - d) / eta**2 + v2 * 1j * (c + d) / eta**2
-    return np.conj(dw_deta / (c - d / eta**2))
-
-
-def bench_grid(repeat: int, n_grid: int) -> None:
-    header(f"d. velocity on a {n_grid} x {n_grid} grid around the ellipse, 256 nodes")
-    f = PotentialFlow(Ellipse(2.0, 1.0), nodes=256)
-    x = np.linspace(-3.0, 3.0, n_grid)
-    z = (x[None, :] + 1j * x[:, None] * 0.75).ravel()
-    xi = (0.7, 1.0, -0.4)
-    t_lib, _, u = timed(lambda: f.velocity(z, xi), repeat)
-    mesh = f._res.mesh
-    rates = f._res.rates[:, :3] @ np.asarray(xi)
-
-    def plain():  # the trapezoidal Cauchy integral -(1/2 pi i) oint (dw/dz) dzeta/(zeta - z)
-        out = np.empty(z.size, dtype=complex)
-        for s in range(0, z.size, 4096):
-            r = 1.0 / (mesh.z[None, :] - z[s : s + 4096, None])
-            out[s : s + 4096] = -(r @ (rates * mesh.h)) / (2j * math.pi)
-        return np.conj(out)
-
-    t_plain, _, u_plain = timed(plain, repeat)
-    outside = ~np.isnan(u)
-    exact = exact_ellipse_velocity(2.0, 1.0, xi, z[outside])
-    scale = np.abs(exact).max()
-    near = ((z[outside].real / 2.0) ** 2 + z[outside].imag ** 2) < 1.1
-    print(f"   barycentric  : {t_lib:8.3f} s  (target < 2 s), {outside.sum()} points outside")
-    print(f"   plain sum    : {t_plain:8.3f} s;  ratio {t_lib / t_plain:.3g}")
-    for name, val in (("barycentric", u[outside]), ("plain sum", u_plain[outside])):
-        err = np.abs(val - exact) / scale
-        print(f"   {name:12s} max error {err.max():.1e} (within 5% of the boundary: "
-              f"{err[near].max():.1e}, elsewhere {err[~near].max():.1e})")  # fmt: skip
+def old_solver(base: str, names: list[str]) -> dict:
+    """Times of the solver of the ``base`` revision, in a subprocess."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", base, "src"],
+                             check=True, capture_output=True).stdout  # fmt: skip
+    with tempfile.TemporaryDirectory() as folder:
+        with tarfile.open(fileobj=BytesIO(archive)) as tar:
+            tar.extractall(folder, filter="data")
+        env = dict(os.environ, PYTHONPATH=str(Path(folder) / "src"))
+        code = _IMPORTS + _OLD
+        todo = json.dumps({n: SHAPES[n] for n in names})
+        out = subprocess.run([sys.executable, "-c", code, todo], env=env, check=True,
+                             capture_output=True, text=True).stdout  # fmt: skip
+    return json.loads(out)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fewer repeats, smaller grid")
+    parser.add_argument("--quick", action="store_true", help="fewer repeats and foils")
+    parser.add_argument("--base", default="main", help="revision of the solver compared with")
     opts = parser.parse_args()
-    repeat = 3 if opts.quick else 7
+    repeat = 3 if opts.quick else 5
+    from hydrosleigh.flow import ConvergenceError, PotentialFlow
+
+    namespace: dict = {}
+    exec(_IMPORTS, namespace)  # noqa: S102  (the shapes' source text, above)
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}")
     t0 = time.perf_counter()
-    bench_ellipse(repeat)
-    bench_octagon(repeat)
-    bench_outline(repeat)
-    bench_grid(3 if opts.quick else 5, 100 if opts.quick else 400)
+    refs = references()
+    print("\n== default solve, PotentialFlow(shape): this branch")
+    print(f"   {'shape':24s} {'time':>9s} {'nodes':>6s} {'estimate':>9s} {'error':>9s}")
+    mine = {}
+    for name, text in SHAPES.items():
+        shape = eval(text, namespace)  # noqa: S307
+        try:
+            t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat)
+        except ConvergenceError as exc:
+            print(f"   {name:24s} ConvergenceError: {str(exc)[-90:]}")
+            continue
+        err = ""
+        if name in refs:
+            kind, want = refs[name]
+            got = f.added_inertia()
+            value = (np.abs(got - want).max() / np.abs(want).max() if kind == "tensor"
+                     else abs(got[1, 1] - want) / want)  # fmt: skip
+            err = f"{value:9.1e}"
+        mine[name] = t
+        print(f"   {name:24s} {t * 1e3:7.1f}ms {f.nodes:6d} {f.error:9.1e} {err}")
+    print(f"\n== the solver of {opts.base}, same shapes, same run")
+    old = old_solver(opts.base, list(SHAPES))
+    for name in SHAPES:
+        cells = []
+        for label in ("default", "1e-10"):
+            t, nodes, info = old[name + "|" + label]
+            cells.append(f"{label}: {t * 1e3:7.0f}ms " + (f"N={nodes} est {info:.1e}"
+                         if nodes is not None else "ConvergenceError"))  # fmt: skip
+        ratio = ""
+        t_old, n_old, _ = old[name + "|1e-10"]
+        if name in mine and n_old is not None:
+            ratio = f"  ratio old(1e-10)/new {t_old / mine[name]:.2g}"
+        print(f"   {name:24s} " + " | ".join(cells) + ratio)
+    count = 4 if opts.quick else 20
+    codes = [f"{m}{p}{t:02d}" for m, p, t in zip([0, 1, 2, 4, 6] * 8, [0, 2, 3, 4, 5] * 8,
+                                                     range(6, 46), strict=False)][:count]  # fmt: skip
+    codes = [c if c[0] != "0" else "00" + c[2:] for c in codes]
+    header = f"\n== {count} NACA four-digit sections, PotentialFlow(Naca4(code)) each"
+    print(header)
+    start = time.perf_counter()
+    for code in codes:
+        PotentialFlow(namespace["Naca4"](code))
+    each = (time.perf_counter() - start) / count
+    print(f"   {each * 1e3:.0f} ms a section (one core); 1000 sections would take about "
+          f"{1000 * each / 60:.1f} min on one core, {500 * each / 60:.1f} min on two")
     print(f"\ntotal wall time {time.perf_counter() - t0:.1f} s")
 
 

@@ -32,7 +32,6 @@ ORDER = 16
 _CHUNK = 2048
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
-_OPEN = 1e-15  # the part of the boundary left out at a corner where z' vanishes
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
@@ -56,12 +55,13 @@ class Corner:
         return self.angle >= _THIN
 
     @property
-    def open(self) -> bool:
-        """The innermost panels are left out: where ``z' ~ s`` vanishes at the corner the arc
-        continued through it folds back onto a side, a pole next to those panels that their
-        Gauss rule cannot integrate; the levels are then as many as leave out less than
-        ``1e-13`` of the size."""
-        return not self.compressed and abs(self.vanishing - 2.0) < 0.01
+    def warped(self) -> bool:
+        """Where ``z - z_corner ~ s^q`` with ``q > 1`` (``z'`` vanishes: a NACA or
+        Karman-Trefftz trailing edge, a Joukowski cusp) the arc continued through the corner
+        folds back onto the sides, a pole next to the panels that their Gauss rule cannot
+        integrate: there the panels are uniform in ``x^q`` (``x`` the parameter's distance
+        from the corner), in which the arc is straight to first order."""
+        return not self.compressed and self.vanishing > 1.5
 
 
 def _direction(shape: Shape, k: int, at_end: bool) -> complex:
@@ -133,10 +133,7 @@ def corners(shape: Shape) -> list[Corner]:
 
 
 def _corner(before: int, after: int, angle: float, q: float) -> Corner:
-    c = Corner(before, after, angle, max(2, math.ceil(_levels(angle) / q)), q)
-    if c.open:
-        return Corner(before, after, angle, math.ceil(-math.log2(_OPEN) / q) - 4, q)
-    return c
+    return Corner(before, after, angle, max(2, _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)), q)
 
 
 def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
@@ -154,50 +151,63 @@ def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
     return ends
 
 
-def _extra(c: Corner) -> int:
-    """Panels a corner adds on each side of it."""
-    return 1 if c.compressed else c.levels + (0 if c.open else 1)
-
-
 def minimum_nodes(shape: Shape) -> int:
     """The fewest nodes of a mesh: two panels an arc and the corners' own."""
-    return ORDER * (2 * len(shape.arcs) + 2 * sum(_extra(c) for c in corners(shape)))
+    return _mesh(shape, 0j, 1.0, np.full(len(shape.arcs), 2), 0).size
 
 
 def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
          refine: int = 0) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent, or
-    exactly ``nodes`` nodes with the panels away from the corners spread by arc length; then
-    every such panel split ``refine`` times and the corners given ``refine`` levels more. At a
-    compressed corner the two panels next to it on either side have the same length, at a
-    thin one the panels halve towards it."""
-    lengths = shape._arc_lengths
-    shares = lengths / lengths.sum()
+    ``nodes`` nodes with the panels away from the corners spread by arc length; then every
+    such panel split ``refine`` times. At a compressed corner the two panels next to it on
+    either side have the same length (RCIP then gets ``refine`` levels more); at a thin one
+    the panels halve towards it, down to a length of ``1e-10`` of the end panel's or, where
+    ``z'`` vanishes, to where less than ``1e-15`` of the size is left out."""
+    shares = shape._arc_lengths / shape._arc_lengths.sum()
+    if nodes is None:
+        counts = None
+    else:
+        extra = minimum_nodes(shape) // ORDER - 2 * len(shares)
+        counts = _largest_remainder(nodes // ORDER - extra, shares, 2)
+    return _mesh(shape, centre, scale, counts, refine)
+
+
+def _mesh(shape, centre, scale, counts, refine) -> Panels:
+    shares = shape._arc_lengths / shape._arc_lengths.sum()
     cs = corners(shape)
-    if nodes is not None:
-        spare = nodes // ORDER - minimum_nodes(shape) // ORDER
-        counts = _largest_remainder(spare + 2 * len(shares), shares, 2)
-    arcs, a, b = [], [], []
+    arcs, a, b, power = [], [], [], []
     for k in range(len(shape.arcs)):
-        n = max(2, math.ceil(_BASE * shares[k])) if nodes is None else int(counts[k])
+        n = max(2, math.ceil(_BASE * shares[k])) if counts is None else int(counts[k])
         ends = np.linspace(0.0, 1.0, n + 1)
-        if nodes is None:
+        if counts is None:
             ends = _split(shape, k, ends)
         for _ in range(refine):
             ends = np.union1d(ends, 0.5 * (ends[1:] + ends[:-1]))
+        warp = np.ones(ends.size - 1)
         for c in cs:
-            steps = 2.0 ** -np.arange(1, (1 if c.compressed else c.levels + refine + 1) + 1)
-            if c.after == k:
-                ends = np.union1d(ends, ends[1] * steps)
-                ends = ends[1:] if c.open else ends
-            if c.before == k:
-                ends = np.union1d(ends, 1.0 - (1.0 - ends[-2]) * steps)
-                ends = ends[:-1] if c.open else ends
+            for at_end in (False, True):
+                if (c.before if at_end else c.after) != k:
+                    continue
+                end = 1.0 - ends[-2] if at_end else ends[1]
+                levels = 1 if c.compressed else c.levels + 1
+                q = c.vanishing if c.warped else 1.0
+                steps = end * 2.0 ** (-np.arange(1, levels + 1) / q)
+                ends = np.union1d(ends, 1.0 - steps if at_end else steps)
+                grown = np.ones(ends.size - 1)
+                if at_end:
+                    grown[: warp.size - 1] = warp[:-1]
+                    grown[warp.size - 1 :] = q
+                else:
+                    grown[-(warp.size - 1) :] = warp[1:]
+                    grown[: levels + 1] = q
+                warp = grown
         arcs.append(np.full(ends.size - 1, k))
         a.append(ends[:-1])
         b.append(ends[1:])
+        power.append(warp)
     return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), ORDER,
-                  centre, scale, refine)  # fmt: skip
+                  centre, scale, refine, np.concatenate(power))  # fmt: skip
 
 
 def memory(nodes: int) -> int:
@@ -207,7 +217,8 @@ def memory(nodes: int) -> int:
 
 
 def _subset(p: Panels, keep: np.ndarray) -> Panels:
-    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale, p.depth)
+    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale, p.depth,
+                  None if p.power is None else p.power[keep])
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
@@ -238,7 +249,7 @@ class BoundarySolver:
                 continue
             panels = [last[c.before] - 1, last[c.before], first[c.after], first[c.after] + 1]
             nodes = (np.array(panels)[:, None] * p.order + np.arange(p.order)).ravel()
-            out.append(compress(p, nodes, c.levels + p.depth))
+            out.append(compress(p, nodes, c.levels))
         return out
 
     @cached_property
@@ -268,15 +279,19 @@ class BoundarySolver:
     def fine(self) -> Panels:
         """The graded mesh: the coarse panels away from the corners, the levels at them."""
         p = self.panels
+        power = np.ones(p.count) if p.power is None else p.power
         arc, a, b = [p.arc[self._plain]], [p.a[self._plain]], [p.b[self._plain]]
+        q = [power[self._plain]]
         for blk in self.blocks:
             arc.append(blk.fine[0])
             a.append(blk.fine[1])
             b.append(blk.fine[2])
-        arc, a, b = np.concatenate(arc), np.concatenate(a), np.concatenate(b)
+            q.append(np.ones(blk.fine[0].size))
+        arc, a, b, q = np.concatenate(arc), np.concatenate(a), np.concatenate(b), np.concatenate(q)
         order = np.lexsort((a, arc))
         self.__dict__["_fine_order"] = order
-        return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale)
+        return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
+                      p.depth, q[order])  # fmt: skip
 
     @cached_property
     def _plain(self) -> np.ndarray:

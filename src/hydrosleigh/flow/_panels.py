@@ -65,6 +65,7 @@ class Panels:
     centre: complex
     scale: float
     depth: int = 0  # levels the corners get beyond their own (a refined mesh)
+    power: np.ndarray | None = None  # per panel: nodes uniform in x^power (x from its arc end)
 
     @property
     def count(self) -> int:
@@ -80,10 +81,19 @@ class Panels:
         where the arc gives offsets from its ends (``Arc.relative``), else 0. Next to a corner
         or a cusp absolute coordinates lose the digits that the distances need; the offsets
         keep them."""
-        x, w = gauss(self.order)
-        half = 0.5 * (self.b - self.a)
-        s = (0.5 * (self.a + self.b))[:, None] + half[:, None] * x[None, :]
+        u, w = gauss(self.order)
+        first = (0.5 * (self.a + self.b) < 0.5)[:, None]
+        lo = np.where(first, self.a[:, None], 1.0 - self.b[:, None])  # distances from the end
+        hi = np.where(first, self.b[:, None], 1.0 - self.a[:, None])
+        q = np.ones((self.count, 1)) if self.power is None else self.power[:, None]
+        sig_mid, sig_half = 0.5 * (hi**q + lo**q), 0.5 * (hi**q - lo**q)
+        sigma = sig_mid + np.where(first, 1.0, -1.0) * sig_half * u[None, :]
+        x = sigma ** (1.0 / q)  # distance of the node from the panel's end of the arc
+        s = np.where(first, x, 1.0 - x)
+        ds = x / (q * sigma) * sig_half
+        d2s = np.where(first, 1.0, -1.0) * (1.0 / q - 1.0) * x / (q * sigma**2) * sig_half**2
         ends = np.column_stack([self.a, self.b])
+        ends_x = np.where(first, ends, 1.0 - ends)
         anchor = np.zeros(self.count, complex)
         offset = np.empty(s.shape, complex)
         end_offset = np.empty((self.count, 2), complex)
@@ -94,7 +104,8 @@ class Panels:
             if here.size == 0:
                 continue
             zk, d1, d2 = arc.evaluate(s[here])
-            dz[here], d2z[here] = d1, d2
+            dz[here] = d1 * ds[here]
+            d2z[here] = d2 * ds[here] ** 2 + d1 * d2s[here]
             if arc.relative is None:
                 offset[here] = zk
                 end_offset[here] = arc.evaluate(ends[here])[0]
@@ -102,20 +113,20 @@ class Panels:
             start, stop = arc.evaluate(np.array([0.0, 1.0]))[0]
             if self.shape.periodic:
                 stop = start  # one point: one anchor, or rounding would part the sides
-            first = 0.5 * (self.a[here] + self.b[here]) < 0.5
-            anchor[here] = np.where(first, start, stop)
-            f, b = here[first], here[~first]
-            offset[f] = arc.relative(s[f], False)
-            offset[b] = arc.relative(1.0 - s[b], True)
-            end_offset[f] = arc.relative(ends[f], False)
-            end_offset[b] = arc.relative(1.0 - ends[b], True)
-        h = half[:, None]
+            near_start = first[here, 0]
+            anchor[here] = np.where(near_start, start, stop)
+            f, b = here[near_start], here[~near_start]
+            offset[f] = arc.relative(x[f], False)
+            offset[b] = arc.relative(x[b], True)
+            end_offset[f] = arc.relative(ends_x[f], False)
+            end_offset[b] = arc.relative(ends_x[b], True)
         shift = (anchor - self.centre) / self.scale
+        self.__dict__["s"] = s.ravel()
         return (
             shift,
             (offset / self.scale),
-            (dz * h / self.scale).ravel(),
-            (d2z * h * h / self.scale).ravel(),
+            (dz / self.scale).ravel(),
+            (d2z / self.scale).ravel(),
             np.tile(w, self.count),
             end_offset / self.scale,
         )
@@ -168,12 +179,11 @@ class Panels:
         """Arc-length weights of the nodes."""
         return np.abs(self.dz) * self.weight
 
-    @cached_property
+    @property
     def s(self) -> np.ndarray:
         """Arc parameter of each node."""
-        x, _ = gauss(self.order)
-        half = 0.5 * (self.b - self.a)
-        return ((0.5 * (self.a + self.b))[:, None] + half[:, None] * x[None, :]).ravel()
+        self._nodes  # noqa: B018  (sets it)
+        return self.__dict__["s"]
 
     @cached_property
     def local(self):
@@ -238,7 +248,7 @@ class Panels:
                 break
         bulge = legendre.legval(u, c, tensor=False).imag
         y = tau0.imag[maybe]
-        on = np.abs(y - bulge) <= 1e-13 * (1.0 + np.abs(bulge))
+        on = np.abs(y - bulge) <= 1e-11 * (1.0 + np.abs(bulge))
         up = bulge > 0.0
         inside = np.where(up, (y > 0.0) & ((y < bulge) | on), (y < 0.0) & (y > bulge) & ~on)
         out[maybe] = np.where(inside, np.where(up, -1.0, 1.0), 0.0)

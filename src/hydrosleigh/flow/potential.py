@@ -201,7 +201,7 @@ class PotentialFlow:
         self,
         shape: Shape,
         nodes: int | None = None,
-        tol: float = 1e-10,
+        tol: float = 1e-9,
         *,
         max_nodes: int | None = None,
     ) -> None:
@@ -434,6 +434,10 @@ class PotentialFlow:
         coef = self._coefficients(xi, kappa)
         rate = _vector("xi_dot", xi_dot, 3)
         z, dz, weight, w, rates = self._boundary_values()
+        # next to a corner the velocity (dw/du)/(dz/du) is a ratio of two vanishing numbers:
+        # the nodes of the panels shorter than 1e-9 of the size are left out
+        keep = np.abs(dz) * 2.0 > 1e-9 * self.shape.size
+        z, dz, weight, w, rates = z[keep], dz[keep], weight[keep], w[keep], rates[keep]
         with _no_overflow("xi, xi_dot, kappa, rho"):
             p = self._bernoulli(z, w, rates / dz[:, None], coef, rate, rho)
             f = 1j * np.sum(p * dz * weight)
