@@ -123,7 +123,7 @@ def main() -> None:
     from hydrosleigh.flow import ConvergenceError, PotentialFlow
 
     namespace: dict = {}
-    exec(_IMPORTS, namespace)  # noqa: S102  (the shapes' source text, above)
+    exec(_IMPORTS, namespace)
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}")
     t0 = time.perf_counter()
     refs = references()
@@ -131,7 +131,7 @@ def main() -> None:
     print(f"   {'shape':24s} {'time':>9s} {'nodes':>6s} {'estimate':>9s} {'error':>9s}")
     mine = {}
     for name, text in SHAPES.items():
-        shape = eval(text, namespace)  # noqa: S307
+        shape = eval(text, namespace)
         try:
             t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat)
         except ConvergenceError as exc:
@@ -160,9 +160,9 @@ def main() -> None:
             ratio = f"  ratio old(1e-10)/new {t_old / mine[name]:.2g}"
         print(f"   {name:24s} " + " | ".join(cells) + ratio)
     count = 4 if opts.quick else 20
-    codes = [f"{m}{p}{t:02d}" for m, p, t in zip([0, 1, 2, 4, 6] * 8, [0, 2, 3, 4, 5] * 8,
-                                                     range(6, 46), strict=False)][:count]  # fmt: skip
-    codes = [c if c[0] != "0" else "00" + c[2:] for c in codes]
+    cambers = [(0, 0), (1, 2), (2, 3), (4, 4), (6, 5)] * 8
+    codes = [f"{m}{p}{t:02d}" for (m, p), t in zip(cambers, range(6, 46), strict=False)]
+    codes = codes[:count]
     header = f"\n== {count} NACA four-digit sections, PotentialFlow(Naca4(code)) each"
     print(header)
     start = time.perf_counter()

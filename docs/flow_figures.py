@@ -1,8 +1,8 @@
 """Make the figures of docs/fluid.md: ``python docs/flow_figures.py`` (from the repository root).
 
-``docs/images/flow-convergence.png``: error against the number of boundary nodes, against
-closed forms (ellipse; square by its Schwarz-Christoffel map; the Kutta circulation of a
-Karman-Trefftz foil) and a conformal map (Joukowski foil), with the fitted rates.
+``docs/images/flow-convergence.png``: error against the number of unknowns per shape,
+against closed forms (ellipses; square and triangle by their Schwarz-Christoffel maps; the
+Kutta circulation of a Karman-Trefftz foil) and a conformal map (Joukowski foil).
 ``docs/images/flow-foil-streamlines.png``: streamlines of the flow relative to a NACA 2412
 section moving at 6 degrees of incidence with its Kutta circulation, from the close evaluation.
 """
@@ -14,7 +14,6 @@ import sys
 from pathlib import Path
 
 import matplotlib
-import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -34,60 +33,66 @@ def rel(a, b):
     return float(np.abs(a - b).max() / np.abs(b).max())
 
 
-def convergence() -> None:
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-    # smooth bodies: exponential convergence
-    ns = np.arange(32, 161, 8)
-    want = ellipse_added_inertia(3.0, 0.6, 1.0)
-    err = [
-        max(rel(PotentialFlow(Ellipse(3.0, 0.6), nodes=n).added_inertia(), want), 1e-17) for n in ns
-    ]
-    left.semilogy(ns, err, "o-", label="ellipse 5:1, tensor vs closed form")
-    zc, lam = -0.08 + 0.1j, 1.0
-    R = abs(lam - zc)
+def _joukowski_reference(zc, lam):
+    r = abs(lam - zc)
     a = np.zeros(62, complex)
-    a[0], a[1] = R, zc
-    a[2:] = lam**2 * (-zc) ** np.arange(60) / R ** np.arange(1, 61)
-    ref = ConformalBody(a).added_inertia()
-    nj = np.arange(32, 161, 8)
-    errj = [rel(PotentialFlow(JoukowskiFoil(zc, lam), nodes=n).added_inertia(), ref) for n in nj]
-    left.semilogy(nj, errj, "s-", label="Joukowski foil (cusp), vs conformal map")
-    left.set_xlabel("boundary nodes N")
-    left.set_ylabel("relative error")
-    left.set_title("smooth and analytic boundaries")
-    left.legend(fontsize=8)
-    # corners: algebraic convergence
-    exact = 2 * math.pi * 2 * (gamma(1.25) / (gamma(0.75) * gamma(1.5))) ** 2 - 4
-    square = Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)])
-    nc = np.array([128, 192, 256, 384, 512, 768, 1024, 1536])
-    errc = [
-        abs(PotentialFlow(square, nodes=int(n)).added_inertia()[1, 1] - exact) / exact for n in nc
-    ]
-    order = -np.polyfit(np.log(nc[:5]), np.log(errc[:5]), 1)[0]
-    right.loglog(
-        nc, errc, "o-", label=f"square, added mass vs Schwarz-Christoffel (order {order:.1f})"
-    )
-    foil = KarmanTrefftzFoil(zc, lam, 0.3)
-    kutta = 4 * math.pi * (1j * R / ((lam - zc) / R)).imag  # V = i
-    nk = np.array([128, 192, 256, 384, 512, 768, 1024])
-    errk = [
-        abs(PotentialFlow(foil, nodes=int(n)).kutta_circulation((0, 0, 1)) - kutta) / kutta
-        for n in nk
-    ]
-    right.loglog(nk, errk, "s-", label="Karman-Trefftz foil (17 deg edge), Kutta circulation")
-    right.set_xlabel("boundary nodes N")
-    right.set_xticks([128, 256, 512, 1024], labels=["128", "256", "512", "1024"])
-    right.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    right.set_title("corners (graded mesh, p = 6)")
-    right.legend(fontsize=8)
+    a[0], a[1] = r, zc
+    a[2:] = lam**2 * (-zc) ** np.arange(60) / r ** np.arange(1, 61)
+    return ConformalBody(a).added_inertia()
+
+
+def _regular(n, vertex):
+    c = vertex * gamma(1 + 1 / n) / (gamma(1 - 1 / n) * gamma(1 + 2 / n))
+    return 2 * math.pi * c * c - n / 2 * vertex**2 * math.sin(2 * math.pi / n)
+
+
+def convergence() -> None:
+    """Error against the number of unknowns (coarse nodes), ``nodes=N``, per shape."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    zc, lam = -0.08 + 0.1j, 1.0
+    r = abs(lam - zc)
+    kutta = 4 * math.pi * (1j * r / ((lam - zc) / r)).imag  # V = i
+    cases = [
+        ("ellipse 5:1, tensor vs closed form", Ellipse(3.0, 0.6),
+         lambda f: rel(f.added_inertia(), ellipse_added_inertia(3.0, 0.6, 1.0)),
+         [96, 128, 192, 256, 320, 384]),
+        ("ellipse 100:1, tensor vs closed form", Ellipse(1.0, 0.01),
+         lambda f: rel(f.added_inertia(), ellipse_added_inertia(1.0, 0.01, 1.0)),
+         [None]),
+        ("square, added mass vs Schwarz-Christoffel", Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]),
+         lambda f: abs(f.added_inertia()[1, 1] / _regular(4, math.sqrt(2)) - 1.0),
+         [256, 320, 384, 512]),
+        ("triangle, added mass vs Schwarz-Christoffel",
+         Polygon(np.exp(2j * np.pi * np.arange(3) / 3)),
+         lambda f: abs(f.added_inertia()[1, 1] - _regular(3, 1.0)) / _regular(3, 1.0),
+         [192, 256, 320, 480]),
+        ("Joukowski foil, tensor vs conformal map", JoukowskiFoil(zc, lam),
+         lambda f: rel(f.added_inertia(), _joukowski_reference(zc, lam)),
+         [832, 1024, 1280, 1536, 2048]),
+        ("Karman-Trefftz 17 deg, Kutta circulation vs map", KarmanTrefftzFoil(zc, lam, 0.3),
+         lambda f: abs(f.kutta_circulation((0, 0, 1)) - kutta) / abs(kutta),
+         [768, 1024, 1536, 2048]),
+    ]  # fmt: skip
+    for (label, shape, error, counts), marker in zip(cases, "os^vDx", strict=True):
+        ns, errs = [], []
+        for n in counts:
+            f = PotentialFlow(shape, nodes=n)
+            ns.append(f.nodes)
+            errs.append(max(error(f), 1e-16))
+        ax.semilogy(ns, errs, marker + "-", label=label)
+        print(f"{label}: " + ", ".join(f"{n}: {e:.1e}" for n, e in zip(ns, errs, strict=True)))
+    ax.axhline(1e-10, color="0.6", lw=0.8, ls="--")
+    ax.set_xlabel("unknowns (coarse boundary nodes)")
+    ax.set_ylabel("relative error")
+    ax.set_title("panels of 16 Gauss-Legendre nodes, corners compressed (RCIP)")
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(ROOT / "images" / "flow-convergence.png", dpi=120)
-    print(f"square: fitted order {order:.2f}; Joukowski best error {min(errj):.1e}")
 
 
 def streamlines() -> None:
     shape = Naca4("2412")
-    flow = PotentialFlow(shape, nodes=1024)
+    flow = PotentialFlow(shape)
     incidence = math.radians(6.0)
     xi = (0.0, -math.cos(incidence), -math.sin(incidence))  # leading edge first, nose up
     kappa = flow.kutta_circulation(xi)

@@ -87,7 +87,8 @@ def _vanishing(shape: Shape, k: int, at_end: bool) -> float:
     if arc.relative is not None:
         d = np.abs(arc.relative(x, at_end))
     else:
-        p = arc.evaluate(np.concatenate([[1.0], 1.0 - x]) if at_end else np.concatenate([[0.0], x]))[0]
+        s = np.concatenate([[1.0], 1.0 - x]) if at_end else np.concatenate([[0.0], x])
+        p = arc.evaluate(s)[0]
         d = np.abs(p[1:] - p[0])
     return float(np.clip(np.log2(d[1] / d[0]), 1.0, 4.0))
 
@@ -133,7 +134,8 @@ def corners(shape: Shape) -> list[Corner]:
 
 
 def _corner(before: int, after: int, angle: float, q: float) -> Corner:
-    return Corner(before, after, angle, max(2, _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)), q)
+    levels = _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)  # warped: in z
+    return Corner(before, after, angle, max(2, levels), q)
 
 
 def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
@@ -153,35 +155,56 @@ def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
 
 def minimum_nodes(shape: Shape) -> int:
     """The fewest nodes of a mesh: two panels an arc and the corners' own."""
-    return _mesh(shape, 0j, 1.0, np.full(len(shape.arcs), 2), 0).size
+    base = [np.linspace(0.0, 1.0, 3)] * len(shape.arcs)
+    return _mesh(shape, 0j, 1.0, base, 0).size
 
 
 def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
          refine: int = 0) -> Panels:
-    """The coarse mesh: panels following arc length and the turning of the tangent, or
-    ``nodes`` nodes with the panels away from the corners spread by arc length; then every
-    such panel split ``refine`` times. At a compressed corner the two panels next to it on
-    either side have the same length (RCIP then gets ``refine`` levels more); at a thin one
-    the panels halve towards it, down to a length of ``1e-10`` of the end panel's or, where
-    ``z'`` vanishes, to where less than ``1e-15`` of the size is left out."""
-    shares = shape._arc_lengths / shape._arc_lengths.sum()
-    if nodes is None:
-        counts = None
-    else:
-        extra = minimum_nodes(shape) // ORDER - 2 * len(shares)
-        counts = _largest_remainder(nodes // ORDER - extra, shares, 2)
-    return _mesh(shape, centre, scale, counts, refine)
+    """The coarse mesh: panels following arc length and the turning of the tangent (with
+    ``nodes``, the longest of them split until there are that many nodes; if they are more,
+    the panels spread by arc length); then every such panel split ``refine`` times. At a
+    compressed corner the two panels next to it on either side have the same length; at a
+    thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
+    :attr:`Corner.warped`)."""
+    base = _base(shape)
+    if nodes is not None:
+        total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
+        if sum(e.size - 1 for e in base) <= total:
+            base = _grow(shape, base, total)
+        else:
+            shares = shape._arc_lengths / shape._arc_lengths.sum()
+            counts = _largest_remainder(total, shares, 2)
+            base = [np.linspace(0.0, 1.0, n + 1) for n in counts]
+    return _mesh(shape, centre, scale, base, refine)
 
 
-def _mesh(shape, centre, scale, counts, refine) -> Panels:
+def _base(shape: Shape) -> list[np.ndarray]:
+    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
+    return [_split(shape, k, np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1))
+            for k, share in enumerate(shares)]  # fmt: skip
+
+
+def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
+    """Split the longest panels (by chord) until there are ``total``."""
+    base = [e.copy() for e in base]
+    chords = [np.abs(np.diff(arc.evaluate(e)[0])) for arc, e in zip(shape.arcs, base, strict=True)]
+    while sum(e.size - 1 for e in base) < total:
+        k = int(np.argmax([c.max() for c in chords]))
+        j = int(np.argmax(chords[k]))
+        mid = 0.5 * (base[k][j] + base[k][j + 1])
+        base[k] = np.insert(base[k], j + 1, mid)
+        z = shape.arcs[k].evaluate(base[k][j : j + 3])[0]
+        chords[k] = np.concatenate([chords[k][:j], np.abs(np.diff(z)), chords[k][j + 1 :]])
+    return base
+
+
+def _mesh(shape, centre, scale, base, refine) -> Panels:
     cs = corners(shape)
     arcs, a, b, power = [], [], [], []
     for k in range(len(shape.arcs)):
-        n = max(2, math.ceil(_BASE * shares[k])) if counts is None else int(counts[k])
-        ends = np.linspace(0.0, 1.0, n + 1)
-        if counts is None:
-            ends = _split(shape, k, ends)
+        ends = base[k]
         for _ in range(refine):
             ends = np.union1d(ends, 0.5 * (ends[1:] + ends[:-1]))
         warp = np.ones(ends.size - 1)
@@ -346,7 +369,7 @@ class BoundarySolver:
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         c = self.cauchy[plain_nodes]
         phi[rows] = _phi(c, hat, hat[plain_nodes])
-        for sec, (own, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
+        for sec, (_, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
             phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
         phi += f.weight[:, None] * f.derivative(mu)

@@ -201,7 +201,7 @@ class Panels:
         polynomials of the complex ``tau`` from values (well conditioned, the ``tau_j`` being
         close to the Gauss nodes)."""
         tau = self.local[2]
-        v = np.empty(tau.shape + (self.order,), complex)
+        v = np.empty((*tau.shape, self.order), complex)
         v[..., 0] = 1.0
         v[..., 1] = tau
         for k in range(1, self.order - 1):

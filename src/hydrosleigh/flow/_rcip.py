@@ -75,7 +75,7 @@ class Block:
             outer_a.append(y[:o])
             outer_b.append(y[5 * o :])
             x = back @ y[o : 5 * o]
-        return np.concatenate(outer_a + [inner] + outer_b[::-1])
+        return np.concatenate([*outer_a, inner, *outer_b[::-1]])
 
 
 def _level_kernels(local: Panels, levels: int) -> np.ndarray:

@@ -209,10 +209,16 @@ class PotentialFlow:
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
         self.shape = shape
         self.tol = check.positive("tol", tol)
-        smallest = minimum_nodes(shape)
         budget = int(math.sqrt(_MEMORY / memory(1)))
         if max_nodes is not None:
-            budget = check.count("max_nodes", max_nodes, minimum=smallest)
+            budget = check.count("max_nodes", max_nodes, minimum=1)
+        # every arc has two panels, four between two corners: refuse before meshing
+        least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
+        if least > budget:
+            raise ConvergenceError(self._refusal(math.inf, least, budget))
+        smallest = minimum_nodes(shape)
+        if max_nodes is not None and max_nodes < smallest:
+            raise ValueError(f"max_nodes must be >= {smallest}, got {max_nodes}")
         size, centre = shape.size, shape.interior_point
         if nodes is not None:
             nodes = check.count("nodes", nodes, minimum=smallest)
@@ -250,9 +256,12 @@ class PotentialFlow:
     def _refusal(self, estimate: float, nodes: int, budget: int) -> str:
         name = repr(self.shape)
         name = name if len(name) <= 60 else name[:57] + "..."
-        return (f"PotentialFlow({name}): the error estimate is {estimate:.1e} at {nodes} nodes, "
-                f"above tol={self.tol:g}, and the next mesh would exceed {budget} nodes; raise "
-                "max_nodes or tol")  # fmt: skip
+        reached = f"the error estimate is {estimate:.1e}"
+        if math.isinf(estimate):
+            reached = "no estimate yet"
+        return (f"PotentialFlow({name}): {reached} at {nodes} nodes (about "
+                f"{memory(nodes) / 1e9:.3g} GB), above tol={self.tol:g}, and the next mesh would "
+                f"exceed {budget} nodes; raise max_nodes or tol")  # fmt: skip
 
     def __repr__(self) -> str:
         return f"PotentialFlow({self.shape!r}, nodes={self.nodes}, error={self.error:.1e})"
@@ -509,7 +518,8 @@ def _singular(shape: Shape, res: _Resolution) -> np.ndarray:
     column (three modes, unit circulation; scaled frame); the Kutta condition makes their
     combination vanish.
 
-    At a wedge of interior angle ``tau`` (``0`` for a cusp) it is the coefficient of ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in a least-squares
+    At a wedge of interior angle ``tau`` (``0`` for a cusp) it is the coefficient of
+    ``(z - z_te)^nu``, ``nu = pi/(2 pi - tau)``, in a least-squares
     fit of ``w`` at points of the fluid within ``0.05 size`` of the edge (five radii, 25
     angles) by the powers ``(z - z_te)^(j nu + k)`` up to 8 (the expansion of a function
     analytic in the wedge's exterior, its branch cut inside the body).

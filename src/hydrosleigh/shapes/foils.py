@@ -264,7 +264,8 @@ class Naca4(Shape):
         e = np.sin(0.5 * np.asarray(eps, dtype=float)) ** 2
         x = 1.0 - e
         # (1 - e)^k - 1 for k = 1..4, then sqrt(1 - e) - 1
-        powers = [-e, e * (e - 2.0), -e * (3.0 - e * (3.0 - e)), e * (e * (6.0 - e * (4.0 - e)) - 4.0)]
+        powers = [-e, e * (e - 2.0), -e * (3.0 - e * (3.0 - e)),
+                  e * (e * (6.0 - e * (4.0 - e)) - 4.0)]  # fmt: skip
         yt = 5 * t * (-a0 * e / (1.0 + np.sqrt(x)) + a1 * powers[0] + a2 * powers[1]
                       + a3 * powers[2] + a4 * powers[3])  # fmt: skip
         yc, g, _ = self._mean_line(x, False)

@@ -1,0 +1,172 @@
+"""The flow solver's defaults, its error estimate and its refusals (issue 14): the reproducers
+of the issue as tests, and the estimate checked against independent references (closed
+form, conformal maps, Schwarz-Christoffel) over shape kinds and node counts."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conformal import ConformalBody
+from scipy.special import gamma
+from test_flow import joukowski_map_coefficients, kutta_translation, rel
+
+from hydrosleigh.flow import ConvergenceError, PotentialFlow
+from hydrosleigh.flow._boundary import mesh
+from hydrosleigh.model import ellipse_added_inertia
+from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
+
+TWO_PI = 2.0 * math.pi
+JOUKOWSKI = -0.1 + 0.12j
+
+
+def ellipse_points(n: int) -> np.ndarray:
+    t = TWO_PI * np.arange(n) / n
+    return np.c_[2.0 * np.cos(t), np.sin(t)]
+
+
+def regular_mass(n: int, vertex: float) -> float:
+    """Translational added mass of the regular n-gon from its Schwarz-Christoffel map."""
+    c = vertex * gamma(1 + 1 / n) / (gamma(1 - 1 / n) * gamma(1 + 2 / n))
+    return TWO_PI * c * c - n / 2 * vertex**2 * math.sin(TWO_PI / n)
+
+
+# ---- 1. the defaults converge on the shapes of the issue ---------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "shape",
+    [
+        Naca4("2412"),
+        Naca4("0012"),
+        Polygon(np.exp(2j * np.pi * np.arange(3) / 3)),
+        Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)]),
+        JoukowskiFoil(JOUKOWSKI, 1.0),
+    ],
+    ids=["naca2412", "naca0012", "triangle", "quadrilateral", "joukowski"],
+)
+def test_the_default_solve_converges(shape):
+    f = PotentialFlow(shape)
+    assert f.error < f.tol == 1e-9
+    assert np.all(np.isfinite(f.added_inertia()))
+
+
+# ---- 2. the nodes follow the arc length ---------------------------------------------------------
+def test_given_nodes_are_spread_by_arc_length():
+    shape = Naca4("2412")
+    p = mesh(shape, shape.interior_point, shape.size, 2048)
+    assert p.size == 2048
+    # panels away from the corners, per arc, against the arcs' shares of the perimeter
+    plain = np.array([np.sum((p.arc == k) & (p.b - p.a > 1e-3)) for k in range(4)])
+    share = shape._arc_lengths / shape.perimeter
+    assert np.abs(plain / plain.sum() - share).max() < 0.05
+
+
+# ---- 3. the estimate bounds the error ------------------------------------------------------------
+def _cases():
+    jouk = ConformalBody(joukowski_map_coefficients(JOUKOWSKI, 1.0)).added_inertia()
+    return [
+        ("ellipse", Ellipse(2.0, 1.0), ellipse_added_inertia(2.0, 1.0, 1.0), (128, 192, 256)),
+        ("thin ellipse", Ellipse(1.0, 0.01), ellipse_added_inertia(1.0, 0.01, 1.0), (None,)),
+        ("joukowski", JoukowskiFoil(JOUKOWSKI, 1.0), jouk, (1024, 1536, None)),
+        ("triangle", Polygon(np.exp(2j * np.pi * np.arange(3) / 3)), regular_mass(3, 1.0),
+         (320, 480, None)),
+        ("square", Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]), regular_mass(4, math.sqrt(2)),
+         (320, None)),
+    ]  # fmt: skip
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", _cases(), ids=lambda c: c[0])
+def test_the_error_estimate_bounds_the_error(case):
+    """Against closed forms and conformal or Schwarz-Christoffel maps, at given node counts
+    and with the default (``None``), down to the floor of the discretisation (``2e-12``:
+    rounding in the compressed corners and the references)."""
+    _, shape, want, counts = case
+    for nodes in counts:
+        f = PotentialFlow(shape, nodes=nodes)
+        got = f.added_inertia()
+        if np.ndim(want) == 0:
+            err = abs(got[1, 1] - want) / want
+        else:
+            err = rel(got, want)
+        assert err <= f.error + 2e-12, (nodes, err, f.error)
+
+
+def test_the_thin_ellipse_converges_without_optimism():
+    """Reproducer 3: on Ellipse(1, 0.01) the old estimate equalled the error."""
+    f = PotentialFlow(Ellipse(1.0, 0.01))
+    err = rel(f.added_inertia(), ellipse_added_inertia(1.0, 0.01, 1.0))
+    assert err < 1e-10 and err <= f.error + 1e-13
+
+
+# ---- 4. the cusp ------------------------------------------------------------------------------
+@pytest.mark.slow
+def test_joukowski_foil_to_its_conformal_map():
+    f = PotentialFlow(JoukowskiFoil(JOUKOWSKI, 1.0))
+    want = ConformalBody(joukowski_map_coefficients(JOUKOWSKI, 1.0)).added_inertia()
+    assert rel(f.added_inertia(), want) < 1e-10
+    assert abs(f.centre_of_circulation - JOUKOWSKI) < 1e-10
+    got = f.kutta_circulation((0.0, 1.0, 0.0))
+    assert got == pytest.approx(kutta_translation(1.0, JOUKOWSKI, 1.0), rel=1e-9)
+
+
+# ---- 5. points next to a cusp -------------------------------------------------------------------
+@pytest.mark.slow
+def test_points_next_to_the_cusp_are_outside():
+    f = PotentialFlow(JoukowskiFoil(JOUKOWSKI, 1.0), nodes=1536)
+    z = np.array([1.982474384479919 + 0.004075861866918j])
+    assert not f.inside(z)[0]
+    assert np.all(np.isfinite(f.velocity(z, (0.0, 1.0, 0.0))))
+    # points just off both surfaces near the edge: the side of the true curve
+    arc = f.shape.arcs[0]
+    s = np.array([0.002, 0.01, 0.05, 0.95, 0.99, 0.998])
+    p, dp, _ = arc.evaluate(s)
+    normal = -1j * dp / np.abs(dp)  # into the fluid
+    for d in (1e-4, 1e-6):
+        assert not f.inside(p + d * np.abs(p - 2.0) * normal).any()
+        assert f.inside(p - d * np.abs(p - 2.0) * normal * 1e-3).all()
+
+
+# ---- 6. many vertices, memory -----------------------------------------------------------------
+def test_requests_beyond_the_memory_budget_are_refused_before_allocating():
+    with pytest.raises(ValueError, match=r"nodes=100000 needs about 400 GB"):
+        PotentialFlow(Ellipse(2.0, 1.0), nodes=100_000)
+    with pytest.raises(ValueError, match="GB, beyond the budget"):
+        PotentialFlow(Ellipse(2.0, 1.0), nodes=1_000_000_000)
+
+
+def test_a_polygon_of_20000_vertices_is_refused_with_the_budget():
+    t = TWO_PI * np.arange(20_000) / 20_000
+    shape = Polygon(np.exp(1j * t) * (1 + 0.1 * np.cos(5 * t)))
+    with pytest.raises(ConvergenceError, match=r"Polygon.*GB.*raise max_nodes"):
+        PotentialFlow(shape)
+
+
+# ---- issue 13: scales -----------------------------------------------------------------------
+@pytest.mark.parametrize("scale", [1e-150, 1e120])
+def test_the_solve_is_scale_free(scale):
+    """The shape is solved in a frame scaled by its size: a polygon at any scale gives the
+    tensor and the centre of the unit one scaled back (``L^4``, ``L^3``, ``L^2``; ``L``)."""
+    base = np.array([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])
+    unit = PotentialFlow(Polygon(base), nodes=576)
+    big = PotentialFlow(Polygon(base * scale), nodes=576)
+    assert math.isfinite(big.error) and big.error == pytest.approx(unit.error, rel=1e-6, abs=1e-14)
+    powers = np.array([[4, 3, 3], [3, 2, 2], [3, 2, 2]])
+    np.testing.assert_allclose(big.added_inertia() / scale**powers, unit.added_inertia(),
+                               rtol=1e-12, atol=1e-13)  # fmt: skip
+    assert abs(big.centre_of_circulation / scale - unit.centre_of_circulation) < 1e-12
+
+
+def test_the_karman_trefftz_kutta_circulation_to_the_map():
+    f = PotentialFlow(KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3))
+    got = f.kutta_circulation((0.0, 0.0, 1.0))
+    assert got == pytest.approx(kutta_translation(1j), rel=3e-7)
+
+
+@pytest.mark.slow
+def test_a_measured_outline_solves_by_default():
+    f = PotentialFlow(Outline(ellipse_points(1000)))
+    # the spline through the points is within O(h^4) of the ellipse, and so is its flow
+    assert f.error < 1e-9
+    assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-8
