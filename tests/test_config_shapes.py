@@ -157,9 +157,9 @@ def test_mass_and_inertia_of_a_non_uniform_body_of_any_shape():
 
 
 def test_solver_resolution_is_a_body_setting():
-    text = config_text(BODIES["joukowski"] + "\nnodes = 256")
+    text = config_text(BODIES["joukowski"] + "\nnodes = 1024")
     config = load_config_text(text)
-    assert isinstance(config.body.shape, JoukowskiFoil) and config.flow.nodes == 256
+    assert isinstance(config.body.shape, JoukowskiFoil) and config.flow.nodes == 1024
     with pytest.raises(ConfigError, match="nodes"):
         load_config_text(config_text(BODIES["joukowski"] + "\nnodes = 3"))
 

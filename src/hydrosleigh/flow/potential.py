@@ -67,6 +67,7 @@ class _Resolution:
     mu: np.ndarray  # density on the graded mesh
     w: np.ndarray  # w = phi + i psi on the graded mesh (bounded part of the circulatory flow)
     tensor: np.ndarray  # added inertia for rho = 1, shape frame
+    scaled: np.ndarray  # the same with its entries divided by L^2, L^3, L^4
     centre: complex
     asymmetry: float
 
@@ -87,23 +88,23 @@ def _resolve(solver: BoundarySolver, size: float, centre: complex) -> _Resolutio
     mu, w = solver.boundary(tilde, hat, _data(fine.z))
     dz = fine.dz
     dpsi = np.column_stack([-(np.conj(fine.z) * dz).real, dz.imag, -dz.real])
-    t = _columns(size, centre)[:3, :3]
-    raw = t.T @ (-(w[:, :3].real.T @ (dpsi * fine.weight[:, None]))) @ t
-    scale = np.array([size * size, size, size])
-    scaled = raw / np.outer(scale, scale)
+    # the tensor in the scaled frame carried to the shape frame's origin, then the units:
+    # T = T1 diag(L^2, L, L) (see _columns), so no power of L is formed before the end
+    t1 = _columns(1.0, centre / size)[:3, :3]
+    scaled = t1.T @ (-(w[:, :3].real.T @ (dpsi * fine.weight[:, None]))) @ t1
     asymmetry = float(np.abs(scaled - scaled.T).max() / np.abs(scaled).max())
+    scale = np.array([size * size, size, size])
+    raw = scale[:, None] * (0.5 * (scaled + scaled.T)) * scale[None, :]
     # w_0 = log(z - c)/(2 pi i) + a/(z - c) + ...: the centre of circulation is c - 2 pi i a,
     # a = L (1/2 pi) oint mu dzeta (see docs/fluid.md)
     a = size * (hat[:, 3] @ (coarse.dz * coarse.weight)) / TWO_PI
-    return _Resolution(solver, hat, mu, w, 0.5 * (raw + raw.T), complex(centre - TWO_PI * 1j * a),
-                       asymmetry)  # fmt: skip
+    return _Resolution(solver, hat, mu, w, raw, 0.5 * (scaled + scaled.T),
+                       complex(centre - TWO_PI * 1j * a), asymmetry)  # fmt: skip
 
 
 def _difference(a: _Resolution, b: _Resolution, size: float) -> float:
     """The change between two resolutions (see ``PotentialFlow.error``)."""
-    scale = np.array([size * size, size, size])
-    ta, tb = a.tensor / np.outer(scale, scale), b.tensor / np.outer(scale, scale)
-    tensor = np.abs(ta - tb).max() / np.abs(ta).max()
+    tensor = np.abs(a.scaled - b.scaled).max() / np.abs(a.scaled).max()
     return float(max(tensor, abs(a.centre - b.centre) / size, a.asymmetry, b.asymmetry))
 
 
@@ -210,15 +211,14 @@ class PotentialFlow:
         self.shape = shape
         self.tol = check.positive("tol", tol)
         budget = int(math.sqrt(_MEMORY / memory(1)))
-        if max_nodes is not None:
-            budget = check.count("max_nodes", max_nodes, minimum=1)
-        # every arc has two panels, four between two corners: refuse before meshing
-        least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
-        if least > budget:
-            raise ConvergenceError(self._refusal(math.inf, least, budget))
+        if max_nodes is None:
+            # every arc has two panels, four between two corners: refuse before meshing
+            least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
+            if least > budget:
+                raise ConvergenceError(self._refusal(math.inf, least, budget))
         smallest = minimum_nodes(shape)
-        if max_nodes is not None and max_nodes < smallest:
-            raise ValueError(f"max_nodes must be >= {smallest}, got {max_nodes}")
+        if max_nodes is not None:
+            budget = check.count("max_nodes", max_nodes, minimum=smallest)
         size, centre = shape.size, shape.interior_point
         if nodes is not None:
             nodes = check.count("nodes", nodes, minimum=smallest)
