@@ -21,7 +21,7 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from hydrosleigh.flow._panels import Panels, cauchy_matrix
-from hydrosleigh.flow._rcip import Block, compress
+from hydrosleigh.flow._rcip import Block, compress, fine_cauchy
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
@@ -346,8 +346,8 @@ class BoundarySolver:
             outside = np.ones(p.count, bool)
             outside[blk.nodes[:: p.order] // p.order] = False
             rest = np.repeat(outside, p.order)
-            out.append((own, cauchy_matrix(own, own.z, own=own.panel),
-                        cauchy_matrix(_subset(p, outside), own.z), rest))  # fmt: skip
+            out.append((own, fine_cauchy(blk, own), cauchy_matrix(_subset(p, outside), own.z),
+                        rest))  # fmt: skip
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):

@@ -26,7 +26,7 @@ from numpy.polynomial import legendre
 
 from hydrosleigh.flow._panels import Panels, cauchy_matrix, gauss
 
-__all__ = ["Block", "compress", "double_layer"]
+__all__ = ["Block", "compress", "double_layer", "fine_cauchy"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -59,6 +59,7 @@ class Block:
     R: np.ndarray
     steps: list
     fine: tuple[np.ndarray, np.ndarray, np.ndarray]  # arc, a, b of the graded panels
+    key: tuple | None = None  # the same for corners of one straight-sided geometry
 
     def reconstruct(self, tilde: np.ndarray) -> np.ndarray:
         """The density on the graded panels (boundary order) from ``rho~`` on ``nodes``."""
@@ -150,7 +151,7 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
         key = (round(float(turn), 13), round(float(ratio), 13), levels, order)
         if key in _CACHE:
             r, steps = _CACHE[key]
-            return Block(nodes, r, steps, fine)
+            return Block(nodes, r, steps, fine, key)
     kernels = _level_kernels(local, levels)
     prolong, restrict = _operators(order)
     inner = slice(order, 5 * order)
@@ -170,4 +171,20 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
         _CACHE[key] = (r, steps)
         while len(_CACHE) > _CACHE_SIZE:
             _CACHE.pop(next(iter(_CACHE)))
-    return Block(nodes, r, steps, fine)
+    return Block(nodes, r, steps, fine, key)
+
+
+_FINE: dict = {}
+
+
+def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
+    """The Cauchy matrix of a corner's graded panels on themselves (scale- and
+    rotation-free, so shared by the corners of one straight-sided geometry)."""
+    if blk.key is not None and blk.key in _FINE:
+        return _FINE[blk.key]
+    m = cauchy_matrix(own, own.z, own=own.panel)
+    if blk.key is not None:
+        _FINE[blk.key] = m
+        while len(_FINE) > _CACHE_SIZE // 4:
+            _FINE.pop(next(iter(_FINE)))
+    return m
