@@ -164,9 +164,15 @@ class Panels:
     def differences(self, targets: np.ndarray | None) -> np.ndarray:
         """``zeta_j - z_i`` for the nodes ``zeta_j`` (columns) and the points ``targets``, or
         the nodes themselves (``None``), nodes of one anchor differenced by their offsets."""
+        anchored = bool(np.any(self.anchor))
         if targets is None:
-            a = self.node_anchor
-            return (a[None, :] - a[:, None]) + (self.offset[None, :] - self.offset[:, None])
+            d = self.offset[None, :] - self.offset[:, None]
+            if anchored:
+                a = self.node_anchor
+                d += a[None, :] - a[:, None]
+            return d
+        if not anchored:
+            return self.offset[None, :] - targets[:, None]
         return (self.node_anchor[None, :] - targets[:, None]) + self.offset[None, :]
 
     @cached_property
