@@ -47,7 +47,7 @@ def regular_mass(n: int, vertex: float) -> float:
 )
 def test_the_default_solve_converges(shape):
     f = PotentialFlow(shape)
-    assert f.error < f.tol == 1e-9
+    assert f.error < f.tol == 1e-10
     assert np.all(np.isfinite(f.added_inertia()))
 
 
@@ -173,8 +173,10 @@ def test_the_karman_trefftz_kutta_circulation_to_the_map():
 
 
 @pytest.mark.slow
-def test_a_measured_outline_solves_by_default():
-    f = PotentialFlow(Outline(ellipse_points(1000)))
+def test_a_measured_outline_solves_to_1e_9():
+    """Reproducer 1's outline: a C^2 spline, whose knots the panels cross, converges
+    algebraically; 1e-9 is reached (4.4e-10 at 5120 nodes), the default 1e-10 is not."""
+    f = PotentialFlow(Outline(ellipse_points(1000)), tol=1e-9)
     # the spline through the points is within O(h^4) of the ellipse, and so is its flow
     assert f.error < 1e-9
     assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-8

@@ -202,7 +202,7 @@ class PotentialFlow:
         self,
         shape: Shape,
         nodes: int | None = None,
-        tol: float = 1e-9,
+        tol: float = 1e-10,
         *,
         max_nodes: int | None = None,
     ) -> None:

@@ -223,20 +223,28 @@ class Naca4(Shape):
             zero = np.zeros_like(x)
             return zero, zero, zero
         k = m / p**2 if front else m / (1.0 - p) ** 2
-        offset = 0.0 if front else 1.0 - 2.0 * p
-        return k * (offset + 2.0 * p * x - x * x), 2.0 * k * (p - x), np.full_like(x, -2.0 * k)
+        # front x (2 p - x), back (1 - x)(x + 1 - 2 p): both exactly 0 at their ends
+        yc = x * (2.0 * p - x) if front else (1.0 - x) * (x + 1.0 - 2.0 * p)
+        return k * yc, 2.0 * k * (p - x), np.full_like(x, -2.0 * k)
 
-    def _surface(self, beta, upper: bool, front: bool):
-        """Point of a surface and its first two derivatives in ``beta``."""
+    def _surface(self, beta, upper: bool, front: bool, eps=None):
+        """Point of a surface and its first two derivatives in ``beta``; ``eps = pi - beta``
+        when given (near the trailing edge), for the sines without cancellation."""
         _, _, t = self._parameters
         a0, a1, a2, a3, a4 = _THICKNESS
-        cos_b, sin_b = np.cos(beta), np.sin(beta)
-        x, x1, x2 = np.sin(0.5 * beta) ** 2, 0.5 * sin_b, 0.5 * cos_b  # x = (1 - cos)/2 exactly
-        r, r1, r2 = np.sin(0.5 * beta), 0.5 * np.cos(0.5 * beta), -0.25 * np.sin(0.5 * beta)
-        poly = a1 * x + a2 * x**2 + a3 * x**3 + a4 * x**4
+        if eps is None:
+            cos_b, sin_b = np.cos(beta), np.sin(beta)
+            sin_h, cos_h = np.sin(0.5 * beta), np.cos(0.5 * beta)
+        else:
+            cos_b, sin_b = -np.cos(eps), np.sin(eps)
+            sin_h, cos_h = np.cos(0.5 * eps), np.sin(0.5 * eps)
+        x, x1, x2 = sin_h**2, 0.5 * sin_b, 0.5 * cos_b  # x = (1 - cos)/2 exactly
+        r, r1, r2 = sin_h, 0.5 * cos_h, -0.25 * sin_h
         dpoly = a1 + 2 * a2 * x + 3 * a3 * x**2 + 4 * a4 * x**3
         d2poly = 2 * a2 + 6 * a3 * x + 12 * a4 * x**2
-        yt = 5 * t * (a0 * r + poly)
+        # the coefficients sum to 0 (the sharp edge): written so that yt(1) = 0 exactly
+        yt = 5 * t * (a0 * (r - 1.0) + a1 * (x - 1.0) + a2 * (x**2 - 1.0) + a3 * (x**3 - 1.0)
+                      + a4 * (x**4 - 1.0))  # fmt: skip
         yt1 = 5 * t * (a0 * r1 + dpoly * x1)
         yt2 = 5 * t * (a0 * r2 + d2poly * x1 * x1 + dpoly * x2)
         yc, g, g1 = self._mean_line(x, front)
@@ -277,7 +285,13 @@ class Naca4(Shape):
 
     def _arc(self, b0: float, b1: float, upper: bool, front: bool) -> Arc:
         def evaluate(s):
-            z, z1, z2 = self._surface(b0 + (b1 - b0) * np.asarray(s, dtype=float), upper, front)
+            s = np.asarray(s, dtype=float)
+            eps = None  # pi - beta from the distance to the trailing edge, near it
+            if b0 == math.pi:
+                eps = (math.pi - b1) * s
+            elif b1 == math.pi:
+                eps = (math.pi - b0) * (1.0 - s)
+            z, z1, z2 = self._surface(b0 + (b1 - b0) * s, upper, front, eps)
             return z, z1 * (b1 - b0), z2 * (b1 - b0) ** 2
 
         def relative(x, at_end):
