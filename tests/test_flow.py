@@ -576,10 +576,9 @@ def test_pressure_force_on_foils_with_the_kutta_circulation(name):
     want = chaplygin_lamb_fluid_wrench(
         tensor, *f.circulation_constants(kappa), kappa, rho, xi, xi_dot
     )
-    # measured 2e-8 (Karman-Trefftz) and 2.7e-4 (NACA 0012, in the drag): the Kutta
-    # circulation's fit limits the pressure near the edge (docs/fluid.md)
-    tol = 1e-6 if name == "kt" else 1e-3
-    assert np.abs(f.force(xi, xi_dot, kappa, rho) - want).max() < tol * np.abs(want).max()
+    # measured 2e-8 (Karman-Trefftz) and 1e-9 (NACA 0012): the Kutta circulation's fit
+    # limits the pressure near the edge (docs/fluid.md)
+    assert np.abs(f.force(xi, xi_dot, kappa, rho) - want).max() < 1e-7 * np.abs(want).max()
 
 
 @pytest.mark.parametrize(
