@@ -173,10 +173,19 @@ def test_the_karman_trefftz_kutta_circulation_to_the_map():
 
 
 @pytest.mark.slow
-def test_a_measured_outline_solves_to_1e_9():
-    """Reproducer 1's outline: a C^2 spline, whose knots the panels cross, converges
-    algebraically; 1e-9 is reached (4.4e-10 at 5120 nodes), the default 1e-10 is not."""
-    f = PotentialFlow(Outline(ellipse_points(1000)), tol=1e-9)
+def test_a_measured_outline_solves_with_the_defaults():
+    """Reproducer 1's outline: a C^2 spline; panels on its knots are polynomial arcs, so the
+    Gauss rule is exact on the geometry and the order converges geometrically."""
+    f = PotentialFlow(Outline(ellipse_points(1000)))
+    assert f.error < 1e-10
     # the spline through the points is within O(h^4) of the ellipse, and so is its flow
-    assert f.error < 1e-9
-    assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-8
+    assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-9
+
+
+def test_outline_panels_end_on_the_knots():
+    shape = Outline(ellipse_points(40))
+    p = mesh(shape, 0j, 1.0)
+    knots = np.array(shape.arcs[0].breaks)
+    assert p.order == 4
+    assert np.all(np.isin(knots, p.a)) and np.all(np.isin(knots, p.b))
+    assert mesh(shape, 0j, 1.0, refine=2).order == 6

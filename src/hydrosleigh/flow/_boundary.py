@@ -29,6 +29,7 @@ __all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
+_LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
 _CHUNK = 2048
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
@@ -163,11 +164,18 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
          refine: int = 0) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent (with
     ``nodes``, the longest of them split until there are that many nodes; if they are more,
-    the panels spread by arc length); then every such panel split ``refine`` times. At a
+    the panels spread by arc length); then every such panel split ``refine`` times. On arcs
+    with ``breaks`` (the knots of a spline) the panels end on the knots, so that each is a
+    polynomial arc that the Gauss rule integrates exactly; without ``nodes`` such a mesh has
+    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``. At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
     :attr:`Corner.warped`)."""
     base = _base(shape)
+    order = ORDER
+    if nodes is None and any(arc.breaks for arc in shape.arcs):
+        raised = min(refine, ORDER - _LOW)
+        order, refine = _LOW + raised, refine - raised
     if nodes is not None:
         total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
         if sum(e.size - 1 for e in base) <= total:
@@ -176,14 +184,16 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
             shares = shape._arc_lengths / shape._arc_lengths.sum()
             counts = _largest_remainder(total, shares, 2)
             base = [np.linspace(0.0, 1.0, n + 1) for n in counts]
-    return _mesh(shape, centre, scale, base, refine)
+    return _mesh(shape, centre, scale, base, refine, order)
 
 
 def _base(shape: Shape) -> list[np.ndarray]:
-    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, split by turning."""
+    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
+    arc with ``breaks``, split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
-    return [_split(shape, k, np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1))
-            for k, share in enumerate(shares)]  # fmt: skip
+    return [_split(shape, k, np.concatenate([[0.0], arc.breaks, [1.0]]) if arc.breaks else
+                   np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1))
+            for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True))]  # fmt: skip
 
 
 def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
@@ -200,7 +210,7 @@ def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     return base
 
 
-def _mesh(shape, centre, scale, base, refine) -> Panels:
+def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
     cs = corners(shape)
     arcs, a, b, power = [], [], [], []
     for k in range(len(shape.arcs)):
@@ -229,7 +239,7 @@ def _mesh(shape, centre, scale, base, refine) -> Panels:
         a.append(ends[:-1])
         b.append(ends[1:])
         power.append(warp)
-    return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), ORDER,
+    return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), order,
                   centre, scale, refine, np.concatenate(power))  # fmt: skip
 
 
