@@ -161,20 +161,6 @@ class Panels:
     def weight(self) -> np.ndarray:
         return self._nodes[4]
 
-    def differences(self, targets: np.ndarray | None) -> np.ndarray:
-        """``zeta_j - z_i`` for the nodes ``zeta_j`` (columns) and the points ``targets``, or
-        the nodes themselves (``None``), nodes of one anchor differenced by their offsets."""
-        anchored = bool(np.any(self.anchor))
-        if targets is None:
-            d = self.offset[None, :] - self.offset[:, None]
-            if anchored:
-                a = self.node_anchor
-                d += a[None, :] - a[:, None]
-            return d
-        if not anchored:
-            return self.offset[None, :] - targets[:, None]
-        return (self.node_anchor[None, :] - targets[:, None]) + self.offset[None, :]
-
     @cached_property
     def panel(self) -> np.ndarray:
         """Panel index of each node."""
@@ -334,17 +320,16 @@ def cauchy_matrix(panels: Panels, targets: np.ndarray, own: np.ndarray | None = 
     polynomial on each panel: the Gauss rule, exact weights on near panels. ``own`` gives the
     panel of a target that is a node (its own panel keeps the Gauss weights and a zero on the
     diagonal). With ``derivative``, also the matrix of ``oint f dzeta/(zeta - z_i)^2``."""
+    from hydrosleigh.flow._kernels import far
+
     wz = panels.dz * panels.weight
-    d = panels.differences(None if own is not None else targets)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = 1.0 / d
-    m = r * wz[None, :]
-    dm = m * r if derivative else None
+    anchor = panels.node_anchor
+    if own is not None:
+        t_anchor, t_offset = anchor, panels.offset
+    else:
+        t_anchor, t_offset = np.asarray(targets, complex), np.zeros(len(targets), complex)
+    m, dm = far(t_anchor, t_offset, anchor, panels.offset, wz, own is not None, derivative)
     rows, cols = panels.near_pairs(targets, own)
-    if own is not None:  # the targets are the nodes
-        np.fill_diagonal(m, 0.0)
-        if derivative:
-            np.fill_diagonal(dm, 0.0)
     if rows.size:
         order = panels.order
         idx = cols[:, None] * order + np.arange(order)[None, :]
