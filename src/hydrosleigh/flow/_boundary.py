@@ -255,8 +255,9 @@ def _subset(p: Panels, keep: np.ndarray) -> Panels:
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``."""
-    return m.real @ mu_src - m.real.sum(axis=1)[:, None] * mu_own
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
+    products: BLAS on the contiguous matrix, no copy of its real part)."""
+    return (m @ mu_src.astype(complex)).real - m.sum(axis=1).real[:, None] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
@@ -287,22 +288,22 @@ class BoundarySolver:
 
     @cached_property
     def _lu(self):
+        """LU factors of the transposed system (Fortran order as LAPACK wants it: no copy)."""
         p = self.panels
-        k = self.cauchy.imag / TWO_PI
-        k[np.diag_indices_from(k)] = p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
-        a = -2.0 * k
+        a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
+        a[np.diag_indices_from(a)] = p.weight * (p.d2z / (2.0 * p.dz)).imag * (-2.0 / TWO_PI)
         for blk in self.blocks:
             a[np.ix_(blk.nodes, blk.nodes)] = 0.0
         a += 2.0 * p.arclength[None, :]
         for blk in self.blocks:
             a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
         a[np.diag_indices_from(a)] += 1.0
-        return lu_factor(a, overwrite_a=True, check_finite=False)
+        return lu_factor(a.T, overwrite_a=True, check_finite=False)
 
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
         and the weighted density (the density itself away from the corners)."""
-        tilde = lu_solve(self._lu, 2.0 * psi, check_finite=False)
+        tilde = lu_solve(self._lu, 2.0 * psi, trans=1, check_finite=False)
         hat = tilde.copy()
         for blk in self.blocks:
             hat[blk.nodes] = blk.R @ tilde[blk.nodes]
@@ -377,8 +378,7 @@ class BoundarySolver:
             sections.append(where[start : start + n])
             start += n
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
-        c = self.cauchy[plain_nodes]
-        phi[rows] = _phi(c, hat, hat[plain_nodes])
+        phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
         for sec, (_, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
             phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
