@@ -189,3 +189,13 @@ def test_outline_panels_end_on_the_knots():
     assert p.order == 4
     assert np.all(np.isin(knots, p.a)) and np.all(np.isin(knots, p.b))
     assert mesh(shape, 0j, 1.0, refine=2).order == 6
+
+
+@pytest.mark.slow
+def test_a_polygon_of_many_sides_solves_with_the_defaults():
+    """A regular 65-gon: with more than 32 corners the panels have 8 nodes (4160 unknowns
+    at least with 16), and the estimate still bounds the Schwarz-Christoffel error."""
+    f = PotentialFlow(Polygon(np.exp(2j * np.pi * np.arange(65) / 65)))
+    assert mesh(f.shape, 0j, 1.0).order == 8
+    err = abs(f.added_inertia()[1, 1] - regular_mass(65, 1.0)) / regular_mass(65, 1.0)
+    assert f.error < 1e-10 and err <= f.error + 2e-12

@@ -30,6 +30,7 @@ __all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
 TWO_PI = 2.0 * math.pi
 ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
+_MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
@@ -167,7 +168,9 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
     the panels spread by arc length); then every such panel split ``refine`` times. On arcs
     with ``breaks`` (the knots of a spline) the panels end on the knots, so that each is a
     polynomial arc that the Gauss rule integrates exactly; without ``nodes`` such a mesh has
-    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``. At a
+    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``. With
+    more than ``_MANY`` corners (each holds four panels) the panels have ``ORDER // 2``
+    nodes, which halves the unknowns of a polygon of many sides. At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
     :attr:`Corner.warped`)."""
@@ -176,6 +179,8 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
     if nodes is None and any(arc.breaks for arc in shape.arcs):
         raised = min(refine, ORDER - _LOW)
         order, refine = _LOW + raised, refine - raised
+    elif nodes is None and len(shape.arcs) > _MANY:
+        order = ORDER // 2
     if nodes is not None:
         total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
         if sum(e.size - 1 for e in base) <= total:

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow._boundary import ORDER, BoundarySolver, memory, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import _MANY, ORDER, BoundarySolver, memory, mesh, minimum_nodes
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
 
@@ -214,6 +214,7 @@ class PotentialFlow:
         if max_nodes is None:
             # every arc has two panels, four between two corners: refuse before meshing
             least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
+            least //= 2 if len(shape.arcs) > _MANY else 1  # then the panels have 8 nodes
             if least > budget:
                 raise ConvergenceError(self._refusal(math.inf, least, budget))
         smallest = minimum_nodes(shape)
