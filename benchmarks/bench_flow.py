@@ -41,6 +41,7 @@ SHAPES = {
     "triangle": "Polygon(np.exp(2j * np.pi * np.arange(3) / 3))",
     "quadrilateral": "Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])",
     "square": "Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)])",
+    "regular 65-gon": "Polygon(np.exp(2j * np.pi * np.arange(65) / 65))",
     "NACA 0012": "Naca4('0012')",
     "NACA 2412": "Naca4('2412')",
     "Karman-Trefftz 17 deg": "KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3)",
@@ -64,7 +65,7 @@ for name, text in json.loads(sys.argv[1]).items():
         try:
             f = PotentialFlow(shape, **kw)
             out[name + "|" + label] = [time.perf_counter() - t0, f.nodes, f.error]
-        except ConvergenceError as exc:
+        except (ConvergenceError, ValueError) as exc:  # ValueError: max_nodes below the least
             out[name + "|" + label] = [time.perf_counter() - t0, None, str(exc)[:60]]
 print(json.dumps(out))
 """
@@ -95,6 +96,7 @@ def references() -> dict:
         "Joukowski": ("tensor", joukowski(-0.1 + 0.12j)),
         "triangle": ("mass", regular(3, 1.0)),
         "square": ("mass", regular(4, math.sqrt(2.0))),
+        "regular 65-gon": ("mass", regular(65, 1.0)),
         "outline, 1000 points": ("tensor", ellipse_added_inertia(2.0, 1.0, 1.0)),
     }
 
@@ -153,7 +155,7 @@ def main() -> None:
         for label in ("default", "1e-10"):
             t, nodes, info = old[name + "|" + label]
             cells.append(f"{label}: {t * 1e3:7.0f}ms " + (f"N={nodes} est {info:.1e}"
-                         if nodes is not None else "ConvergenceError"))  # fmt: skip
+                         if nodes is not None else f"refused: {info[:30]}"))  # fmt: skip
         ratio = ""
         t_old, n_old, _ = old[name + "|1e-10"]
         if name in mine and n_old is not None:

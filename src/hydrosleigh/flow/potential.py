@@ -163,7 +163,8 @@ class PotentialFlow:
     """The solved exterior potential flow of a rigid body.
 
     A second-kind boundary integral equation for the stream function, discretised by the
-    Nystrom method on panels of 16 Gauss-Legendre nodes, compressed at corners by RCIP and
+    Nystrom method on panels of Gauss-Legendre nodes (16; 8 on shapes of more than 32
+    corners; from 4 on the knot intervals of a spline), compressed at corners by RCIP and
     factored once; every mode, the circulatory flow and point vortices are right-hand sides.
     See ``docs/fluid.md``.
 
@@ -191,8 +192,8 @@ class PotentialFlow:
         Error estimate: the largest of the change of the added-inertia tensor (entries scaled
         by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
         centre of circulation (relative to ``L``) between the returned mesh and the one with
-        half its panels (every panel merged with its neighbour, the corners one level less),
-        and of the asymmetry of both tensors.
+        half its panels (every panel merged with its neighbour; on the knots of a spline,
+        one node a panel less), and of the asymmetry of both tensors.
         Panel quadratures converge geometrically in the panel size, so the change measures
         the error of the coarser solution and bounds that of the returned one
         (``tests/test_flow_convergence.py`` checks it against independent references).
