@@ -199,3 +199,14 @@ def test_a_polygon_of_many_sides_solves_with_the_defaults():
     assert mesh(f.shape, 0j, 1.0).order == 8
     err = abs(f.added_inertia()[1, 1] - regular_mass(65, 1.0)) / regular_mass(65, 1.0)
     assert f.error < 1e-10 and err <= f.error + 2e-12
+
+
+@pytest.mark.slow
+def test_a_spline_of_more_knots_than_the_budget_holds_crosses_them():
+    """2000 knots need 10 000 unknowns refined: beyond the budget, the panels cross the knots
+    (where the spline is smooth enough for the default tol)."""
+    shape = Outline(ellipse_points(2000))
+    f = PotentialFlow(shape)
+    assert mesh(shape, 0j, 1.0, refine=1).size > f.nodes
+    assert f.error < 1e-10
+    assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-9

@@ -162,21 +162,23 @@ def minimum_nodes(shape: Shape) -> int:
 
 
 def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
-         refine: int = 0) -> Panels:
+         refine: int = 0, knots: bool = True) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent (with
     ``nodes``, the longest of them split until there are that many nodes; if they are more,
     the panels spread by arc length); then every such panel split ``refine`` times. On arcs
     with ``breaks`` (the knots of a spline) the panels end on the knots, so that each is a
     polynomial arc that the Gauss rule integrates exactly; without ``nodes`` such a mesh has
-    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``. With
+    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``
+    (``knots=False``: panels across the knots, for splines of more knots than the budget
+    holds). With
     more than ``_MANY`` corners (each holds four panels) the panels have ``ORDER // 2``
     nodes, which halves the unknowns of a polygon of many sides. At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
     :attr:`Corner.warped`)."""
-    base = _base(shape)
+    base = _base(shape, knots)
     order = ORDER
-    if nodes is None and any(arc.breaks for arc in shape.arcs):
+    if nodes is None and knots and any(arc.breaks for arc in shape.arcs):
         raised = min(refine, ORDER - _LOW)
         order, refine = _LOW + raised, refine - raised
     elif nodes is None and len(shape.arcs) > _MANY:
@@ -192,13 +194,17 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
     return _mesh(shape, centre, scale, base, refine, order)
 
 
-def _base(shape: Shape) -> list[np.ndarray]:
+def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
     """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
-    arc with ``breaks``, split by turning."""
+    arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
-    return [_split(shape, k, np.concatenate([[0.0], arc.breaks, [1.0]]) if arc.breaks else
-                   np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1))
-            for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True))]  # fmt: skip
+    out = []
+    for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True)):
+        ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
+        if arc.breaks and knots:
+            ends = np.concatenate([[0.0], arc.breaks, [1.0]])
+        out.append(_split(shape, k, ends))
+    return out
 
 
 def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:

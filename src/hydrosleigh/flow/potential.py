@@ -236,14 +236,17 @@ class PotentialFlow:
             coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
             self._res, self.error = fine, _difference(fine, coarse, size)
         else:
-            panels = mesh(shape, centre, size)
+            # a spline's knot panels while their first refinement fits the budget
+            knots = not any(arc.breaks for arc in shape.arcs) or (
+                mesh(shape, centre, size, refine=1).size <= budget)
+            panels = mesh(shape, centre, size, knots=knots)
             if panels.size > budget:
                 raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
             previous = _resolve(BoundarySolver(panels), size, centre)
             estimate, depth = math.inf, 0
             while True:
                 depth += 1
-                panels = mesh(shape, centre, size, refine=depth)
+                panels = mesh(shape, centre, size, refine=depth, knots=knots)
                 if panels.size > budget:
                     raise ConvergenceError(self._refusal(estimate, previous.solver.panels.size,
                                                          budget))  # fmt: skip
