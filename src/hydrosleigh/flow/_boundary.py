@@ -29,6 +29,8 @@ __all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
+_LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
+_MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
@@ -160,14 +162,27 @@ def minimum_nodes(shape: Shape) -> int:
 
 
 def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
-         refine: int = 0) -> Panels:
+         refine: int = 0, knots: bool = True) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent (with
     ``nodes``, the longest of them split until there are that many nodes; if they are more,
-    the panels spread by arc length); then every such panel split ``refine`` times. At a
+    the panels spread by arc length); then every such panel split ``refine`` times. On arcs
+    with ``breaks`` (the knots of a spline) the panels end on the knots, so that each is a
+    polynomial arc that the Gauss rule integrates exactly; without ``nodes`` such a mesh has
+    ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``
+    (``knots=False``: panels across the knots, for splines of more knots than the budget
+    holds). With
+    more than ``_MANY`` corners (each holds four panels) the panels have ``ORDER // 2``
+    nodes, which halves the unknowns of a polygon of many sides. At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
     :attr:`Corner.warped`)."""
-    base = _base(shape)
+    base = _base(shape, knots)
+    order = ORDER
+    if nodes is None and knots and any(arc.breaks for arc in shape.arcs):
+        raised = min(refine, ORDER - _LOW)
+        order, refine = _LOW + raised, refine - raised
+    elif nodes is None and len(shape.arcs) > _MANY:
+        order = ORDER // 2
     if nodes is not None:
         total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
         if sum(e.size - 1 for e in base) <= total:
@@ -176,14 +191,20 @@ def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
             shares = shape._arc_lengths / shape._arc_lengths.sum()
             counts = _largest_remainder(total, shares, 2)
             base = [np.linspace(0.0, 1.0, n + 1) for n in counts]
-    return _mesh(shape, centre, scale, base, refine)
+    return _mesh(shape, centre, scale, base, refine, order)
 
 
-def _base(shape: Shape) -> list[np.ndarray]:
-    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, split by turning."""
+def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
+    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
+    arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
-    return [_split(shape, k, np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1))
-            for k, share in enumerate(shares)]  # fmt: skip
+    out = []
+    for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True)):
+        ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
+        if arc.breaks and knots:
+            ends = np.concatenate([[0.0], arc.breaks, [1.0]])
+        out.append(_split(shape, k, ends))
+    return out
 
 
 def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
@@ -200,7 +221,7 @@ def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     return base
 
 
-def _mesh(shape, centre, scale, base, refine) -> Panels:
+def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
     cs = corners(shape)
     arcs, a, b, power = [], [], [], []
     for k in range(len(shape.arcs)):
@@ -229,7 +250,7 @@ def _mesh(shape, centre, scale, base, refine) -> Panels:
         a.append(ends[:-1])
         b.append(ends[1:])
         power.append(warp)
-    return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), ORDER,
+    return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), order,
                   centre, scale, refine, np.concatenate(power))  # fmt: skip
 
 
@@ -245,8 +266,9 @@ def _subset(p: Panels, keep: np.ndarray) -> Panels:
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``."""
-    return m.real @ mu_src - m.real.sum(axis=1)[:, None] * mu_own
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
+    products: BLAS on the contiguous matrix, no copy of its real part)."""
+    return (m @ mu_src.astype(complex)).real - m.sum(axis=1).real[:, None] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,22 +299,22 @@ class BoundarySolver:
 
     @cached_property
     def _lu(self):
+        """LU factors of the transposed system (Fortran order as LAPACK wants it: no copy)."""
         p = self.panels
-        k = self.cauchy.imag / TWO_PI
-        k[np.diag_indices_from(k)] = p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
-        a = -2.0 * k
+        a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
+        a[np.diag_indices_from(a)] = p.weight * (p.d2z / (2.0 * p.dz)).imag * (-2.0 / TWO_PI)
         for blk in self.blocks:
             a[np.ix_(blk.nodes, blk.nodes)] = 0.0
         a += 2.0 * p.arclength[None, :]
         for blk in self.blocks:
             a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
         a[np.diag_indices_from(a)] += 1.0
-        return lu_factor(a, overwrite_a=True, check_finite=False)
+        return lu_factor(a.T, overwrite_a=True, check_finite=False)
 
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
         and the weighted density (the density itself away from the corners)."""
-        tilde = lu_solve(self._lu, 2.0 * psi, check_finite=False)
+        tilde = lu_solve(self._lu, 2.0 * psi, trans=1, check_finite=False)
         hat = tilde.copy()
         for blk in self.blocks:
             hat[blk.nodes] = blk.R @ tilde[blk.nodes]
@@ -367,8 +389,7 @@ class BoundarySolver:
             sections.append(where[start : start + n])
             start += n
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
-        c = self.cauchy[plain_nodes]
-        phi[rows] = _phi(c, hat, hat[plain_nodes])
+        phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
         for sec, (_, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
             phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow._boundary import ORDER, BoundarySolver, memory, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import _MANY, ORDER, BoundarySolver, memory, mesh, minimum_nodes
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
 
@@ -163,7 +163,8 @@ class PotentialFlow:
     """The solved exterior potential flow of a rigid body.
 
     A second-kind boundary integral equation for the stream function, discretised by the
-    Nystrom method on panels of 16 Gauss-Legendre nodes, compressed at corners by RCIP and
+    Nystrom method on panels of Gauss-Legendre nodes (16; 8 on shapes of more than 32
+    corners; from 4 on the knot intervals of a spline), compressed at corners by RCIP and
     factored once; every mode, the circulatory flow and point vortices are right-hand sides.
     See ``docs/fluid.md``.
 
@@ -191,8 +192,8 @@ class PotentialFlow:
         Error estimate: the largest of the change of the added-inertia tensor (entries scaled
         by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
         centre of circulation (relative to ``L``) between the returned mesh and the one with
-        half its panels (every panel merged with its neighbour, the corners one level less),
-        and of the asymmetry of both tensors.
+        half its panels (every panel merged with its neighbour; on the knots of a spline,
+        one node a panel less), and of the asymmetry of both tensors.
         Panel quadratures converge geometrically in the panel size, so the change measures
         the error of the coarser solution and bounds that of the returned one
         (``tests/test_flow_convergence.py`` checks it against independent references).
@@ -214,6 +215,7 @@ class PotentialFlow:
         if max_nodes is None:
             # every arc has two panels, four between two corners: refuse before meshing
             least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
+            least //= 2 if len(shape.arcs) > _MANY else 1  # then the panels have 8 nodes
             if least > budget:
                 raise ConvergenceError(self._refusal(math.inf, least, budget))
         smallest = minimum_nodes(shape)
@@ -234,14 +236,17 @@ class PotentialFlow:
             coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
             self._res, self.error = fine, _difference(fine, coarse, size)
         else:
-            panels = mesh(shape, centre, size)
+            # a spline's knot panels while their first refinement fits the budget
+            knots = not any(arc.breaks for arc in shape.arcs) or (
+                mesh(shape, centre, size, refine=1).size <= budget)
+            panels = mesh(shape, centre, size, knots=knots)
             if panels.size > budget:
                 raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
             previous = _resolve(BoundarySolver(panels), size, centre)
             estimate, depth = math.inf, 0
             while True:
                 depth += 1
-                panels = mesh(shape, centre, size, refine=depth)
+                panels = mesh(shape, centre, size, refine=depth, knots=knots)
                 if panels.size > budget:
                     raise ConvergenceError(self._refusal(estimate, previous.solver.panels.size,
                                                          budget))  # fmt: skip
