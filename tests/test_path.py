@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from hydrosleigh import Sleigh, State
 from hydrosleigh.analysis import exact_solution, monodromy, state_at_energy
 from hydrosleigh.analysis import path as path_module
+from hydrosleigh.dynamics import energy
 
 NEAR = (1 - 1e-12, 1 - 1e-9, 1.0, 1 + 1e-9, 1 + 1e-12)
 
@@ -55,18 +56,39 @@ def test_contact_point_matches_integration(J, M, L2r, L1, Z, alpha, factor, angl
     assert np.max(err) <= 1e-9 * (1.0 + np.max(np.abs(tr.x + 1j * tr.y)))
 
 
+def complex_point(sol, t):
+    """The contact point ``x + i y`` of an exact solution at the times ``t``."""
+    x, y = sol.contact_point(t)
+    return x + 1j * y
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("factor", NEAR)
 def test_contact_point_deep_in_the_windows(factor):
-    """Near h0, 2000 time units (a hundred turns beyond the quadrature) against DOP853."""
+    """Near h0, 2000 time units (a hundred turns beyond the quadrature) against DOP853.
+
+    Here DOP853 is the side that is off: against an mpmath Taylor-series integration (32
+    digits) of the same start, the closed form is within 3.5e-13 of ``max |z|`` at
+    ``h0 (1 - 1e-12)`` and DOP853 (rtol 1e-13 or 2.3e-14 alike) 1.2e-9. Near h0 the motion
+    shears: ``|dz/dh|`` reaches 6e5 by t = 2000, so the energy DOP853 loses to rounding (20
+    to 50 eps) moves its path by up to ``max |H - H0| max |dz/dh|`` (9e-9 here), whatever the
+    CPU's rounding. The bound is that, measured, plus DOP853's tolerance-level 1e-9.
+    """
     sleigh = sleigh_for((-1.0, -1.0, 1.0, 0.3))
-    state = state_at_energy(sleigh, factor * sleigh.h0, 1.1)
+    h = factor * sleigh.h0
+    state = state_at_energy(sleigh, h, 1.1)
     sol = exact_solution(sleigh, state)
     assert sol.path.windows  # the far part is the series, not quadrature
     t = np.linspace(0.0, 2000.0, 401)
-    x, y = sol.contact_point(t)
+    z = complex_point(sol, t)
     tr = numerical(sleigh, state, t, rtol=1e-13, atol=1e-15)
-    assert np.max(np.abs(x + 1j * y - (tr.x + 1j * tr.y))) < 1e-9 * np.max(np.abs(tr.x + 1j * tr.y))
+    H = energy(tr.omega, tr.v1, sleigh.J, sleigh.M, sleigh.L2)
+    drift = np.max(np.abs(H - H[0]))
+    dh = 1e-13 * h  # ~500 eps: far above the rounding of state_at_energy, still linear
+    shear = max(np.max(np.abs(complex_point(exact_solution(sleigh, state_at_energy(
+        sleigh, h + d, 1.1)), t) - z)) / dh for d in (dh, -dh))  # fmt: skip
+    zn = tr.x + 1j * tr.y
+    assert np.max(np.abs(z - zn)) < 1e-9 * np.max(np.abs(zn)) + drift * shear
 
 
 @pytest.mark.parametrize("case", SIGN_CASES[::2], ids=case_id)
