@@ -137,13 +137,19 @@ def test_same_steps_at_loose_and_tight_tolerances(reference_sleigh, rtol):
     ],
 )
 def test_equilibria_stay_put_as_in_scipy(reference_sleigh, row):
+    """On an equilibrium the motion is a straight line (or rest) and the error estimates are
+    rounding alone, so the step count is whatever rounding makes it (on the line 6 or 7
+    steps in either solver, as the CPU rounds): not compared exactly, but in a band (a
+    handful of long steps; a moving state takes about 60), and the states to the tolerance
+    (each of at most 10 steps keeps its local error within ``atol + rtol |y|``)."""
     row = np.array(row)
     if row[1] != 0.0:
         row[1] = -reference_sleigh.rho_alpha / reference_sleigh.Z  # omega = 0 on the line
     got = run(reference_sleigh, row[None, :])
     want, nfev = scipy_run(reference_sleigh, row, "reduced")
-    assert got.nfev[0] == nfev
-    assert_rounding_close(got.states[0], want[0])
+    steps = [(n - 2) // 12 for n in (got.nfev[0], nfev)]  # 12 evaluations a step, 2 to start
+    assert max(steps) <= 10 and abs(steps[0] - steps[1]) <= 2, steps
+    np.testing.assert_allclose(got.states[0], want[0], rtol=10 * RTOL, atol=10 * ATOL)
     np.testing.assert_allclose(got.states[0, :2], row[:2], atol=1e-12)
 
 
