@@ -503,13 +503,16 @@ def test_a_signal_stops_the_run_and_leaves_nothing(tmp_path, sig, code, word):
     with subprocess.Popen(argv, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                           text=True) as proc:  # fmt: skip
         try:
-            deadline = time.monotonic() + 60
+            # The contract is what a signal does, not how fast: the start (importing numpy,
+            # scipy) and the clean-up get 5 minutes each, which a loaded machine needs (60 s
+            # was too little with the whole suite beside other jobs on 2 cores).
+            deadline = time.monotonic() + 300
             while not (tmp_path / ".out.hydrosleigh-lock").exists():  # the run has started
                 assert time.monotonic() < deadline and proc.poll() is None, proc.stderr.read()
                 time.sleep(0.05)
             time.sleep(0.5)
             proc.send_signal(sig)
-            stdout, stderr = proc.communicate(timeout=60)
+            stdout, stderr = proc.communicate(timeout=300)
         finally:
             proc.kill()
     assert proc.returncode == code, stderr
