@@ -368,8 +368,15 @@ def test_hostile_t_eval_atol_system_are_refused_or_integrated(t_eval, atol, syst
     except (TypeError, ValueError) as err:
         assert any(name in str(err) for name in ("t_eval", "atol", "system"))
         return
-    except EnsembleError as err:  # atol < 1e-150: (f / atol)^2 overflows, so does scipy's step
-        assert atol < 1e-150 and set(err.status.tolist()) <= {0, 1}
+    except EnsembleError as err:
+        # atol < 1e-150: (f / atol)^2 overflows, so does scipy's step (status 1). On the
+        # impulses, omega = 0 comes back from I^-1 p as a rounding residue that drives the
+        # pose (0 at the start): below eps rtol (2.2e-26 at the default rtol 1e-10; seen:
+        # fails at 1e-26, not at 3e-26, native and generic x86-64) no step meets atol on it,
+        # and max_steps is reached (status 3). 100 eps rtol: a margin for other roundings.
+        status = set(err.status.tolist())
+        residue = system == "constrained" and atol < 100 * np.finfo(float).eps * 1e-10
+        assert (atol < 1e-150 and status <= {0, 1}) or (residue and status <= {0, 1, 3})
         assert np.all(np.isnan(err.states[err.status != 0]))
         return
     times = np.asarray(t_eval, dtype=float) if t_eval is not None else None
