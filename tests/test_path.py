@@ -137,14 +137,19 @@ def test_budget_refusal_names_the_budget_and_is_exact(case, factor, budget):
 @given(span=st.floats(1.0, 1e9), sign=st.sampled_from([1.0, -1.0]))
 def test_budget_refusal_over_spans_when_the_heading_is_a_quadrature(span, sign):
     """Z and L1 ~ 1e-9: no accurate primitive, so the work grows with the span, and a span
-    past the budget is refused (before any quadrature) rather than integrated for hours."""
+    past the budget is refused (before the quadrature that would exceed it) rather than
+    integrated for hours. The work: ``needed`` panels of the path, and the heading at their
+    12 nodes each, one quadrature of as many panels again plus a panel per node (its grid
+    takes the nodes as edges; one fewer if the last node rounds below a panel's end)."""
     sleigh = Sleigh(J=1.0, M=1.5, L1=1e-9, L2=1e-9, Z=1e-9, rho=1.0, alpha=0.0)
     sol = exact_solution(sleigh, state_at_energy(sleigh, 4.0, 0.0))
     assert not sol.primitive_is_accurate
     needed = math.ceil(span * 8.0 * sol.rates() / math.pi)
+    work = needed * (1 + path_module.GL_NODES.size)
+    assume(work != 10_001)  # refused or not as the last node rounds
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(path_module, "MAX_PANELS", 10_000)
-        if needed + 2 > 10_000:
+        if work > 10_000:
             with pytest.raises(ValueError, match=r"MAX_PANELS = 10000; raise it"):
                 sol.contact_point([sign * span])
         else:
