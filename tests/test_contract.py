@@ -500,8 +500,19 @@ def test_a_signal_stops_the_run_and_leaves_nothing(tmp_path, sig, code, word):
     (tmp_path / "c.toml").write_text(EXAMPLE.replace("t_final = 50.0", "t_final = 1e5"))
     argv = [sys.executable, "-m", "hydrosleigh", "simulate", "c.toml", "--out", "out",
             "--max-steps", "10000000"]  # a run of minutes  # fmt: skip
-    with subprocess.Popen(argv, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True) as proc:  # fmt: skip
+    # A job started in the background (nohup, `&` in a script) has SIGINT ignored, and its
+    # children inherit that: the CLI keeps an ignored signal ignored, as it should, so the
+    # signal would never arrive. The child is started with the signal at its default.
+    ignored = signal.getsignal(sig) is signal.SIG_IGN
+    if ignored:
+        signal.signal(sig, signal.SIG_DFL)
+    try:
+        proc = subprocess.Popen(argv, cwd=tmp_path, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)  # fmt: skip
+    finally:
+        if ignored:
+            signal.signal(sig, signal.SIG_IGN)
+    with proc:
         try:
             # The contract is what a signal does, not how fast: the start (importing numpy,
             # scipy) and the clean-up get 5 minutes each, which a loaded machine needs (60 s
