@@ -25,6 +25,18 @@ settings.register_profile(
 settings.register_profile("ci", parent=settings.get_profile("hydrosleigh"), derandomize=True)
 settings.load_profile("ci" if os.environ.get("CI") else "hydrosleigh")  # CI: reproducible
 
+
+@pytest.fixture(autouse=True)
+def _mpmath_precision_restored():
+    """Each test leaves mpmath's working precision as it found it: a reference that sets
+    ``mp.dps`` must not lower the precision of the references of the tests after it."""
+    import mpmath
+
+    prec = mpmath.mp.prec
+    yield
+    mpmath.mp.prec = prec
+
+
 REFERENCE = {
     "J": 2.5,
     "M": 1.2,

@@ -292,8 +292,6 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
                      "[body] tolerance must be in [1e-14, 1)", id="tol-1e-16"),
         pytest.param('shape = "naca"\ndigits = "0012"\nchord = 1e-300', 2,
                      "[body] chord must be in [1e-50, 1e+50]", id="chord-1e-300"),
-        pytest.param('shape = "naca"\ndigits = "0001"', 1, "[body] tolerance", id="naca-0001",
-                     marks=pytest.mark.slow),
         pytest.param('shape = "naca"\ndigits = "9901"', 1, "[body] tolerance", id="naca-9901",
                      marks=pytest.mark.slow),
         pytest.param(f'shape = "polygon"\nvertices = {STAR}', 1, "[body] tolerance", id="star"),
@@ -306,6 +304,15 @@ def test_the_reported_shapes_are_named_errors(tmp_path, shape, code, needle):
     result = runner.invoke(app, ["added-mass", str(tmp_path / "c.toml")])
     line = error_line(result)
     assert result.exit_code == code and needle in line, line
+
+
+@pytest.mark.slow
+def test_a_one_percent_thick_foil_is_solved(tmp_path):
+    """``naca = "0001"``, once a ConvergenceError of the old solver (issue 13), is solved by the
+    panel solver with its defaults: the added-mass table, exit 0."""
+    (tmp_path / "c.toml").write_text(body('shape = "naca"\ndigits = "0001"'))
+    result = runner.invoke(app, ["added-mass", str(tmp_path / "c.toml")])
+    assert result.exit_code == 0 and "added inertia" in result.output, result.output
 
 
 class _Solved(Exception):

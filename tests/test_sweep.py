@@ -298,7 +298,8 @@ def test_a_chunk_that_always_kills_its_worker_stops_the_sweep(tmp_path):
 @pytest.mark.slow
 def test_ten_million_points_stream_in_bounded_memory(tmp_path):
     code = textwrap.dedent(f"""
-        import resource, sys
+        import re, sys
+        from pathlib import Path
         import hydrosleigh
         from hydrosleigh.sweep import Axis, SweepSpec
         base = {TENSOR!r}
@@ -307,7 +308,8 @@ def test_ten_million_points_stream_in_bounded_memory(tmp_path):
             Axis("initial.v1", start=-1, stop=1, num=2500)))
         ds = hydrosleigh.sweep(spec, "out")
         print(ds.sizes["initial.omega"] * ds.sizes["initial.v1"], float(ds.h[123, 456]))
-        print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+        # VmHWM: this process's own peak (ru_maxrss keeps the parent's across exec)
+        print(re.search(r"VmHWM:\\s*(\\d+)", Path("/proc/self/status").read_text())[1])
     """)
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
                          text=True, timeout=600)  # fmt: skip

@@ -71,7 +71,9 @@ def added_mass_record(cfg, solve: bool = False) -> dict[str, Any]:
 
 
 def added_mass(
-    config: Annotated[Path, typer.Argument(metavar="SHAPE", help="TOML: [body], [fin], [fluid].")],
+    config: Annotated[
+        Path, typer.Argument(metavar="SHAPE", help="TOML: \\[body], \\[fin], \\[fluid].")
+    ],
     json_output: Annotated[bool, typer.Option("--json", help="Print JSON instead.")] = False,
     solve: Annotated[
         bool, typer.Option("--solve", help="Use the flow solver for an ellipse too.")
