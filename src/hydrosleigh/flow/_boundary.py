@@ -21,7 +21,7 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from hydrosleigh.flow._panels import Panels, cauchy_matrix
-from hydrosleigh.flow._rcip import Block, compress, fine_cauchy
+from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
@@ -302,7 +302,7 @@ class BoundarySolver:
         """LU factors of the transposed system (Fortran order as LAPACK wants it: no copy)."""
         p = self.panels
         a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
-        a[np.diag_indices_from(a)] = p.weight * (p.d2z / (2.0 * p.dz)).imag * (-2.0 / TWO_PI)
+        a[np.diag_indices_from(a)] = -2.0 * self_weights(p)
         for blk in self.blocks:
             a[np.ix_(blk.nodes, blk.nodes)] = 0.0
         a += 2.0 * p.arclength[None, :]

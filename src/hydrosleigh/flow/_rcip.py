@@ -31,11 +31,16 @@ __all__ = ["Block", "compress", "double_layer", "fine_cauchy"]
 TWO_PI = 2.0 * math.pi
 
 
+def self_weights(p: Panels) -> np.ndarray:
+    """The diagonal of ``K``: the limit ``w Im(z''/(2 z')) / 2 pi`` of its kernel at a node."""
+    return p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
+
+
 def double_layer(p: Panels) -> np.ndarray:
     """``-2 K`` on the mesh's nodes (the operator of ``(1 - 2K) mu = 2 psi``), with the exact
-    diagonal ``Im(z''/(2 z'))`` and exact near-panel weights."""
+    diagonal (:func:`self_weights`) and exact near-panel weights."""
     k = cauchy_matrix(p, p.z, own=p.panel).imag / TWO_PI
-    k[np.diag_indices_from(k)] = p.weight * (p.d2z / (2.0 * p.dz)).imag / TWO_PI
+    k[np.diag_indices_from(k)] = self_weights(p)
     return -2.0 * k
 
 
