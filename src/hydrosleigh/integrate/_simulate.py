@@ -30,7 +30,7 @@ from hydrosleigh.integrate.state import State, as_state
 from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh
 
-__all__ = ["METHODS", "SYSTEMS", "IntegrationError", "simulate"]
+__all__ = ["METHODS", "SYSTEMS", "IntegrationError", "simulate", "solve"]
 
 SYSTEMS = ("reduced", "constrained", "chaplygin-lamb", "kirchhoff")
 _SCIPY_METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
@@ -198,13 +198,56 @@ def simulate(
         return _compiled(sleigh, state, (t0, t1), system, t_eval, rtol, atol, events, max_step,
                          max_steps, steps, notes)  # fmt: skip
     event_fns = [_event(e, system, sleigh) if isinstance(e, str) else e for e in events]
+    sol, stats = solve(
+        rhs, args, y0, (t0, t1), method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+        events=event_fns, dense_output=dense_output, max_step=max_step, max_steps=max_steps,
+        steps=steps, progress=progress, notes=notes,
+    )  # fmt: skip
+    names = [getattr(f, "__name__", f"event{i}") for i, f in enumerate(event_fns)]
+    found = {n: te for n, te in zip(names, sol.t_events or [], strict=True)}
+    to_rows = _velocity_rows(system, sleigh)
+    dense = None
+    if dense_output:
+
+        def dense(t, _sol=sol.sol):
+            return to_rows(_sol(t))[:5]
+
+    rows = to_rows(sol.y)
+    extra = {}
+    if system != "reduced":
+        extra = {"v2": rows[5], "fin_force": rows[6] if system == "constrained" else None}
+    return Trajectory(
+        t=sol.t, omega=rows[0], v1=rows[1], theta=rows[2], x=rows[3], y=rows[4],
+        sleigh=sleigh, system=system, method=method, stats=stats, events=found,
+        dense=dense, **extra,
+    )  # fmt: skip
+
+
+def solve(rhs: Callable, args: tuple, y0: np.ndarray, t_span: tuple[float, float], *,
+          method: str, t_eval: np.ndarray | None, rtol: float, atol: float,
+          events: Sequence[Callable], dense_output: bool, max_step: float, max_steps: int,
+          steps: float, progress: Callable[[float], None] | None,
+          notes: Sequence[str] = ()):  # fmt: skip
+    """The one integration path of :func:`simulate`: ``solve_ivp`` on ``rhs(t, y, *args)``
+    with the work budget, the progress report and the checks of its result.
+
+    Any system whose state is a plain array (the sleigh's, or one extended by further terms)
+    is integrated here. ``rtol`` is used as given (:func:`simulate` raises it to the floor).
+
+    Returns
+    -------
+    sol, stats
+        scipy's solution and the statistics of :attr:`Trajectory.stats`.
+    """
+    t0, t1 = t_span
+    notes = list(notes)
     meter = _Meter(rhs, args, (t0, t1), max_steps * EVALUATIONS_PER_STEP[method], progress)
     with warnings.catch_warnings(record=True) as caught, np.errstate(all="warn", under="ignore"):
         warnings.simplefilter("always")
         try:
             sol = solve_ivp(
                 meter, (t0, t1), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                events=event_fns or None, dense_output=dense_output, max_step=max_step,
+                events=list(events) or None, dense_output=dense_output, max_step=max_step,
             )  # fmt: skip
         except _OverBudget:
             raise WorkBudgetError(
@@ -231,24 +274,7 @@ def simulate(
         "steps_estimate": steps,
         "notes": tuple(notes),
     }
-    names = [getattr(f, "__name__", f"event{i}") for i, f in enumerate(event_fns)]
-    found = {n: te for n, te in zip(names, sol.t_events or [], strict=True)}
-    to_rows = _velocity_rows(system, sleigh)
-    dense = None
-    if dense_output:
-
-        def dense(t, _sol=sol.sol):
-            return to_rows(_sol(t))[:5]
-
-    rows = to_rows(sol.y)
-    extra = {}
-    if system != "reduced":
-        extra = {"v2": rows[5], "fin_force": rows[6] if system == "constrained" else None}
-    return Trajectory(
-        t=sol.t, omega=rows[0], v1=rows[1], theta=rows[2], x=rows[3], y=rows[4],
-        sleigh=sleigh, system=system, method=method, stats=stats, events=found,
-        dense=dense, **extra,
-    )  # fmt: skip
+    return sol, stats
 
 
 def _compiled(sleigh, state, t_span, system, t_eval, rtol, atol, events, max_step, max_steps,

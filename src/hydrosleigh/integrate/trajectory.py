@@ -46,6 +46,9 @@ class Trajectory:
         Solver statistics (``nfev``, ``njev``, ``nlu``, ``status``, ``message``, ...).
     events
         Times of the detected events, by name.
+    extra
+        Further named series of an extended system (read-only arrays whose last axis runs
+        along ``t``); the one-dimensional ones are CSV columns after ``t, omega, ..., y``.
     """
 
     t: np.ndarray
@@ -61,6 +64,7 @@ class Trajectory:
     events: Any = field(default_factory=dict)
     v2: np.ndarray | None = None
     fin_force: np.ndarray | None = None
+    extra: Any = field(default_factory=dict)
     dense: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
@@ -69,6 +73,8 @@ class Trajectory:
         object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
         events = {k: _frozen(v) for k, v in dict(self.events).items()}
         object.__setattr__(self, "events", MappingProxyType(events))
+        extra = {k: _frozen(v) for k, v in dict(self.extra).items()}
+        object.__setattr__(self, "extra", MappingProxyType(extra))
 
     @property
     def energy(self) -> np.ndarray:
@@ -94,11 +100,13 @@ class Trajectory:
         return self.dense(times if np.ndim(t) else times[0])
 
     def columns(self) -> dict[str, np.ndarray]:
-        """The CSV columns ``t, omega, v1, theta, x, y`` as a dict of arrays."""
-        return {name: getattr(self, name) for name in COLUMNS}
+        """The CSV columns ``t, omega, v1, theta, x, y`` and the one-dimensional
+        :attr:`extra` series, as a dict of arrays."""
+        columns = {name: getattr(self, name) for name in COLUMNS}
+        return columns | {k: v for k, v in self.extra.items() if v.ndim == 1}
 
     def to_csv(self, path) -> None:
-        """Write the columns ``t, omega, v1, theta, x, y`` to ``path`` (atomically)."""
+        """Write :meth:`columns` to ``path`` (atomically)."""
         from hydrosleigh.io.files import write_csv
 
         write_csv(path, self.columns())
