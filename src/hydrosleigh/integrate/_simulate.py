@@ -11,6 +11,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.actuation import Actuation, Drag
 from hydrosleigh.dynamics.reduced import energy, reduced_rhs
 from hydrosleigh.dynamics.unreduced import (
     chaplygin_lamb_rhs,
@@ -18,6 +19,7 @@ from hydrosleigh.dynamics.unreduced import (
     fin_force,
     kirchhoff_rhs,
 )
+from hydrosleigh.integrate._actuated import actuated_trajectory, check_actuation
 from hydrosleigh.integrate.budget import (
     DEFAULT_MAX_SAMPLES,
     DEFAULT_MAX_STEPS,
@@ -75,6 +77,8 @@ def simulate(
     max_steps: int = DEFAULT_MAX_STEPS,
     max_samples: int = DEFAULT_MAX_SAMPLES,
     progress: Callable[[float], None] | None = None,
+    actuation: Actuation | None = None,
+    drag: Drag | None = None,
 ) -> Trajectory:
     """Integrate the sleigh from ``initial`` over ``t_span``.
 
@@ -116,6 +120,13 @@ def simulate(
     progress
         Called now and then with the fraction of ``t_span`` done (0 to 1), e.g. to draw a
         progress bar; ``None`` (the default) reports nothing.
+    actuation, drag
+        A rotor law and thrust (:class:`~hydrosleigh.dynamics.actuation.Actuation`) and drag
+        (:class:`~hydrosleigh.dynamics.actuation.Drag`): terms of the reduced system
+        (scipy methods). ``extra`` then holds the rotor's angle, rate and torque, the
+        actuator's and the dissipated power and work, the energy ``T`` and the balance's
+        residual ``T - T(0) - W + Q``; callable events see the state
+        :data:`~hydrosleigh.dynamics.actuation.STATE`.
 
     Returns
     -------
@@ -159,6 +170,12 @@ def simulate(
             f"the {system} system needs v2 = 0 (the fin's constraint), got v2={state.v2}"
         )
     _check_energy(sleigh, state, system)
+    forced = actuation is not None or drag is not None
+    if forced:
+        actuation, drag = check_actuation(sleigh, actuation, drag)
+        if system != "reduced" or method not in _SCIPY_METHODS:
+            raise ValueError("actuation and drag act on the reduced system, with a scipy "
+                             f"method: got system={system!r}, method={method!r}")  # fmt: skip
     if method == "exact":
         if system != "reduced":
             raise ValueError("method='exact' solves the reduced system only")
@@ -181,6 +198,8 @@ def simulate(
         sleigh, state, (t0, t1), system=system, method="DOP853" if method == "compiled" else
         method, rtol=rtol, max_step=max_step,
     )  # fmt: skip
+    if forced and actuation.frequency is not None:  # about 50 steps a period
+        steps = max(steps, 50.0 * actuation.frequency * abs(t1 - t0))
     if steps > max_steps:
         raise WorkBudgetError(
             f"the run needs about {steps:.3g} solver steps ({method}, {system} system over "
@@ -198,6 +217,12 @@ def simulate(
         return _compiled(sleigh, state, (t0, t1), system, t_eval, rtol, atol, events, max_step,
                          max_steps, steps, notes)  # fmt: skip
     event_fns = [_event(e, system, sleigh) if isinstance(e, str) else e for e in events]
+    if forced:
+        return actuated_trajectory(
+            sleigh, state, (t0, t1), actuation, drag, method=method, t_eval=t_eval, rtol=rtol,
+            atol=atol, events=event_fns, dense_output=dense_output, max_step=max_step,
+            max_steps=max_steps, steps=steps, progress=progress, notes=notes,
+        )  # fmt: skip
     sol, stats = solve(
         rhs, args, y0, (t0, t1), method=method, t_eval=t_eval, rtol=rtol, atol=atol,
         events=event_fns, dense_output=dense_output, max_step=max_step, max_steps=max_steps,

@@ -1,0 +1,318 @@
+"""Actuation and dissipation: further terms of the reduced system
+(E:Working_Hydro_Sleigh_Equations).
+
+A balanced rotor of inertia ``J_r`` turns on the body by an angle ``phi`` relative to it; the
+sleigh's tensor holds the rotor locked (its ``J`` includes ``J_r``), so the kinetic energy is
+``T = H + J_r omega phi' + J_r phi'^2 / 2`` and the rotor acts on the body only through
+``phi''``. With the drag torque ``Q_omega`` and the force ``Q_v`` along the fin (drag and
+thrust ``F``), the reduced equations are
+
+.. math:: \\begin{pmatrix} J & -L_2 \\\\ -L_2 & M \\end{pmatrix}
+          \\begin{pmatrix} \\dot\\omega \\\\ \\dot v_1 \\end{pmatrix} =
+          \\begin{pmatrix} -s v_1 - J_r \\ddot\\phi + Q_\\omega \\\\ s\\omega + Q_v
+          \\end{pmatrix}, \\qquad s = L_1\\omega + Z v_1 + \\rho\\alpha,
+
+the fin's constraint ``v2 = 0`` kept exactly, and the energy balance is
+``dT/dt = tau phi' + F v1 - P_d`` with the motor torque ``tau = J_r (omega' + phi'')`` and
+the dissipated power ``P_d = -Q_omega omega - (Q_v - F) v1 >= 0``.
+
+The state of :func:`actuated_rhs` is ``(omega, v1, theta, x, y, psi, psi', z, W, Q)``:
+the sleigh's, the servo-tracked part ``psi`` of the rotor's angle (feedback laws), the
+integral ``z`` of the heading error (PI), and the actuator's work ``W`` and the dissipated
+energy ``Q`` as quadratures.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hydrosleigh import _validate as check
+
+__all__ = [
+    "FEEDBACK_LAWS",
+    "LAWS",
+    "STATE",
+    "Actuation",
+    "Drag",
+    "actuated_rhs",
+    "read_samples",
+]
+
+LAWS = ("none", "sine", "square", "samples", "feedback-heading", "waypoints")
+"""Rotor laws by name; a callable ``law(t) -> (phi, phi', phi'')`` is a law of time too."""
+FEEDBACK_LAWS = ("feedback-heading", "waypoints")
+STATE = ("omega", "v1", "theta", "x", "y", "psi", "psi_rate", "z", "work", "dissipated")
+"""The entries of the state of :func:`actuated_rhs`."""
+
+
+def _nonnegative(name: str, value) -> float:
+    value = check.real(name, value)
+    if value < 0.0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
+    return value
+
+
+@dataclass(frozen=True)
+class Drag:
+    """Viscous drag in the directions the fin allows.
+
+    The torque is ``-(c_omega omega + c_omega2 omega |omega|)`` and the force along the fin
+    ``-(c_v v1 + c_v2 v1 |v1|)``; every coefficient is ``>= 0``.
+    """
+
+    c_omega: float = 0.0
+    c_v: float = 0.0
+    c_omega2: float = 0.0
+    c_v2: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("c_omega", "c_v", "c_omega2", "c_v2"):
+            object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
+
+    def torque(self, omega):
+        """The drag torque on the body."""
+        return -(self.c_omega + self.c_omega2 * np.abs(omega)) * omega
+
+    def force(self, v1):
+        """The drag force along the fin."""
+        return -(self.c_v + self.c_v2 * np.abs(v1)) * v1
+
+    def power(self, omega, v1):
+        """The dissipated power ``-(torque omega + force v1) >= 0``."""
+        return -(self.torque(omega) * omega + self.force(v1) * v1)
+
+
+@dataclass(frozen=True)
+class Actuation:
+    """A rotor driven by a law of time or of the state, and a thrust along the fin.
+
+    Parameters
+    ----------
+    rotor_inertia
+        ``J_r >= 0``, part of the sleigh's ``J`` (the tensor is that of the body with its rotor
+        locked); :func:`~hydrosleigh.integrate.simulate` checks ``J_r <= D/M``.
+    law
+        The rotor's angle ``phi`` relative to the body: ``"none"`` (locked), ``"sine"``
+        (``bias + amplitude sin(2 pi f t)``), ``"square"`` (``bias + amplitude
+        tanh(k sin 2 pi f t)/tanh k``, ``k = sharpness``), ``"samples"`` (the trigonometric
+        interpolant of evenly spaced ``samples``), ``"feedback-heading"``, ``"waypoints"``
+        or a callable ``law(t) -> (phi, phi', phi'')``.
+    amplitude, frequency, bias
+        Of the periodic laws; for the feedback laws, an optional sine carrier (the gait).
+    sharpness
+        ``k > 0`` of the square law.
+    samples
+        ``(t, phi)`` rows of one period, ``t`` from 0 in equal steps, ``phi`` ending where it
+        starts (:func:`read_samples` reads them from a CSV file).
+    heading, kp, ki, servo
+        Feedback laws: the rotor's angle is the carrier plus ``psi``, which a servo of
+        bandwidth ``servo`` (critically damped: ``psi'' = servo^2 (u - psi) - 2 servo psi'``)
+        drives to ``u = -(kp e + ki int e dt)``, ``e`` the heading error ``heading - theta``
+        wrapped to ``(-pi, pi]``.
+    waypoints, radius
+        ``"waypoints"``: the points ``(x, y)`` the contact point steers to in turn; one is
+        reached within ``radius``, then the next is the target (the last stays the target).
+    thrust
+        A constant force ``F`` along the fin.
+    """
+
+    rotor_inertia: float = 0.0
+    law: str | Callable = "none"
+    amplitude: float = 0.0
+    frequency: float | None = None
+    bias: float = 0.0
+    sharpness: float = 5.0
+    samples: np.ndarray | None = None
+    heading: float = 0.0
+    kp: float = 0.0
+    ki: float = 0.0
+    servo: float = 20.0
+    waypoints: np.ndarray | None = None
+    radius: float = 0.1
+    thrust: float = 0.0
+    _fourier: object = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "rotor_inertia", _nonnegative("rotor_inertia", self.rotor_inertia))
+        law = self.law
+        if isinstance(law, str):
+            if law not in LAWS:
+                raise ValueError(f"law must be one of {LAWS} or a callable, got {law!r}")
+        elif not callable(law):
+            raise TypeError(
+                f"law must be a name in {LAWS} or a callable law(t) -> (phi, phi', phi''), "
+                f"got {type(law).__name__} {law!r}"
+            )
+        for name in ("amplitude", "bias", "heading", "thrust"):
+            set_(self, name, check.real(name, getattr(self, name)))
+        for name in ("kp", "ki"):
+            set_(self, name, _nonnegative(name, getattr(self, name)))
+        set_(self, "sharpness", check.positive("sharpness", self.sharpness))
+        set_(self, "servo", check.positive("servo", self.servo))
+        set_(self, "radius", check.positive("radius", self.radius))
+        periodic = law in ("sine", "square") or (law in FEEDBACK_LAWS and self.amplitude != 0.0)
+        if self.frequency is not None or periodic:
+            if self.frequency is None:
+                raise ValueError(f"frequency must be given (> 0) for the law {law!r}")
+            freq = check.real("frequency", self.frequency)
+            if freq <= 0.0:
+                raise ValueError(f"frequency must be > 0 for the periodic law {law!r}, got {freq}")
+            set_(self, "frequency", freq)
+        if law == "samples":
+            set_(self, "_fourier", _Fourier(self.samples))
+        elif self.samples is not None:
+            raise ValueError(f"samples are used by law 'samples' only, not by {law!r}")
+        if law == "waypoints":
+            points = check.reals("waypoints", [] if self.waypoints is None else self.waypoints)
+            if points.ndim != 2 or points.shape[1] != 2 or len(points) == 0:
+                raise ValueError(f"waypoints must be a list of points (x, y), got shape "
+                                 f"{points.shape}")  # fmt: skip
+            if not np.all(np.isfinite(points)):
+                raise ValueError("waypoints must be finite")
+            points.setflags(write=False)
+            set_(self, "waypoints", points)
+        elif self.waypoints is not None:
+            raise ValueError(f"waypoints are used by law 'waypoints' only, not by {law!r}")
+        if callable(law):
+            _check_callable(law)
+
+    @property
+    def feedback(self) -> bool:
+        """Whether the law depends on the state (a heading controller)."""
+        return self.law in FEEDBACK_LAWS
+
+    @property
+    def period(self) -> float | None:
+        """The period of a law of time (``None`` if it has none, or depends on the state)."""
+        if self.law == "samples":
+            return self._fourier.period
+        if self.feedback or self.frequency is None:
+            return None
+        return 1.0 / self.frequency
+
+    def time_law(self, t):
+        """``(phi, phi', phi'')`` of the law of time (the carrier of a feedback law)."""
+        law, a = self.law, self.amplitude
+        zero = 0.0 * np.asarray(t, dtype=float)
+        if callable(law):
+            phi, rate, acc = law(t)
+            return phi + zero, rate + zero, acc + zero
+        if law == "samples":
+            return self._fourier(t)
+        if law == "none" or (self.feedback and a == 0.0):
+            return self.bias + zero, zero, zero
+        w = 2.0 * math.pi * self.frequency
+        sin, cos = np.sin(w * t), np.cos(w * t)
+        if law == "square":
+            k = self.sharpness
+            u = k * sin
+            sech2 = 1.0 / np.cosh(u) ** 2
+            c = a / math.tanh(k)
+            return (self.bias + c * np.tanh(u), c * k * w * cos * sech2,
+                    c * k * w * w * sech2 * (-sin - 2.0 * k * cos * cos * np.tanh(u)))  # fmt: skip
+        return self.bias + a * sin, a * w * cos, -a * w * w * sin
+
+
+def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag,
+                 target=None):  # fmt: skip
+    """Right-hand side of the actuated, dissipative reduced system (state :data:`STATE`).
+
+    ``target`` is the waypoint ``(x, y)`` a ``"waypoints"`` law steers to. Trailing axes of
+    ``y`` are broadcast.
+    """
+    omega, v1, theta = y[0], y[1], y[2]
+    psi, psi_rate, z = y[5], y[6], y[7]
+    _, rate, acc = actuation.time_law(t)
+    zero = 0.0 * omega
+    if actuation.feedback:
+        e = heading_error(actuation, theta, y[3], y[4], target)
+        u = -(actuation.kp * e + actuation.ki * z)
+        w = actuation.servo
+        psi_acc = w * w * (u - psi) - 2.0 * w * psi_rate
+    else:
+        e = psi_acc = zero
+    acc = acc + psi_acc
+    jr = actuation.rotor_inertia
+    q_omega = drag.torque(omega) - jr * acc
+    q_v = drag.force(v1) + actuation.thrust
+    s = L1 * omega + Z * v1 + rho_alpha
+    D = J * M - L2 * L2
+    d_omega = (s * (L2 * omega - M * v1) + M * q_omega + L2 * q_v) / D
+    d_v1 = (s * (J * omega - L2 * v1) + L2 * q_omega + J * q_v) / D
+    power = jr * (d_omega + acc) * (rate + psi_rate) + actuation.thrust * v1
+    return np.array([d_omega, d_v1, omega, v1 * np.cos(theta), v1 * np.sin(theta),
+                     psi_rate + zero, psi_acc + zero, e + zero, power + zero,
+                     drag.power(omega, v1)])  # fmt: skip
+
+
+def heading_error(actuation: Actuation, theta, x, y, target=None):
+    """``heading - theta`` (or the bearing of ``target`` minus ``theta``) in ``(-pi, pi]``."""
+    if target is None:
+        reference = actuation.heading
+    else:
+        reference = np.arctan2(target[1] - y, target[0] - x)
+    d = reference - theta
+    return np.arctan2(np.sin(d), np.cos(d))
+
+
+def read_samples(path) -> np.ndarray:
+    """``(t, phi)`` rows from a CSV file of two columns (a header line is skipped)."""
+    try:
+        rows = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
+    except ValueError:
+        rows = np.loadtxt(path, delimiter=",", ndmin=2, comments="#", skiprows=1)
+    return rows
+
+
+class _Fourier:
+    """The trigonometric interpolant of evenly spaced samples of one period: smooth, with
+    exact derivatives (a spline's ``phi''`` has kinks, which cost the solver its steps)."""
+
+    def __init__(self, samples) -> None:
+        if samples is None:
+            raise ValueError("samples must be given for law 'samples': rows (t, phi) of one "
+                             "period")  # fmt: skip
+        rows = check.reals("samples", samples)
+        if rows.ndim != 2 or rows.shape[1] != 2 or len(rows) < 4:
+            raise ValueError(f"samples must be at least 4 rows (t, phi), got shape {rows.shape}")
+        if not np.all(np.isfinite(rows)):
+            raise ValueError("samples must be finite")
+        t, phi = rows.T
+        self.period = float(t[-1])
+        steps = np.diff(t)
+        if t[0] != 0.0 or np.any(steps <= 0.0) or np.ptp(steps) > 1e-9 * self.period:
+            raise ValueError("samples: t must start at 0 and increase in equal steps")
+        if abs(phi[-1] - phi[0]) > 1e-12 * max(1.0, float(np.max(np.abs(phi)))):
+            raise ValueError(f"samples: phi must end where it starts (one period), got "
+                             f"{phi[0]} and {phi[-1]}")  # fmt: skip
+        n = len(phi) - 1
+        c = np.fft.rfft(phi[:-1]) / n
+        weights = np.full(c.size, 2.0)
+        weights[0] = 1.0
+        if n % 2 == 0:
+            weights[-1] = 1.0
+        self.c = c * weights
+        self.k = np.arange(c.size) * (2.0 * math.pi / self.period)
+
+    def __call__(self, t):
+        """``(phi, phi', phi'')`` at ``t``."""
+        t = np.asarray(t, dtype=float)
+        e = np.exp(1j * np.multiply.outer(t, self.k))
+        ck = self.c * 1j * self.k
+        return (e @ self.c).real, (e @ ck).real, (e @ (ck * 1j * self.k)).real
+
+
+def _check_callable(law) -> None:
+    try:
+        values = tuple(float(v) for v in law(0.0))
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"law must be a callable law(t) -> (phi, phi', phi''); law(0.0) "
+                        f"failed: {exc}") from None  # fmt: skip
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise TypeError(f"law must be a callable law(t) -> (phi, phi', phi'') of finite "
+                        f"numbers; law(0.0) gave {values}")  # fmt: skip
