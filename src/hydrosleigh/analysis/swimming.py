@@ -3,11 +3,26 @@ shooting, its Floquet multipliers and its means (speed, turning, power, cost of 
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
+from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.actuation import Actuation, Drag, actuated_jacobian, actuated_rhs
+from hydrosleigh.integrate._actuated import check_actuation
+from hydrosleigh.integrate._simulate import solve
+from hydrosleigh.integrate.budget import DEFAULT_MAX_STEPS
 from hydrosleigh.integrate.trajectory import Trajectory
+from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
-__all__ = ["energy_balance"]
+__all__ = [
+    "CycleNotFoundError",
+    "LimitCycle",
+    "energy_balance",
+    "limit_cycle",
+    "small_amplitude",
+]
 
 
 def energy_balance(trajectory: Trajectory) -> dict:
@@ -33,3 +48,171 @@ def energy_balance(trajectory: Trajectory) -> dict:
         "actuator_work": float(extra["actuator_work"][-1]),
         "dissipated_energy": float(extra["dissipated_energy"][-1]),
     }
+
+
+class CycleNotFoundError(RuntimeError):
+    """The shooting did not converge; ``residual`` is its last ``|P(y) - y|``."""
+
+    def __init__(self, message: str, residual: float) -> None:
+        super().__init__(message)
+        self.residual = residual
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """The periodic orbit of a periodic gait and its means over one period.
+
+    Attributes
+    ----------
+    period
+        ``T``, the gait's.
+    state
+        ``(omega, v1)`` at ``t = 0 (mod T)`` on the orbit; the rotor's servo is unused.
+    multipliers
+        Floquet multipliers (eigenvalues of the monodromy matrix ``monodromy``).
+    residual
+        ``max |P(y) - y|`` of the period map at ``state``.
+    iterations
+        Newton steps taken.
+    mean_v1, mean_turning_rate, heading_drift
+        ``int v1 dt / T``, ``int omega dt / T`` and ``int omega dt`` over a period.
+    displacement
+        ``(dx, dy)`` of the contact point over one period, starting with heading 0.
+    mean_speed
+        ``|displacement| / T``: the net speed (the chord of one period).
+    mean_power, mean_dissipation
+        The actuator's work and the dissipated energy over a period, divided by ``T`` (equal
+        on the orbit, up to the integration's error).
+    cost_of_transport
+        The actuator's work per period over the distance ``|displacement|`` (energy per
+        distance; ``inf`` for a gait that goes nowhere).
+    """
+
+    period: float
+    state: np.ndarray
+    multipliers: np.ndarray
+    monodromy: np.ndarray
+    residual: float
+    iterations: int
+    mean_v1: float
+    mean_turning_rate: float
+    heading_drift: float
+    displacement: np.ndarray
+    mean_speed: float
+    mean_power: float
+    mean_dissipation: float
+    cost_of_transport: float
+
+
+def limit_cycle(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *,
+                guess=None, settle: int = 2, tol: float = 1e-10, max_iterations: int = 20,
+                rtol: float = 1e-12, atol: float = 1e-14) -> LimitCycle:  # fmt: skip
+    """The periodic orbit of the reduced system under a periodic law, by shooting.
+
+    Newton's method on the period map ``P`` of ``(omega, v1)``, its Jacobian the monodromy
+    matrix from the variational equations, from ``guess`` (default the state after
+    ``settle`` periods from rest).
+
+    Parameters
+    ----------
+    sleigh, actuation, drag
+        The model, a periodic law of time (``sine``, ``square``, ``samples``, or a callable
+        with a ``frequency``) and the drag.
+    tol
+        Converged when ``max |P(y) - y| <= tol max(1, |y|)``.
+    rtol, atol
+        Of the integrations.
+
+    Raises
+    ------
+    CycleNotFoundError
+        When ``max_iterations`` Newton steps do not converge (its ``residual`` the last).
+    """
+    actuation, drag = check_actuation(as_sleigh(sleigh), actuation, drag)
+    period = actuation.period
+    if period is None:
+        raise ValueError(f"actuation: a limit cycle needs a periodic law of time, got law "
+                         f"{actuation.law!r} with frequency={actuation.frequency}")  # fmt: skip
+    settle = check.count("settle", settle, minimum=0)
+    max_iterations = check.count("max_iterations", max_iterations)
+    tol = check.positive("tol", tol)
+    args = (*sleigh.reduced_args, actuation, drag)
+    y = np.zeros(2) if guess is None else np.array(check.point("guess", guess, "(omega, v1)"))
+
+    def orbit(y0, periods=1):
+        state = np.concatenate([[y0[0], y0[1]], np.zeros(9), np.eye(2).ravel()])
+        sol, _ = solve(_variational, args, state, (0.0, periods * period), method="DOP853",
+                       t_eval=None, rtol=rtol, atol=atol, events=(), dense_output=False,
+                       max_step=math.inf, max_steps=DEFAULT_MAX_STEPS, steps=0.0,
+                       progress=None)  # fmt: skip
+        return sol.y[:, -1]
+
+    if settle:
+        y = orbit(y, settle)[:2]
+    residual = math.inf
+    for iteration in range(max_iterations + 1):
+        end = orbit(y)
+        gap = end[:2] - y
+        residual = float(np.max(np.abs(gap)))
+        if residual <= tol * max(1.0, float(np.max(np.abs(y)))):
+            break
+        if iteration == max_iterations or not math.isfinite(residual):
+            raise CycleNotFoundError(
+                f"the cycle search did not converge in {max_iterations} Newton steps: "
+                f"last residual max|P(y) - y| = {residual:.3g} at (omega, v1) = "
+                f"({y[0]:.6g}, {y[1]:.6g})", residual)  # fmt: skip
+        y = y - np.linalg.solve(end[11:].reshape(2, 2) - np.eye(2), gap)
+    monodromy = end[11:].reshape(2, 2)
+    theta, dx, dy, work, dissipated, travelled = end[2], end[3], end[4], end[8], end[9], end[10]
+    distance = math.hypot(dx, dy)
+    return LimitCycle(
+        period=period, state=y, multipliers=np.linalg.eigvals(monodromy), monodromy=monodromy,
+        residual=residual, iterations=iteration, mean_v1=travelled / period,
+        mean_turning_rate=theta / period, heading_drift=theta, displacement=np.array([dx, dy]),
+        mean_speed=distance / period, mean_power=work / period,
+        mean_dissipation=dissipated / period,
+        cost_of_transport=work / distance if distance > 0.0 else math.inf,
+    )  # fmt: skip
+
+
+def _variational(t, y, *args):
+    """The actuated system, ``int v1 dt`` and the variational equations of ``(omega, v1)``:
+    state ``(STATE, int v1, Phi)``."""
+    out = np.empty(15)
+    out[:10] = actuated_rhs(t, y[:10], *args)
+    out[10] = y[1]
+    out[11:] = (actuated_jacobian(t, y, *args) @ y[11:].reshape(2, 2)).ravel()
+    return out
+
+
+def small_amplitude(sleigh: Sleigh, actuation: Actuation, drag: Drag) -> dict:
+    """The orbit of a small sine gait to second order in its amplitude ``a``.
+
+    With ``y = (omega, v1)``, ``y' = L y + N(y) + g phi''``: ``L = (rho alpha A - B C)/D``,
+    ``N(y) = (l . y) A y / D``, ``g = -J_r (M, L2)/D``, ``A = [[L2, -M], [J, -L2]]``,
+    ``B = [[M, L2], [L2, J]]``, ``C = diag(c_omega, c_v)``, ``l = (L1, Z)``. The first order
+    is ``y1 = Re(Y e^{i W t})``, ``(i W - L) Y = i a W^2 g`` (``W = 2 pi f``); the mean of the
+    second is ``-L^{-1} A m / D``, ``m_j = Re((l . Y) conj(Y_j)) / 2``. The orders alternate
+    in their harmonics, so the mean's error is ``O(a^4)``.
+
+    Returns
+    -------
+    dict
+        ``Y`` (the first-order amplitudes), ``mean`` (of ``(omega, v1)``, order ``a^2``) and
+        ``mean_power`` (the mean dissipated power, order ``a^2``).
+    """
+    actuation, drag = check_actuation(as_sleigh(sleigh), actuation, drag)
+    if actuation.law != "sine" or actuation.thrust != 0.0 or drag.c_omega2 or drag.c_v2:
+        raise ValueError("small_amplitude: a sine law, no thrust and linear drag only")
+    J, M, L1, L2, Z, rho_alpha = sleigh.reduced_args
+    D = sleigh.D
+    A = np.array([[L2, -M], [J, -L2]])
+    B = np.array([[M, L2], [L2, J]])
+    L = (rho_alpha * A - B @ np.diag([drag.c_omega, drag.c_v])) / D
+    g = -actuation.rotor_inertia * np.array([M, L2]) / D
+    w = 2.0 * math.pi * actuation.frequency
+    Y = np.linalg.solve(1j * w * np.eye(2) - L, 1j * actuation.amplitude * w * w * g)
+    m = 0.5 * np.real((L1 * Y[0] + Z * Y[1]) * np.conj(Y))
+    mean = -np.linalg.solve(L, A @ m) / D
+    power = 0.5 * (drag.c_omega * abs(Y[0]) ** 2 + drag.c_v * abs(Y[1]) ** 2)
+    return {"Y": Y, "mean": mean, "mean_power": power}

@@ -17,7 +17,7 @@ the fin's constraint ``v2 = 0`` kept exactly, and the energy balance is
 the dissipated power ``P_d = -Q_omega omega - (Q_v - F) v1 >= 0``.
 
 The state of :func:`actuated_rhs` is ``(omega, v1, theta, x, y, psi, psi', z, W, Q)``:
-the sleigh's, the servo-tracked part ``psi`` of the rotor's angle (feedback laws), the
+the sleigh's, the part ``psi`` of the rotor's angle that a feedback law drives, the
 integral ``z`` of the heading error (PI), and the actuator's work ``W`` and the dissipated
 energy ``Q`` as quadratures.
 """
@@ -38,7 +38,9 @@ __all__ = [
     "STATE",
     "Actuation",
     "Drag",
+    "actuated_jacobian",
     "actuated_rhs",
+    "heading_error",
     "read_samples",
 ]
 
@@ -75,11 +77,11 @@ class Drag:
 
     def torque(self, omega):
         """The drag torque on the body."""
-        return -(self.c_omega + self.c_omega2 * np.abs(omega)) * omega
+        return -(self.c_omega + self.c_omega2 * abs(omega)) * omega
 
     def force(self, v1):
         """The drag force along the fin."""
-        return -(self.c_v + self.c_v2 * np.abs(v1)) * v1
+        return -(self.c_v + self.c_v2 * abs(v1)) * v1
 
     def power(self, omega, v1):
         """The dissipated power ``-(torque omega + force v1) >= 0``."""
@@ -109,10 +111,12 @@ class Actuation:
         ``(t, phi)`` rows of one period, ``t`` from 0 in equal steps, ``phi`` ending where it
         starts (:func:`read_samples` reads them from a CSV file).
     heading, kp, ki, servo
-        Feedback laws: the rotor's angle is the carrier plus ``psi``, which a servo of
-        bandwidth ``servo`` (critically damped: ``psi'' = servo^2 (u - psi) - 2 servo psi'``)
-        drives to ``u = -(kp e + ki int e dt)``, ``e`` the heading error ``heading - theta``
-        wrapped to ``(-pi, pi]``.
+        Feedback laws: the rotor's angle is the carrier plus ``psi``, whose rate a motor of
+        bandwidth ``servo`` drives to ``-(kp e + ki int e dt)`` (``psi'' = servo (command -
+        psi')``), ``e`` the heading error ``heading - theta`` wrapped to ``(-pi, pi]``. The
+        rotor's rate, not its angle, turns a body with drag: at rest ``J omega + J_r phi'``
+        changes by ``-c_omega dtheta`` only, so P leaves an error of about
+        ``e0 / (1 + kp J_r / c_omega)`` and PI removes it.
     waypoints, radius
         ``"waypoints"``: the points ``(x, y)`` the contact point steers to in turn; one is
         reached within ``radius``, then the next is the target (the last stays the target).
@@ -198,7 +202,8 @@ class Actuation:
     def time_law(self, t):
         """``(phi, phi', phi'')`` of the law of time (the carrier of a feedback law)."""
         law, a = self.law, self.amplitude
-        zero = 0.0 * np.asarray(t, dtype=float)
+        scalar = isinstance(t, float)
+        zero = 0.0 if scalar else 0.0 * np.asarray(t, dtype=float)
         if callable(law):
             phi, rate, acc = law(t)
             return phi + zero, rate + zero, acc + zero
@@ -207,7 +212,7 @@ class Actuation:
         if law == "none" or (self.feedback and a == 0.0):
             return self.bias + zero, zero, zero
         w = 2.0 * math.pi * self.frequency
-        sin, cos = np.sin(w * t), np.cos(w * t)
+        sin, cos = (math.sin(w * t), math.cos(w * t)) if scalar else (np.sin(w * t), np.cos(w * t))
         if law == "square":
             k = self.sharpness
             u = k * sin
@@ -226,14 +231,13 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     ``y`` are broadcast.
     """
     omega, v1, theta = y[0], y[1], y[2]
-    psi, psi_rate, z = y[5], y[6], y[7]
+    psi_rate, z = y[6], y[7]
     _, rate, acc = actuation.time_law(t)
     zero = 0.0 * omega
     if actuation.feedback:
         e = heading_error(actuation, theta, y[3], y[4], target)
-        u = -(actuation.kp * e + actuation.ki * z)
-        w = actuation.servo
-        psi_acc = w * w * (u - psi) - 2.0 * w * psi_rate
+        command = -(actuation.kp * e + actuation.ki * z)
+        psi_acc = actuation.servo * (command - psi_rate)
     else:
         e = psi_acc = zero
     acc = acc + psi_acc
@@ -248,6 +252,19 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     return np.array([d_omega, d_v1, omega, v1 * np.cos(theta), v1 * np.sin(theta),
                      psi_rate + zero, psi_acc + zero, e + zero, power + zero,
                      drag.power(omega, v1)])  # fmt: skip
+
+
+def actuated_jacobian(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag):
+    """The 2x2 Jacobian of ``(omega', v1')`` of :func:`actuated_rhs` in ``(omega, v1)``, for
+    a law of time (a feedback law adds the rotor's states)."""
+    omega, v1 = y[0], y[1]
+    dq_omega = -(drag.c_omega + 2.0 * drag.c_omega2 * abs(omega))
+    dq_v = -(drag.c_v + 2.0 * drag.c_v2 * abs(v1))
+    s = L1 * omega + Z * v1 + rho_alpha
+    a, b = L2 * omega - M * v1, J * omega - L2 * v1
+    D = J * M - L2 * L2
+    return np.array([[L1 * a + s * L2 + M * dq_omega, Z * a - s * M + L2 * dq_v],
+                     [L1 * b + s * J + L2 * dq_omega, Z * b - s * L2 + J * dq_v]]) / D  # fmt: skip
 
 
 def heading_error(actuation: Actuation, theta, x, y, target=None):

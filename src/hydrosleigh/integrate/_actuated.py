@@ -56,9 +56,10 @@ def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuati
     while True:
         target = targets[i]
         args = (*sleigh.reduced_args, actuation, drag, target)
+        last = i == len(targets) - 1
         fns = list(events)
-        if target is not None and i < len(targets) - 1:
-            fns.append(_arrival(target, actuation.radius))
+        if target is not None:  # the last is the target to the end: its arrival is noted
+            fns.append(_arrival(target, actuation.radius, terminal=not last))
         times = None if t_eval is None else t_eval[(t_eval - start) * (t1 - t0) >= 0]
         if times is not None and i > 0:
             times = times[times != start]
@@ -70,8 +71,10 @@ def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuati
             name = getattr(fn, "__name__", "event")
             if name != "waypoint":
                 found[name] = np.concatenate([found.get(name, np.empty(0)), te])
-        reached = target is not None and len(fns) > len(events) and len(sol.t_events[-1])
-        if sol.status != 1 or not reached:
+        reached = target is not None and len(sol.t_events[-1]) > 0
+        if reached and last:
+            arrivals.append(float(sol.t_events[-1][0]))
+        if sol.status != 1 or not reached or last:
             break
         arrivals.append(float(sol.t_events[-1][0]))
         start, y0, i = arrivals[-1], sol.y_events[-1][0], i + 1
@@ -115,11 +118,11 @@ def _series(sleigh, actuation, drag, t, rows, aims, targets) -> dict:
     }
 
 
-def _arrival(target, radius: float):
+def _arrival(target, radius: float, terminal: bool):
     def waypoint(t, y):
         return np.hypot(y[3] - target[0], y[4] - target[1]) - radius
 
-    waypoint.terminal, waypoint.direction = True, -1.0
+    waypoint.terminal, waypoint.direction = terminal, -1.0
     return waypoint
 
 

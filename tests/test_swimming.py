@@ -1,0 +1,139 @@
+"""Swimming: limit cycles by shooting, their Floquet rates, the dry sleigh against its
+published equations, the small-amplitude approximation, heading control and waypoints."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from hydrosleigh import Sleigh, simulate
+from hydrosleigh.analysis.swimming import CycleNotFoundError, limit_cycle, small_amplitude
+from hydrosleigh.dynamics import Actuation, Drag
+
+GAIT = Actuation(rotor_inertia=0.3, law="sine", amplitude=1.0, frequency=0.5)
+DRAG = Drag(0.3, 0.8)
+
+
+@pytest.fixture(scope="module")
+def cycle():
+    from conftest import REFERENCE
+
+    return Sleigh(**REFERENCE), limit_cycle(Sleigh(**REFERENCE), GAIT, DRAG)
+
+
+def _period_samples(sleigh, state, periods, actuation=GAIT, drag=DRAG):
+    T = actuation.period
+    times = np.arange(periods + 1) * T
+    run = simulate(sleigh, (*state, 0.0, 0.0, 0.0), (0.0, periods * T), actuation=actuation,
+                   drag=drag, t_eval=times, rtol=1e-12, atol=1e-14)  # fmt: skip
+    return np.vstack([run.omega, run.v1]), run
+
+
+def test_orbit_is_periodic(cycle):
+    sleigh, orbit = cycle
+    rows, run = _period_samples(sleigh, orbit.state, 1)
+    assert np.max(np.abs(rows[:, 1] - rows[:, 0])) <= 1e-10
+    assert orbit.residual <= 1e-10
+    # its means, from the plain run over the period
+    assert run.theta[-1] == pytest.approx(orbit.heading_drift, abs=1e-10)
+    assert (run.x[-1], run.y[-1]) == pytest.approx(tuple(orbit.displacement), abs=1e-10)
+    assert orbit.mean_power == pytest.approx(run.extra["actuator_work"][-1] / 2.0, rel=1e-9)
+    assert orbit.mean_dissipation == pytest.approx(orbit.mean_power, rel=1e-8)
+    assert orbit.cost_of_transport == pytest.approx(
+        orbit.mean_power * orbit.period / np.hypot(run.x[-1], run.y[-1]), rel=1e-9
+    )
+
+
+def test_perturbed_start_converges_at_the_floquet_rate(cycle):
+    sleigh, orbit = cycle
+    rate = float(np.max(np.abs(orbit.multipliers)))
+    assert rate < 1.0
+    rows, _ = _period_samples(sleigh, orbit.state + np.array([2e-3, -1e-3]), 16)
+    gaps = np.linalg.norm(rows - orbit.state[:, None], axis=0)
+    measured = (gaps[16] / gaps[6]) ** (1 / 10)
+    assert measured == pytest.approx(rate, rel=0.05)
+    # the deviation is the monodromy's image, period by period
+    deviation = rows[:, 1] - orbit.state
+    np.testing.assert_allclose(deviation, orbit.monodromy @ np.array([2e-3, -1e-3]), atol=2e-5)
+
+
+def test_dry_sleigh_against_its_published_equations():
+    """Fedonyuk and Tallapragada (2018): mass m, centre of mass at a along the fin from the
+    contact point, inertia I_c about it, a rotor J_r: ``m (u' - a w^2) = -c_u u``,
+    ``(I_c + m a^2 + J_r) w' + m a u w = -c_w w - J_r phi''``."""
+    m, a, Ic, Jr, cu, cw = 1.0, 0.4, 0.2, 0.1, 0.8, 0.3
+    amp, f = 1.5, 0.7
+    Jt = Ic + m * a * a + Jr
+    dry = Sleigh(J=Jt, M=m, L1=m * a, L2=0.0, Z=0.0, rho=1.0, alpha=0.0)
+    gait = Actuation(rotor_inertia=Jr, law="sine", amplitude=amp, frequency=f)
+    orbit = limit_cycle(dry, gait, Drag(cw, cu))
+    W = 2 * math.pi * f
+
+    def published(t, y):
+        u, w = y[0], y[1]
+        acc = -amp * W * W * math.sin(W * t)
+        return [a * w * w - cu * u / m, (-m * a * u * w - cw * w - Jr * acc) / Jt, u]
+
+    periods = 60
+    sol = solve_ivp(published, (0, periods / f), [0.0, 0.0, 0.0], method="DOP853",
+                    rtol=1e-12, atol=1e-14, t_eval=[(periods - 1) / f, periods / f])  # fmt: skip
+    np.testing.assert_allclose(sol.y[1::-1, -1], orbit.state, atol=1e-9)
+    assert (sol.y[2, -1] - sol.y[2, 0]) * f == pytest.approx(orbit.mean_v1, rel=1e-8)
+    assert orbit.heading_drift == pytest.approx(0.0, abs=1e-10)  # symmetric, no fluid
+    assert orbit.mean_speed > 0.0
+
+
+def test_small_amplitude_to_its_order(cycle):
+    sleigh, _ = cycle
+    errors = []
+    for amp in (0.2, 0.1):
+        gait = Actuation(rotor_inertia=0.3, law="sine", amplitude=amp, frequency=0.5)
+        orbit, approx = limit_cycle(sleigh, gait, DRAG), small_amplitude(sleigh, gait, DRAG)
+        got = np.array([orbit.mean_turning_rate, orbit.mean_v1, orbit.mean_power])
+        want = np.array([*approx["mean"], approx["mean_power"]])
+        assert np.all(np.abs(got - want) <= 2e-3 * np.abs(want) + 1e-13)
+        errors.append(np.abs(got - want))
+    ratio = errors[0] / errors[1]  # O(a^4): halving a divides the error by 16
+    assert np.all((ratio > 11.0) & (ratio < 23.0)), ratio
+
+
+def test_search_that_does_not_converge(cycle):
+    sleigh, _ = cycle
+    with pytest.raises(CycleNotFoundError, match="residual") as info:
+        limit_cycle(sleigh, GAIT, DRAG, guess=(3.0, -2.0), settle=0, max_iterations=1)
+    assert info.value.residual > 1e-10
+    with pytest.raises(ValueError, match="periodic law"):
+        limit_cycle(sleigh, Actuation(rotor_inertia=0.1, law="feedback-heading"), DRAG)
+
+
+def _heading_run(sleigh, kp, ki):
+    law = Actuation(rotor_inertia=0.3, law="feedback-heading", heading=1.0, kp=kp, ki=ki)
+    return simulate(sleigh, (0, 0, 0, 0, 0), (0, 40), actuation=law, drag=DRAG, rtol=1e-9,
+                    atol=1e-12, t_eval=np.linspace(0, 40, 81))  # fmt: skip
+
+
+def test_heading_control(cycle):
+    """PI on the rotor's rate reaches 1 rad within 1e-3 by t = 30; P alone stops short."""
+    sleigh, _ = cycle
+    pi = _heading_run(sleigh, 10.0, 3.0)
+    assert np.all(np.abs(pi.theta[pi.t >= 30] - 1.0) < 1e-3)
+    p = _heading_run(sleigh, 10.0, 0.0)
+    assert 0.1 < 1.0 - p.theta[-1] < 0.5
+
+
+def test_waypoints_in_order(cycle):
+    sleigh, _ = cycle
+    points = [(3.0, 0.0), (3.0, 3.0), (0.0, 3.0)]
+    law = Actuation(rotor_inertia=0.3, law="waypoints", waypoints=points, radius=0.3, kp=10.0,
+                    ki=3.0, thrust=0.1)  # fmt: skip
+    run = simulate(sleigh, (0, 0, 0, 0, 0), (0, 80), actuation=law, drag=DRAG, rtol=1e-9,
+                   atol=1e-12)  # fmt: skip
+    arrivals = run.events["waypoint"]
+    assert len(arrivals) == 3 and np.all(np.diff(arrivals) > 0)
+    at = run.evaluate(arrivals)
+    distances = np.hypot(at[3] - np.array(points)[:, 0], at[4] - np.array(points)[:, 1])
+    np.testing.assert_allclose(distances, 0.3, atol=1e-6)
+    assert np.all(np.diff(run.t) > 0)  # the segments joined without repeated times
