@@ -23,6 +23,7 @@ from hydrosleigh.cli import ensemble as ensemble_commands
 from hydrosleigh.cli import figures as figure_commands
 from hydrosleigh.cli import fluid as fluid_commands
 from hydrosleigh.cli import sweep as sweep_commands
+from hydrosleigh.cli import swim as swim_commands
 from hydrosleigh.cli._common import (
     OneLineErrors,
     can_encode,
@@ -207,3 +208,4 @@ ensemble_commands.register(app)
 figure_commands.register(app)
 fluid_commands.register(app)
 sweep_commands.register(app)
+swim_commands.register(app)

@@ -24,6 +24,7 @@ import numpy as np
 import scipy
 
 from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.actuation import Actuation, Drag, read_samples
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
 from hydrosleigh.integrate import (
     DEFAULT_MAX_SAMPLES,
@@ -123,6 +124,8 @@ class Config:
     body: Body | None = None
     flow: PotentialFlow | None = None
     notes: tuple[str, ...] = ()
+    actuation: Actuation | None = None
+    drag: Drag | None = None
 
     def __post_init__(self) -> None:
         for name, kind in (("sleigh", Sleigh), ("initial", State), ("run", RunSettings)):
@@ -167,6 +170,8 @@ class Config:
             max_steps=max_steps,
             max_samples=max_samples,
             progress=progress,
+            actuation=self.actuation,
+            drag=self.drag,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -195,7 +200,21 @@ class Config:
             "run": dataclasses.asdict(self.run),
             "body": body,
             "notes": list(self.notes),
+            **{name: _plain(getattr(self, name)) for name in ("actuation", "drag")
+               if getattr(self, name) is not None},
         }  # fmt: skip
+
+
+def _plain(terms) -> dict[str, Any]:
+    """The init fields of an :class:`Actuation` or :class:`Drag` as plain data."""
+    out = {}
+    for f in dataclasses.fields(terms):
+        value = getattr(terms, f.name)
+        if f.init and value is not None:
+            if isinstance(value, np.ndarray):
+                value = value.tolist()
+            out[f.name] = getattr(value, "__name__", repr(value)) if callable(value) else value
+    return out
 
 
 def _text(name: str, value) -> str:
@@ -323,6 +342,15 @@ _RUN: _Schema = {
     "rtol": (check.positive, False),
     "atol": (check.positive, False),
 }
+_ACTUATION: _Schema = {
+    "law": (_text, False),
+    "samples": (_text, False),
+    "waypoints": (_rows, False),
+    **{k: (check.real, False) for k in ("rotor_inertia", "amplitude", "frequency", "bias",
+                                        "sharpness", "heading", "kp", "ki", "servo", "radius",
+                                        "thrust")},
+}  # fmt: skip
+_DRAG: _Schema = {k: (check.real, False) for k in ("c_omega", "c_v", "c_omega2", "c_v2")}
 _TABLES = {
     "sleigh": _SLEIGH,
     "body": _BODY,
@@ -330,6 +358,8 @@ _TABLES = {
     "fluid": _FLUID,
     "initial": _INITIAL,
     "run": _RUN,
+    "actuation": _ACTUATION,
+    "drag": _DRAG,
 }
 
 
@@ -465,17 +495,39 @@ def load_config_document(
                               "Kutta condition's for the initial velocity")  # fmt: skip
         initial = State(0.0, 0.0)
     run = RunSettings(**_table(doc, "run"))
+    base = None if base is None else Path(base)
+    terms = _terms(doc, base)
     if "sleigh" in doc:
         for name in ("fin", "fluid"):
             if name in doc:
                 raise ConfigError(f"[{name}] goes with [body], not with [sleigh]")
         sleigh = _build("sleigh", Sleigh, **_table(doc, "sleigh"))
-        return Config(sleigh=sleigh, initial=initial, run=run)
+        return Config(sleigh=sleigh, initial=initial, run=run, **terms)
     for name in ("fin", "fluid"):
         if name not in doc:
             raise ConfigError(f"missing table [{name}]: [body] needs [fin] and [fluid]")
-    body, flow, sleigh, notes = _body_sleigh(doc, initial, None if base is None else Path(base))
-    return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes)
+    body, flow, sleigh, notes = _body_sleigh(doc, initial, base)
+    return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes,
+                  **terms)  # fmt: skip
+
+
+def _terms(doc: dict, base: Path | None) -> dict[str, Any]:
+    """``actuation`` and ``drag`` of the tables ``[actuation]`` and ``[drag]`` (if given);
+    ``[actuation] samples`` is a CSV file of ``t, phi`` relative to the configuration."""
+    terms = {}
+    if "actuation" in doc:
+        table = _table(doc, "actuation")
+        if "samples" in table:
+            path = Path(table["samples"]) if base is None else base / table["samples"]
+            try:
+                check.regular_file("[actuation] samples", path, MAX_POINTS_BYTES)
+                table["samples"] = read_samples(path)
+            except (OSError, ValueError) as exc:
+                raise ConfigError(f"[actuation] samples {path}: {exc}") from None
+        terms["actuation"] = _build("actuation", Actuation, **table)
+    if "drag" in doc:
+        terms["drag"] = _build("drag", Drag, **_table(doc, "drag"))
+    return terms
 
 
 def _parse(text: str) -> dict:
@@ -512,7 +564,10 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
         ``mass, inertia`` and optionally ``centre_of_mass``) with ``[fin]`` (``contact,
         angle``) and ``[fluid]`` (``rho, kappa``); then ``[initial]`` (``omega, v1`` and
         optionally ``theta, x, y, v2``) and optionally ``[run]`` (``t_final, samples, rtol,
-        atol``). :data:`EXAMPLE` is a complete file.
+        atol``), ``[actuation]`` (the keys of
+        :class:`~hydrosleigh.dynamics.actuation.Actuation`; ``samples`` a CSV file of
+        ``t, phi``) and ``[drag]`` (``c_omega, c_v, c_omega2, c_v2``). :data:`EXAMPLE` is a
+        complete file.
 
     Returns
     -------
@@ -553,20 +608,26 @@ def run_summary(
     infinite), the initial energy and the largest relative energy drift
     ``max |H(t) - H(0)| / H(0)`` (``None`` if ``H(0) = 0``), the solver's statistics with the
     tolerances it used, the versions of the packages that produced them, and ``notes``: the
-    trajectory's (e.g. a raised ``rtol``, numerical warnings of the solver) and ``notes``.
+    trajectory's (e.g. a raised ``rtol``, numerical warnings of the solver) and ``notes``;
+    for a run with ``[actuation]`` or ``[drag]``, ``energy_balance``
+    (:func:`~hydrosleigh.analysis.swimming.energy_balance`).
     """
     from hydrosleigh import __version__
+    from hydrosleigh.analysis.swimming import energy_balance
 
     s = config.sleigh
     energy = trajectory.energy
     h_initial = float(energy[0])
     drift = float(np.max(np.abs(energy - h_initial))) / h_initial if h_initial > 0 else None
     stats = dict(trajectory.stats)
+    forced = "energy_residual" in trajectory.extra  # an actuated or dissipative run
+    balance = {"energy_balance": energy_balance(trajectory)} if forced else {}
     all_notes = [*stats.pop("notes", ()), *notes]
     return {
         "parameters": config.to_dict(),
         "derived": {name: getattr(s, name) for name in ("D", "E", "h0", "h1", "h2")},
         "energy": {"initial": h_initial, "max_relative_drift": drift},
+        **balance,
         "integrator": {
             "system": trajectory.system,
             "method": trajectory.method,
