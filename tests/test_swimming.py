@@ -10,7 +10,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hydrosleigh import Sleigh, simulate
-from hydrosleigh.analysis.swimming import CycleNotFoundError, limit_cycle, small_amplitude
+from hydrosleigh.analysis.swimming import (
+    CycleNotFoundError,
+    gait_sweep,
+    limit_cycle,
+    small_amplitude,
+)
 from hydrosleigh.dynamics import Actuation, Drag
 
 GAIT = Actuation(rotor_inertia=0.3, law="sine", amplitude=1.0, frequency=0.5)
@@ -137,3 +142,16 @@ def test_waypoints_in_order(cycle):
     distances = np.hypot(at[3] - np.array(points)[:, 0], at[4] - np.array(points)[:, 1])
     np.testing.assert_allclose(distances, 0.3, atol=1e-6)
     assert np.all(np.diff(run.t) > 0)  # the segments joined without repeated times
+
+
+def test_gait_sweep_is_the_cycles_one_by_one(cycle):
+    sleigh, _ = cycle
+    amps, freqs = np.array([0.5, 1.0]), np.array([0.4, 0.5])
+    sweep = gait_sweep(sleigh, GAIT, DRAG, amplitude=amps, frequency=freqs)
+    assert sweep["mean_speed"].shape == (2, 2)
+    for i, f in enumerate(freqs):
+        for j, a in enumerate(amps):
+            gait = Actuation(rotor_inertia=0.3, law="sine", amplitude=a, frequency=f)
+            alone = limit_cycle(sleigh, gait, DRAG)
+            assert sweep["mean_speed"][i, j] == pytest.approx(alone.mean_speed, rel=1e-8)
+            assert sweep["mean_power"][i, j] == pytest.approx(alone.mean_power, rel=1e-8)

@@ -3,6 +3,7 @@ shooting, its Floquet multipliers and its means (speed, turning, power, cost of 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -20,6 +21,7 @@ __all__ = [
     "CycleNotFoundError",
     "LimitCycle",
     "energy_balance",
+    "gait_sweep",
     "limit_cycle",
     "small_amplitude",
 ]
@@ -173,6 +175,47 @@ def limit_cycle(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, 
         mean_dissipation=dissipated / period,
         cost_of_transport=work / distance if distance > 0.0 else math.inf,
     )  # fmt: skip
+
+
+def gait_sweep(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *,
+               amplitude=None, frequency=None, **options) -> dict[str, np.ndarray]:
+    """The limit cycles of the gaits ``amplitude x frequency`` (``actuation``'s other keys
+    as given), each from its neighbour's state (one period less to settle).
+
+    Parameters
+    ----------
+    amplitude, frequency
+        1-D arrays (default: ``actuation``'s value alone).
+    options
+        Of :func:`limit_cycle` (``tol``, ``rtol``, ...).
+
+    Returns
+    -------
+    dict
+        ``amplitude``, ``frequency`` and arrays of shape ``(len(frequency), len(amplitude))``:
+        ``mean_speed``, ``mean_power``, ``cost_of_transport``, ``mean_turning_rate`` and
+        ``multiplier`` (the largest modulus).
+    """
+    amps = np.atleast_1d(check.reals("amplitude", [actuation.amplitude] if amplitude is None
+                                     else amplitude))  # fmt: skip
+    freqs = np.atleast_1d(check.reals("frequency", [actuation.frequency] if frequency is None
+                                      else frequency))  # fmt: skip
+    names = ("mean_speed", "mean_power", "cost_of_transport", "mean_turning_rate", "multiplier")
+    out = {name: np.empty((freqs.size, amps.size)) for name in names}
+    for i, f in enumerate(freqs):
+        guess = None
+        for j, a in enumerate(amps):
+            gait = dataclasses.replace(actuation, amplitude=float(a), frequency=float(f))
+            try:
+                cycle = limit_cycle(sleigh, gait, drag, guess=guess, settle=2 if guess is None else 0,
+                                    **options)  # fmt: skip
+            except CycleNotFoundError:  # the neighbour's state was too far: settle first
+                cycle = limit_cycle(sleigh, gait, drag, **options)
+            guess = cycle.state
+            for name in names[:-1]:
+                out[name][i, j] = getattr(cycle, name)
+            out["multiplier"][i, j] = np.max(np.abs(cycle.multipliers))
+    return {"amplitude": amps, "frequency": freqs, **out}
 
 
 def _variational(t, y, *args):

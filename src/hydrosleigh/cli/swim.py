@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -73,7 +72,7 @@ def swim_record(cfg, sweep: int, max_iterations: int = 20) -> tuple[dict[str, An
     """The limit cycle of ``cfg``'s gait (at most ``max_iterations`` Newton steps) and, with
     ``sweep > 0``, its means over ``sweep`` amplitudes and frequencies (the others as given);
     and the cycle itself."""
-    from hydrosleigh.analysis.swimming import limit_cycle
+    from hydrosleigh.analysis.swimming import gait_sweep, limit_cycle
     from hydrosleigh.io import ConfigError
 
     if cfg.actuation is None:
@@ -98,13 +97,10 @@ def swim_record(cfg, sweep: int, max_iterations: int = 20) -> tuple[dict[str, An
         scales = np.linspace(*SCALES, sweep)
         record["sweep"] = {"scales": scales.tolist()}
         for name in ("amplitude", "frequency"):
-            runs = [limit_cycle(cfg.sleigh, dataclasses.replace(
-                cfg.actuation, **{name: scale * getattr(cfg.actuation, name)}), cfg.drag,
-                **options) for scale in scales]  # fmt: skip
-            record["sweep"][name] = {
-                "values": (scales * getattr(cfg.actuation, name)).tolist(),
-                "mean_speed": [c.mean_speed for c in runs],
-                "mean_power": [c.mean_power for c in runs],
+            values = scales * getattr(cfg.actuation, name)
+            means = gait_sweep(cfg.sleigh, cfg.actuation, cfg.drag, **{name: values}, **options)
+            record["sweep"][name] = {"values": values.tolist()} | {
+                key: means[key].ravel().tolist() for key in ("mean_speed", "mean_power")
             }
     return record, cycle
 
