@@ -32,6 +32,7 @@ CASES = [  # (name, script arguments, numba threads or None)
     ("planar", ["bench_planar.py"], None),
     ("flow", ["bench_flow.py"], None),
     ("sweep", ["bench_sweep.py"], None),
+    ("swim", ["bench_swim.py"], None),
     ("one", ["bench_ensemble.py", "one"], 1),
     ("near", ["bench_ensemble.py", "near"], 1),
     *[("ensemble", ["bench_ensemble.py", "ensemble"], k) for k in (1, 2)],

@@ -193,22 +193,23 @@ def gait_sweep(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *
     -------
     dict
         ``amplitude``, ``frequency`` and arrays of shape ``(len(frequency), len(amplitude))``:
-        ``mean_speed``, ``mean_power``, ``cost_of_transport``, ``mean_turning_rate`` and
-        ``multiplier`` (the largest modulus).
+        ``mean_speed``, ``mean_v1``, ``mean_power``, ``cost_of_transport``,
+        ``mean_turning_rate`` and ``multiplier`` (the largest modulus).
     """
     amps = np.atleast_1d(check.reals("amplitude", [actuation.amplitude] if amplitude is None
                                      else amplitude))  # fmt: skip
     freqs = np.atleast_1d(check.reals("frequency", [actuation.frequency] if frequency is None
                                       else frequency))  # fmt: skip
-    names = ("mean_speed", "mean_power", "cost_of_transport", "mean_turning_rate", "multiplier")
+    names = ("mean_speed", "mean_v1", "mean_power", "cost_of_transport", "mean_turning_rate",
+             "multiplier")
     out = {name: np.empty((freqs.size, amps.size)) for name in names}
     for i, f in enumerate(freqs):
         guess = None
         for j, a in enumerate(amps):
             gait = dataclasses.replace(actuation, amplitude=float(a), frequency=float(f))
             try:
-                cycle = limit_cycle(sleigh, gait, drag, guess=guess, settle=2 if guess is None else 0,
-                                    **options)  # fmt: skip
+                settle = 2 if guess is None else 0
+                cycle = limit_cycle(sleigh, gait, drag, guess=guess, settle=settle, **options)
             except CycleNotFoundError:  # the neighbour's state was too far: settle first
                 cycle = limit_cycle(sleigh, gait, drag, **options)
             guess = cycle.state
