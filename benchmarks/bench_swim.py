@@ -9,9 +9,10 @@ swim``). Cases, on the reference sleigh with a rotor ``J_r = 0.3`` and drag
 ``gaits``  a sweep of amplitude x frequency (10 x 10; 4 x 4 with --quick) by
            :func:`gait_sweep` against the plain way: ``solve_ivp`` (DOP853, rtol 1e-10) on the
            forced equations written out here, 40 periods from rest and the means over the
-           41st. Prints the time per gait of both, their ratio, and the largest relative
-           difference of the mean speed ``int v1 dt / T`` and the mean power, with the
-           plain way's convergence bound ``|lambda|^40``.
+           41st. Prints the time per gait of both, their ratio, and the largest difference
+           of the mean ``int v1 dt / T`` (over the largest of it: it changes sign) and the
+           relative one of the mean power, with the plain way's convergence bound
+           ``|lambda|^40``.
 """
 
 from __future__ import annotations
@@ -79,12 +80,13 @@ def gaits_case(n: int) -> None:
     t0 = time.perf_counter()
     base = np.array([[plain(a, f) for a in amps] for f in freqs])
     theirs = (time.perf_counter() - t0) / n**2
-    dv = np.max(np.abs(sweep["mean_v1"] - base[..., 0]) / np.abs(base[..., 0]))
+    dv = np.max(np.abs(sweep["mean_v1"] - base[..., 0])) / np.max(np.abs(base[..., 0]))
     dp = np.max(np.abs(sweep["mean_power"] - base[..., 1]) / np.abs(base[..., 1]))
     bound = np.max(sweep["multiplier"]) ** PERIODS
     print(f"gait sweep {n} x {n}: shooting {ours * 1e3:.0f} ms a gait, plain solve_ivp "
           f"({PERIODS} periods + 1) {theirs * 1e3:.0f} ms a gait: ratio {theirs / ours:.2f}")
-    print(f"  largest relative difference: mean v1 {dv:.2g}, mean power {dp:.2g}; plain's "
+    print(f"  largest difference: mean v1 {dv:.2g} of its largest, mean power {dp:.2g} "
+          f"relative; plain's "
           f"convergence bound max|lambda|^{PERIODS} = {bound:.2g}")
     print(f"  a 100 x 100 sweep at this rate: {ours * 1e4:.0f} s on one core")
     best = np.unravel_index(np.argmin(sweep["cost_of_transport"]), sweep["mean_speed"].shape)

@@ -33,7 +33,8 @@ def test_no_terms_give_todays_trajectory(reference_sleigh):
         assert np.all(run.extra["actuator_power"] == 0.0)
 
 
-@pytest.mark.parametrize("drag", [Drag(0.3, 0.8), Drag(0.0, 0.5, c_omega2=0.2, c_v2=0.4)])
+@pytest.mark.parametrize("drag", [Drag(0.3, 0.8), Drag(0.0, 0.5, c_omega2=0.2, c_v2=0.4,
+                                                       c_rotor=0.5)])  # fmt: skip
 def test_drag_alone_dissipates_the_energy(reference_sleigh, drag):
     run = simulate(reference_sleigh, START, (0.0, 40.0), drag=drag)
     balance = energy_balance(run)
@@ -66,7 +67,7 @@ def _samples(n: int = 16, period: float = 2.0) -> np.ndarray:
 )
 def test_actuated_balance_closes_over_100_periods(reference_sleigh, actuation):
     run = simulate(reference_sleigh, START, (0.0, 100 * 2.0), actuation=actuation,
-                   drag=Drag(0.3, 0.8, c_v2=0.1), rtol=1e-11, atol=1e-13)  # fmt: skip
+                   drag=Drag(0.3, 0.8, c_v2=0.1, c_rotor=0.05), rtol=1e-11, atol=1e-13)  # fmt: skip
     balance = energy_balance(run)
     assert balance["max_relative_residual"] <= 1e-9
     assert balance["dissipated_energy"] > np.max(run.extra["energy"])  # it is driven
@@ -110,7 +111,7 @@ def _derived_rhs():
     (E:Kirchhoff_1_2D_circulation) for the impulses of ``T = xi^T I xi / 2 + J_r omega phi' +
     J_r phi'^2 / 2``, the fin's multiplier on ``p2`` and the generalized forces."""
     J, M, L1, L2, Z, N, rho, al, be, ka, jr = sp.symbols("J M L1 L2 Z N rho alpha beta kappa J_r")
-    cw, cv, cw2, cv2, F = sp.symbols("c_omega c_v c_omega2 c_v2 F")
+    cw, cv, cw2, cv2, cr, F = sp.symbols("c_omega c_v c_omega2 c_v2 c_rotor F")
     w, v1, v2, rate, acc = sp.symbols("omega v1 v2 phidot phiddot")
     dw, dv1, lam = sp.symbols("domega dv1 lambda")
     inertia = sp.Matrix([[J, -L2, L1], [-L2, M, Z], [L1, Z, N]])
@@ -128,12 +129,13 @@ def _derived_rhs():
     dmu = sp.Matrix([sum(sp.diff(m, q) * r for q, r in rates.items()) for m in mu])
     eqs = (dmu - forces).subs(v2, 0)
     sol = sp.solve(list(eqs), [dw, dv1, lam], dict=True)[0]
-    tau = jr * (sol[dw] + acc)  # the rotor: d/dt dT/dphi' = tau
+    tau = jr * (sol[dw] + acc) + cr * rate  # the rotor: d/dt dT/dphi' = tau - c_rotor phi'
     dT = sum(sp.diff(T, q) * r for q, r in rates.items()).subs(v2, 0).subs(sol)
-    balance = sp.simplify(dT - (tau * rate + F * v1 - (-q_w * w - (q_v - F) * v1)))
+    dissipated = -q_w * w - (q_v - F) * v1 + cr * rate**2
+    balance = sp.simplify(dT - (tau * rate + F * v1 - dissipated))
     assert balance == 0  # dT/dt = tau phi' + F v1 - P_d, exactly
-    names = (J, M, L1, L2, Z, N, rho, al, jr, cw, cv, cw2, cv2, F, w, v1, rate, acc)
-    return sp.lambdify(names, [sol[dw], sol[dv1]], "math")
+    names = (J, M, L1, L2, Z, N, rho, al, jr, cw, cv, cw2, cv2, cr, F, w, v1, rate, acc)
+    return sp.lambdify(names, [sol[dw], sol[dv1], tau * rate + F * v1, dissipated], "math")
 
 
 @given(st.integers(0, 2**32 - 1))
@@ -142,15 +144,15 @@ def test_equations_derived_with_sympy(seed):
     rng = np.random.default_rng(seed)
     J, M, N = rng.uniform(1.5, 3.0, 3)
     L1, L2, Z, rho_alpha = rng.uniform(-0.5, 0.5, 4)
-    jr, cw, cv, cw2, cv2 = rng.uniform(0.0, 0.5, 5)
+    jr, cw, cv, cw2, cv2, cr = rng.uniform(0.0, 0.5, 6)
     F, w, v1, rate, acc = rng.uniform(-1.0, 1.0, 5)
     law = Actuation(rotor_inertia=jr, law=lambda t: (0.0, rate, acc), thrust=F)
     y = np.array([w, v1, 0.4, 0.0, 0.0, 0, 0, 0, 0, 0.0])
-    got = actuated_rhs(0.0, y, J, M, L1, L2, Z, rho_alpha, law, Drag(cw, cv, cw2, cv2))
-    want = derived(J, M, L1, L2, Z, N, 1.0, rho_alpha, jr, cw, cv, cw2, cv2, F, w, v1, rate, acc)
-    np.testing.assert_allclose(got[:2], want, rtol=1e-12, atol=1e-14)
-    tau = jr * (got[0] + acc)
-    assert got[8] == pytest.approx(tau * rate + F * v1, rel=1e-12, abs=1e-15)
+    got = actuated_rhs(0.0, y, J, M, L1, L2, Z, rho_alpha, law, Drag(cw, cv, cw2, cv2, cr))
+    want = derived(J, M, L1, L2, Z, N, 1.0, rho_alpha, jr, cw, cv, cw2, cv2, cr, F, w, v1,
+                   rate, acc)  # fmt: skip
+    # omega', v1', the actuator's power and the dissipated power
+    np.testing.assert_allclose(got[[0, 1, 8, 9]], want, rtol=1e-12, atol=1e-14)
 
 
 def test_rotor_inertia_bounded_by_the_body(reference_sleigh):
@@ -172,7 +174,7 @@ def test_negative_actuation_parameters(value, name):
         Actuation(**{name: value})
 
 
-@given(negative, st.sampled_from(["c_omega", "c_v", "c_omega2", "c_v2"]))
+@given(negative, st.sampled_from(["c_omega", "c_v", "c_omega2", "c_v2", "c_rotor"]))
 def test_negative_drag(value, name):
     with pytest.raises(ValueError, match=name):
         Drag(**{name: value})

@@ -243,7 +243,8 @@ def small_amplitude(sleigh: Sleigh, actuation: Actuation, drag: Drag) -> dict:
     -------
     dict
         ``Y`` (the first-order amplitudes), ``mean`` (of ``(omega, v1)``, order ``a^2``) and
-        ``mean_power`` (the mean dissipated power, order ``a^2``).
+        ``mean_power`` (the mean dissipated power, the bearing's ``c_rotor (a W)^2 / 2``
+        with it, order ``a^2``).
     """
     actuation, drag = check_actuation(as_sleigh(sleigh), actuation, drag)
     if actuation.law != "sine" or actuation.thrust != 0.0 or drag.c_omega2 or drag.c_v2:
@@ -258,5 +259,7 @@ def small_amplitude(sleigh: Sleigh, actuation: Actuation, drag: Drag) -> dict:
     Y = np.linalg.solve(1j * w * np.eye(2) - L, 1j * actuation.amplitude * w * w * g)
     m = 0.5 * np.real((L1 * Y[0] + Z * Y[1]) * np.conj(Y))
     mean = -np.linalg.solve(L, A @ m) / D
-    power = 0.5 * (drag.c_omega * abs(Y[0]) ** 2 + drag.c_v * abs(Y[1]) ** 2)
+    rotor = actuation.amplitude * w
+    power = 0.5 * (drag.c_omega * abs(Y[0]) ** 2 + drag.c_v * abs(Y[1]) ** 2
+                   + drag.c_rotor * rotor * rotor)  # fmt: skip
     return {"Y": Y, "mean": mean, "mean_power": power}

@@ -13,8 +13,9 @@ thrust ``F``), the reduced equations are
           \\end{pmatrix}, \\qquad s = L_1\\omega + Z v_1 + \\rho\\alpha,
 
 the fin's constraint ``v2 = 0`` kept exactly, and the energy balance is
-``dT/dt = tau phi' + F v1 - P_d`` with the motor torque ``tau = J_r (omega' + phi'')`` and
-the dissipated power ``P_d = -Q_omega omega - (Q_v - F) v1 >= 0``.
+``dT/dt = tau phi' + F v1 - P_d`` with the motor torque ``tau = J_r (omega' + phi'') +
+c_rotor phi'`` and the dissipated power ``P_d = -Q_omega omega - (Q_v - F) v1 +
+c_rotor phi'^2 >= 0`` (``c_rotor``: the bearing, :class:`Drag`).
 
 The state of :func:`actuated_rhs` is ``(omega, v1, theta, x, y, psi, psi', z, W, Q)``:
 the sleigh's, the part ``psi`` of the rotor's angle that a feedback law drives, the
@@ -60,19 +61,22 @@ def _nonnegative(name: str, value) -> float:
 
 @dataclass(frozen=True)
 class Drag:
-    """Viscous drag in the directions the fin allows.
+    """Viscous drag in the directions the fin allows, and the rotor's bearing friction.
 
     The torque is ``-(c_omega omega + c_omega2 omega |omega|)`` and the force along the fin
-    ``-(c_v v1 + c_v2 v1 |v1|)``; every coefficient is ``>= 0``.
+    ``-(c_v v1 + c_v2 v1 |v1|)``. The bearing's torque ``-c_rotor phi'`` on the rotor (its
+    reaction on the body: internal, the motion is unchanged) is the motor's to overcome: it
+    costs ``c_rotor phi'^2``. Every coefficient is ``>= 0``.
     """
 
     c_omega: float = 0.0
     c_v: float = 0.0
     c_omega2: float = 0.0
     c_v2: float = 0.0
+    c_rotor: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("c_omega", "c_v", "c_omega2", "c_v2"):
+        for name in ("c_omega", "c_v", "c_omega2", "c_v2", "c_rotor"):
             object.__setattr__(self, name, _nonnegative(name, getattr(self, name)))
 
     def torque(self, omega):
@@ -83,9 +87,10 @@ class Drag:
         """The drag force along the fin."""
         return -(self.c_v + self.c_v2 * abs(v1)) * v1
 
-    def power(self, omega, v1):
-        """The dissipated power ``-(torque omega + force v1) >= 0``."""
-        return -(self.torque(omega) * omega + self.force(v1) * v1)
+    def power(self, omega, v1, rotor_rate=0.0):
+        """The dissipated power ``-(torque omega + force v1) + c_rotor phi'^2 >= 0``."""
+        bearing = self.c_rotor * rotor_rate * rotor_rate
+        return bearing - (self.torque(omega) * omega + self.force(v1) * v1)
 
 
 @dataclass(frozen=True)
@@ -115,8 +120,8 @@ class Actuation:
         bandwidth ``servo`` drives to ``-(kp e + ki int e dt)`` (``psi'' = servo (command -
         psi')``), ``e`` the heading error ``heading - theta`` wrapped to ``(-pi, pi]``. The
         rotor's rate, not its angle, turns a body with drag: at rest ``J omega + J_r phi'``
-        changes by ``-c_omega dtheta`` only, so P leaves an error of about
-        ``e0 / (1 + kp J_r / c_omega)`` and PI removes it.
+        changes by ``-c_omega dtheta`` only, so P leaves an error
+        (``e0 / (1 + kp J_r / c_omega)`` for a body that only turns) and PI removes it.
     waypoints, radius
         ``"waypoints"``: the points ``(x, y)`` the contact point steers to in turn; one is
         reached within ``radius``, then the next is the target (the last stays the target).
@@ -248,10 +253,12 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     D = J * M - L2 * L2
     d_omega = (s * (L2 * omega - M * v1) + M * q_omega + L2 * q_v) / D
     d_v1 = (s * (J * omega - L2 * v1) + L2 * q_omega + J * q_v) / D
-    power = jr * (d_omega + acc) * (rate + psi_rate) + actuation.thrust * v1
+    rotor_rate = rate + psi_rate
+    torque = jr * (d_omega + acc) + drag.c_rotor * rotor_rate
+    power = torque * rotor_rate + actuation.thrust * v1
     return np.array([d_omega, d_v1, omega, v1 * np.cos(theta), v1 * np.sin(theta),
                      psi_rate + zero, psi_acc + zero, e + zero, power + zero,
-                     drag.power(omega, v1)])  # fmt: skip
+                     drag.power(omega, v1, rotor_rate)])  # fmt: skip
 
 
 def actuated_jacobian(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag):

@@ -104,14 +104,14 @@ def _series(sleigh, actuation, drag, t, rows, aims, targets) -> dict:
         _, r, acc = actuation.time_law(t[where])
         rate[where] = r + rows[6, where]
         power[where] = d[8]
-        torque[where] = actuation.rotor_inertia * (d[0] + acc + d[6])
+        torque[where] = actuation.rotor_inertia * (d[0] + acc + d[6]) + drag.c_rotor * rate[where]
     phi = actuation.time_law(t)[0] + rows[5]
     return {
         "rotor_angle": phi,
         "rotor_rate": rate,
         "rotor_torque": torque,
         "actuator_power": power,
-        "dissipated_power": drag.power(rows[0], rows[1]),
+        "dissipated_power": drag.power(rows[0], rows[1], rate),
         "actuator_work": rows[8],
         "dissipated_energy": rows[9],
         "energy": kinetic_energy(sleigh, actuation, rows[0], rows[1], rate),

@@ -350,7 +350,8 @@ _ACTUATION: _Schema = {
                                         "sharpness", "heading", "kp", "ki", "servo", "radius",
                                         "thrust")},
 }  # fmt: skip
-_DRAG: _Schema = {k: (check.real, False) for k in ("c_omega", "c_v", "c_omega2", "c_v2")}
+_DRAG: _Schema = {k: (check.real, False)
+                  for k in ("c_omega", "c_v", "c_omega2", "c_v2", "c_rotor")}  # fmt: skip
 _TABLES = {
     "sleigh": _SLEIGH,
     "body": _BODY,
@@ -566,7 +567,7 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
         optionally ``theta, x, y, v2``) and optionally ``[run]`` (``t_final, samples, rtol,
         atol``), ``[actuation]`` (the keys of
         :class:`~hydrosleigh.dynamics.actuation.Actuation`; ``samples`` a CSV file of
-        ``t, phi``) and ``[drag]`` (``c_omega, c_v, c_omega2, c_v2``). :data:`EXAMPLE` is a
+        ``t, phi``) and ``[drag]`` (``c_omega, c_v, c_omega2, c_v2, c_rotor``). :data:`EXAMPLE` is a
         complete file.
 
     Returns
