@@ -27,6 +27,7 @@ nav:
       - animate: commands/animate.md
       - ensemble: commands/ensemble.md
       - sweep: commands/sweep.md
+      - swim: commands/swim.md
       - atlas: commands/atlas.md
       - cite: commands/cite.md
   - Sweeps and atlas: sweeps.md
