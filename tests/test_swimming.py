@@ -7,13 +7,17 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from hydrosleigh import Sleigh, simulate
 from hydrosleigh.analysis.swimming import (
     CycleNotFoundError,
+    gait_at_power,
     gait_sweep,
     limit_cycle,
+    pareto_front,
     small_amplitude,
 )
 from hydrosleigh.dynamics import Actuation, Drag
@@ -155,3 +159,30 @@ def test_gait_sweep_is_the_cycles_one_by_one(cycle):
             alone = limit_cycle(sleigh, gait, DRAG)
             assert sweep["mean_speed"][i, j] == pytest.approx(alone.mean_speed, rel=1e-8)
             assert sweep["mean_power"][i, j] == pytest.approx(alone.mean_power, rel=1e-8)
+
+
+def test_gait_at_a_power_budget(cycle):
+    sleigh, _ = cycle
+    found = gait_at_power(sleigh, GAIT, DRAG, 0.01)
+    assert found.mean_power == pytest.approx(0.01, rel=1e-9)
+    assert found.residual <= 1e-10
+    with pytest.raises(ValueError, match="power=50: no gait"):
+        gait_at_power(sleigh, GAIT, DRAG, 50.0, amplitude_max=2.0)
+    with pytest.raises(ValueError, match="power"):
+        gait_at_power(sleigh, GAIT, DRAG, -1.0)
+
+
+@given(st.lists(st.tuples(st.floats(0, 10), st.floats(0, 10)), min_size=1, max_size=40))
+def test_pareto_front(points):
+    speed, power = np.array(points).T
+    front = pareto_front(speed, power)
+
+    def beaten(i):
+        return np.any((speed >= speed[i]) & (power <= power[i])
+                      & ((speed > speed[i]) | (power < power[i])))  # fmt: skip
+
+    assert all(not beaten(i) for i in front)
+    rest = set(range(len(points))) - set(front.tolist())
+    assert all(beaten(i) or any((speed[j], power[j]) == (speed[i], power[i]) for j in front)
+               for i in rest)  # fmt: skip
+    assert np.all(np.diff(power[front]) > 0) and np.all(np.diff(speed[front]) > 0)

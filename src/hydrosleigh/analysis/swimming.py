@@ -21,8 +21,10 @@ __all__ = [
     "CycleNotFoundError",
     "LimitCycle",
     "energy_balance",
+    "gait_at_power",
     "gait_sweep",
     "limit_cycle",
+    "pareto_front",
     "small_amplitude",
 ]
 
@@ -217,6 +219,58 @@ def gait_sweep(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *
                 out[name][i, j] = getattr(cycle, name)
             out["multiplier"][i, j] = np.max(np.abs(cycle.multipliers))
     return {"amplitude": amps, "frequency": freqs, **out}
+
+
+def gait_at_power(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, power: float, *,
+                  amplitude_max: float = 10.0, **options) -> LimitCycle:
+    """The limit cycle of ``actuation``'s gait with the amplitude whose mean power is
+    ``power`` (Brent's method on the amplitude in ``(0, amplitude_max]``; the mean power
+    grows as the amplitude squared at small amplitudes).
+
+    Raises
+    ------
+    ValueError
+        If ``power`` is not > 0, or no amplitude up to ``amplitude_max`` reaches it.
+    """
+    from scipy.optimize import brentq
+
+    power = check.positive("power", power)
+    amplitude_max = check.positive("amplitude_max", amplitude_max)
+    cycles = {}
+
+    def excess(a: float) -> float:
+        if a not in cycles:
+            gait = dataclasses.replace(actuation, amplitude=a)
+            cycles[a] = limit_cycle(sleigh, gait, drag, **options)
+        return math.log(cycles[a].mean_power / power)
+
+    if excess(amplitude_max) < 0.0:
+        raise ValueError(
+            f"power={power:g}: no gait of amplitude up to amplitude_max={amplitude_max:g} "
+            f"reaches it (the largest gives {cycles[amplitude_max].mean_power:.6g}); raise "
+            "amplitude_max or lower the power"
+        )
+    a = brentq(excess, 1e-6 * amplitude_max, amplitude_max, xtol=1e-12 * amplitude_max,
+               rtol=1e-12)  # fmt: skip
+    excess(a)
+    return cycles[a]
+
+
+def pareto_front(speed, power) -> np.ndarray:
+    """The indices of the gaits that no other beats in both speed (higher) and power (lower),
+    by increasing power."""
+    speed = check.reals("speed", speed).ravel()
+    power = check.reals("power", power).ravel()
+    if speed.shape != power.shape:
+        raise ValueError(f"speed and power must have one shape, got {speed.shape} and "
+                         f"{power.shape}")  # fmt: skip
+    order = np.lexsort((-speed, power))  # by power, the fastest first among equals
+    front, fastest = [], -math.inf
+    for i in order:
+        if speed[i] > fastest:
+            front.append(i)
+            fastest = speed[i]
+    return np.array(front, dtype=int)
 
 
 def _variational(t, y, *args):
