@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import sleighs
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -71,6 +72,17 @@ def test_actuated_balance_closes_over_100_periods(reference_sleigh, actuation):
     balance = energy_balance(run)
     assert balance["max_relative_residual"] <= 1e-9
     assert balance["dissipated_energy"] > np.max(run.extra["energy"])  # it is driven
+
+
+@given(sleighs(), st.floats(0.05, 0.9), st.floats(-2.0, 2.0), st.floats(0.2, 2.0),
+       st.floats(0.0, 1.0), st.floats(0.0, 1.0))  # fmt: skip
+def test_balance_closes_on_random_sleighs(sleigh, share, amplitude, frequency, c_omega, c_v):
+    """Any sleigh, a rotor of any share of ``D/M``, any sine gait and drag: 10 periods."""
+    gait = Actuation(rotor_inertia=share * sleigh.D / sleigh.M, law="sine",
+                     amplitude=amplitude, frequency=frequency)  # fmt: skip
+    run = simulate(sleigh, START, (0.0, 10.0 / frequency), actuation=gait,
+                   drag=Drag(c_omega, c_v), rtol=1e-11, atol=1e-13)  # fmt: skip
+    assert energy_balance(run)["max_relative_residual"] <= 1e-9
 
 
 def test_samples_law_reproduces_its_samples():
