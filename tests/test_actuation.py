@@ -97,15 +97,20 @@ def test_samples_law_reproduces_its_samples():
     np.testing.assert_allclose(law.time_law(t)[1:], exact, atol=1e-12)
 
 
-def test_square_law_derivatives():
-    law = Actuation(law="square", sharpness=3.0, **GAIT)
+@pytest.mark.parametrize("law", [Actuation(law="square", sharpness=3.0, **GAIT),
+                                 Actuation(law="sine", skew=0.4, **GAIT)],
+                         ids=["square", "skewed sine"])  # fmt: skip
+def test_law_derivatives(law):
     t = np.linspace(0.0, 2.0, 41)
     h = 1e-5
     phi = [law.time_law(t + d)[0] for d in (-h, 0, h)]
     rate = [law.time_law(t + d)[1] for d in (-h, 0, h)]
     np.testing.assert_allclose(law.time_law(t)[1], (phi[2] - phi[0]) / (2 * h), atol=1e-7)
     np.testing.assert_allclose(law.time_law(t)[2], (rate[2] - rate[0]) / (2 * h), atol=1e-6)
-    assert np.max(law.time_law(t)[0]) == pytest.approx(1.0)
+    if law.law == "square":
+        assert np.max(law.time_law(t)[0]) == pytest.approx(1.0)
+    else:  # sin(2 pi f t) + skew cos(4 pi f t) at t = 0 and a quarter period
+        np.testing.assert_allclose(law.time_law(np.array([0.0, 0.5]))[0], [0.4, 0.6])
 
 
 def test_angle_bias_leaves_the_motion_alone(reference_sleigh):

@@ -19,6 +19,7 @@ from hydrosleigh.analysis.swimming import (
     limit_cycle,
     pareto_front,
     small_amplitude,
+    steering_gait,
 )
 from hydrosleigh.dynamics import Actuation, Drag
 
@@ -165,6 +166,8 @@ def test_gait_at_a_power_budget(cycle):
     sleigh, _ = cycle
     found = gait_at_power(sleigh, GAIT, DRAG, 0.01)
     assert found.mean_power == pytest.approx(0.01, rel=1e-9)
+    alone = limit_cycle(sleigh, found.actuation, DRAG)  # the gait it found, on its own
+    assert alone.mean_power == pytest.approx(0.01, rel=1e-9)
     assert found.residual <= 1e-10
     with pytest.raises(ValueError, match="power=50: no gait"):
         gait_at_power(sleigh, GAIT, DRAG, 50.0, amplitude_max=2.0)
@@ -186,3 +189,22 @@ def test_pareto_front(points):
     assert all(beaten(i) or any((speed[j], power[j]) == (speed[i], power[i]) for j in front)
                for i in rest)  # fmt: skip
     assert np.all(np.diff(power[front]) > 0) and np.all(np.diff(speed[front]) > 0)
+
+
+def test_steering_gait_turns_by_the_wanted_angle():
+    """The dry sleigh's symmetric gait goes straight; its skew turns it, either way."""
+    dry = Sleigh(J=0.36, M=1.0, L1=0.4, L2=0.0, Z=0.0, rho=1.0, alpha=0.0)
+    gait = Actuation(rotor_inertia=0.1, law="sine", amplitude=1.0, frequency=0.7)
+    assert limit_cycle(dry, gait, DRAG).heading_drift == pytest.approx(0.0, abs=1e-10)
+    for drift in (0.02, -0.02):
+        found = steering_gait(dry, gait, DRAG, drift)
+        assert found.heading_drift == pytest.approx(drift, abs=1e-10)
+        T, skew = found.period, found.actuation.skew
+        assert (skew > 0) == (drift > 0)
+        skewed = Actuation(rotor_inertia=0.1, law="sine", amplitude=1.0, frequency=0.7,
+                           skew=skew)  # fmt: skip
+        run = simulate(dry, (*found.state, 0, 0, 0), (0, T), actuation=skewed, drag=DRAG,
+                       t_eval=[0, T], rtol=1e-12, atol=1e-14)  # fmt: skip
+        assert run.theta[-1] == pytest.approx(drift, abs=1e-9)
+    with pytest.raises(ValueError, match="drift=5: no skew"):
+        steering_gait(dry, gait, DRAG, 5.0)

@@ -26,6 +26,7 @@ __all__ = [
     "limit_cycle",
     "pareto_front",
     "small_amplitude",
+    "steering_gait",
 ]
 
 
@@ -90,6 +91,8 @@ class LimitCycle:
     cost_of_transport
         The actuator's work per period over the distance ``|displacement|`` (energy per
         distance; ``inf`` for a gait that goes nowhere).
+    actuation
+        The gait.
     """
 
     period: float
@@ -106,6 +109,7 @@ class LimitCycle:
     mean_power: float
     mean_dissipation: float
     cost_of_transport: float
+    actuation: Actuation
 
 
 def limit_cycle(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *,
@@ -175,7 +179,7 @@ def limit_cycle(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, 
         mean_turning_rate=theta / period, heading_drift=theta, displacement=np.array([dx, dy]),
         mean_speed=distance / period, mean_power=work / period,
         mean_dissipation=dissipated / period,
-        cost_of_transport=work / distance if distance > 0.0 else math.inf,
+        cost_of_transport=work / distance if distance > 0.0 else math.inf, actuation=actuation,
     )  # fmt: skip
 
 
@@ -254,6 +258,43 @@ def gait_at_power(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, power
                rtol=1e-12)  # fmt: skip
     excess(a)
     return cycles[a]
+
+
+def steering_gait(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, drift: float, *,
+                  skew_max: float = 1.0, **options) -> LimitCycle:
+    """The limit cycle of ``actuation``'s sine gait with the ``skew`` (its second harmonic)
+    whose heading drift per period is ``drift`` radians (Brent's method on the skew in
+    ``[-skew_max, skew_max]``).
+
+    Raises
+    ------
+    ValueError
+        If the law is not ``"sine"``, or no skew in the interval turns the path by ``drift``.
+    """
+    from scipy.optimize import brentq
+
+    if actuation.law != "sine":
+        raise ValueError(f"actuation: steering_gait skews a 'sine' law, got {actuation.law!r}")
+    drift = check.real("drift", drift)
+    skew_max = check.positive("skew_max", skew_max)
+    cycles = {}
+
+    def excess(k: float) -> float:
+        if k not in cycles:
+            gait = dataclasses.replace(actuation, skew=k)
+            cycles[k] = limit_cycle(sleigh, gait, drag, **options)
+        return cycles[k].heading_drift - drift
+
+    low, high = excess(-skew_max), excess(skew_max)
+    if low * high > 0.0:
+        reach = sorted((low + drift, high + drift))
+        raise ValueError(
+            f"drift={drift:g}: no skew in [-{skew_max:g}, {skew_max:g}] turns the path by it "
+            f"(the ends turn by {reach[0]:.6g} and {reach[1]:.6g} a period); raise skew_max"
+        )
+    k = brentq(excess, -skew_max, skew_max, xtol=1e-13, rtol=1e-12)
+    excess(k)
+    return cycles[k]
 
 
 def pareto_front(speed, power) -> np.ndarray:

@@ -104,12 +104,16 @@ class Actuation:
         locked); :func:`~hydrosleigh.integrate.simulate` checks ``J_r <= D/M``.
     law
         The rotor's angle ``phi`` relative to the body: ``"none"`` (locked), ``"sine"``
-        (``bias + amplitude sin(2 pi f t)``), ``"square"`` (``bias + amplitude
-        tanh(k sin 2 pi f t)/tanh k``, ``k = sharpness``), ``"samples"`` (the trigonometric
-        interpolant of evenly spaced ``samples``), ``"feedback-heading"``, ``"waypoints"``
-        or a callable ``law(t) -> (phi, phi', phi'')``.
+        (``bias + amplitude (sin(2 pi f t) + skew cos(4 pi f t))``), ``"square"``
+        (``bias + amplitude tanh(k sin 2 pi f t)/tanh k``, ``k = sharpness``), ``"samples"``
+        (the trigonometric interpolant of evenly spaced ``samples``), ``"feedback-heading"``,
+        ``"waypoints"`` or a callable ``law(t) -> (phi, phi', phi'')``.
     amplitude, frequency, bias
         Of the periodic laws; for the feedback laws, an optional sine carrier (the gait).
+        The rotor is balanced, so ``bias`` leaves the motion as it is.
+    skew
+        The second harmonic of the sine law: it breaks the gait's half-period symmetry, and
+        so turns the path (:func:`~hydrosleigh.analysis.swimming.steering_gait`).
     sharpness
         ``k > 0`` of the square law.
     samples
@@ -134,6 +138,7 @@ class Actuation:
     amplitude: float = 0.0
     frequency: float | None = None
     bias: float = 0.0
+    skew: float = 0.0
     sharpness: float = 5.0
     samples: np.ndarray | None = None
     heading: float = 0.0
@@ -157,7 +162,7 @@ class Actuation:
                 f"law must be a name in {LAWS} or a callable law(t) -> (phi, phi', phi''), "
                 f"got {type(law).__name__} {law!r}"
             )
-        for name in ("amplitude", "bias", "heading", "thrust"):
+        for name in ("amplitude", "bias", "skew", "heading", "thrust"):
             set_(self, name, check.real(name, getattr(self, name)))
         for name in ("kp", "ki"):
             set_(self, name, _nonnegative(name, getattr(self, name)))
@@ -225,7 +230,12 @@ class Actuation:
             c = a / math.tanh(k)
             return (self.bias + c * np.tanh(u), c * k * w * cos * sech2,
                     c * k * w * w * sech2 * (-sin - 2.0 * k * cos * cos * np.tanh(u)))  # fmt: skip
-        return self.bias + a * sin, a * w * cos, -a * w * w * sin
+        if self.skew == 0.0:
+            return self.bias + a * sin, a * w * cos, -a * w * w * sin
+        k = self.skew  # cos 2wt = 1 - 2 sin^2, sin 2wt = 2 sin cos
+        return (self.bias + a * (sin + k * (1.0 - 2.0 * sin * sin)),
+                a * w * (cos - 4.0 * k * sin * cos),
+                -a * w * w * (sin + 4.0 * k * (1.0 - 2.0 * sin * sin)))  # fmt: skip
 
 
 def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag,

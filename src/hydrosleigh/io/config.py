@@ -347,8 +347,8 @@ _ACTUATION: _Schema = {
     "samples": (_text, False),
     "waypoints": (_rows, False),
     **{k: (check.real, False) for k in ("rotor_inertia", "amplitude", "frequency", "bias",
-                                        "sharpness", "heading", "kp", "ki", "servo", "radius",
-                                        "thrust")},
+                                        "skew", "sharpness", "heading", "kp", "ki", "servo",
+                                        "radius", "thrust")},
 }  # fmt: skip
 _DRAG: _Schema = {k: (check.real, False)
                   for k in ("c_omega", "c_v", "c_omega2", "c_v2", "c_rotor")}  # fmt: skip
