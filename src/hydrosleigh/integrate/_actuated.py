@@ -63,9 +63,11 @@ def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuati
         times = None if t_eval is None else t_eval[(t_eval - start) * (t1 - t0) >= 0]
         if times is not None and i > 0:
             times = times[times != start]
+        nfev = stats.get("nfev", 0)
         sol, stats = solve(actuated_rhs, args, y0, (start, t1), method=method, t_eval=times,
                            events=fns, dense_output=dense_output, steps=steps, notes=notes,
                            **options)  # fmt: skip
+        stats["nfev"] += nfev  # the counts of every segment
         pieces.append((sol, target, i > 0 and t_eval is None))
         for fn, te in zip(fns, sol.t_events or [], strict=True):
             name = getattr(fn, "__name__", "event")
