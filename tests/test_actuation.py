@@ -15,9 +15,10 @@ from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, simulate
 from hydrosleigh.analysis.swimming import energy_balance
-from hydrosleigh.dynamics import Actuation, Drag, actuated_rhs
+from hydrosleigh.dynamics import Actuation, Drag, MovingMass, actuated_rhs
 
 START = (0.3, -0.2, 0.1, 0.0, 0.0)
+MASS = MovingMass(0.5, centre=(0.3, 0.1), stroke=(0.1, 0.4), frequency=0.5, phase=0.7)
 GAIT = {"rotor_inertia": 0.3, "amplitude": 1.0, "frequency": 0.5}
 
 
@@ -25,7 +26,9 @@ def test_no_terms_give_todays_trajectory(reference_sleigh):
     plain = simulate(reference_sleigh, START, (0.0, 30.0))
     for actuation, drag in [(Actuation(), None), (Actuation(rotor_inertia=0.3), Drag()),
                             (Actuation(rotor_inertia=0.3, law="sine", amplitude=0.0,
-                                       frequency=1.0, bias=2.0), None)]:  # fmt: skip
+                                       frequency=1.0, bias=2.0), None),
+                            (Actuation(moving_mass=MovingMass(0.0, stroke=(1, 1))),
+                             None)]:  # fmt: skip
         run = simulate(reference_sleigh, START, (0.0, 30.0), actuation=actuation, drag=drag,
                        t_eval=plain.t)  # fmt: skip
         for name in ("omega", "v1", "theta", "x", "y"):
@@ -63,8 +66,9 @@ def _samples(n: int = 16, period: float = 2.0) -> np.ndarray:
         pytest.param(
             Actuation(rotor_inertia=0.3, law="samples", samples=_samples()), marks=pytest.mark.slow
         ),
+        Actuation(law="sine", moving_mass=MASS, **GAIT),
     ],
-    ids=["sine", "square+thrust", "samples"],
+    ids=["sine", "square+thrust", "samples", "sine+moving mass"],
 )
 def test_actuated_balance_closes_over_100_periods(reference_sleigh, actuation):
     run = simulate(reference_sleigh, START, (0.0, 100 * 2.0), actuation=actuation,
@@ -126,14 +130,18 @@ def test_angle_bias_leaves_the_motion_alone(reference_sleigh):
 def _derived_rhs():
     """The reduced equations from the Chaplygin-Lamb equations with circulation
     (E:Kirchhoff_1_2D_circulation) for the impulses of ``T = xi^T I xi / 2 + J_r omega phi' +
-    J_r phi'^2 / 2``, the fin's multiplier on ``p2`` and the generalized forces."""
+    J_r phi'^2 / 2 + m |v_p|^2 / 2`` (a mass at ``(a, b)`` of the body), the fin's multiplier
+    on ``p2`` and the generalized forces."""
     J, M, L1, L2, Z, N, rho, al, be, ka, jr = sp.symbols("J M L1 L2 Z N rho alpha beta kappa J_r")
     cw, cv, cw2, cv2, cr, F = sp.symbols("c_omega c_v c_omega2 c_v2 c_rotor F")
     w, v1, v2, rate, acc = sp.symbols("omega v1 v2 phidot phiddot")
     dw, dv1, lam = sp.symbols("domega dv1 lambda")
+    m, a, b, da, db, dda, ddb = sp.symbols("m a b adot bdot addot bddot")
     inertia = sp.Matrix([[J, -L2, L1], [-L2, M, Z], [L1, Z, N]])
     xi = sp.Matrix([w, v1, v2])
+    px, py = v1 - w * b + da, v2 + w * a + db  # the mass's velocity, body frame
     T = (xi.T * inertia * xi)[0] / 2 + jr * w * rate + jr * rate**2 / 2
+    T += m * (px**2 + py**2) / 2
     mu = sp.Matrix([sp.diff(T, q) for q in (w, v1, v2)])
     _, p1, p2 = mu
     q_w = -(cw + cw2 * sp.Abs(w)) * w
@@ -142,17 +150,23 @@ def _derived_rhs():
                         w * p2 - ka * rho * v2 + rho * al * w + q_v,
                         -w * p1 + ka * rho * v1 + rho * be * w + lam])  # fmt: skip
     # d/dt mu along v2 = 0, v2' = 0, phi'' = acc
-    rates = {w: dw, v1: dv1, v2: 0, rate: acc}
+    rates = {w: dw, v1: dv1, v2: 0, rate: acc, a: da, b: db, da: dda, db: ddb}
     dmu = sp.Matrix([sum(sp.diff(m, q) * r for q, r in rates.items()) for m in mu])
-    eqs = (dmu - forces).subs(v2, 0)
-    sol = sp.solve(list(eqs), [dw, dv1, lam], dict=True)[0]
+    eqs = (dmu - forces).subs(v2, 0)  # the third only gives the multiplier lambda
+    matrix, right = sp.linear_eq_to_matrix(list(eqs[:2]), [dw, dv1])
+    sol = dict(zip((dw, dv1), matrix.adjugate() * right / matrix.det(), strict=True))
     tau = jr * (sol[dw] + acc) + cr * rate  # the rotor: d/dt dT/dphi' = tau - c_rotor phi'
     dT = sum(sp.diff(T, q) * r for q, r in rates.items()).subs(v2, 0).subs(sol)
     dissipated = -q_w * w - (q_v - F) * v1 + cr * rate**2
-    balance = sp.simplify(dT - (tau * rate + F * v1 - dissipated))
-    assert balance == 0  # dT/dt = tau phi' + F v1 - P_d, exactly
-    names = (J, M, L1, L2, Z, N, rho, al, jr, cw, cv, cw2, cv2, cr, F, w, v1, rate, acc)
-    return sp.lambdify(names, [sol[dw], sol[dv1], tau * rate + F * v1, dissipated], "math")
+    # the force that moves the mass: m times its acceleration, d/dt v_p + omega x v_p
+    fx = m * (sol[dv1] - sol[dw] * b - w * db + dda - w * py.subs(v2, 0))
+    fy = m * (sol[dw] * a + w * da + ddb + w * px)
+    power = tau * rate + F * v1 + fx * da + fy * db
+    balance = sp.together(dT - (power - dissipated))
+    assert sp.expand(sp.numer(balance)) == 0  # dT/dt = tau phi' + F v1 + f.r' - P_d, exactly
+    names = (J, M, L1, L2, Z, N, rho, al, jr, cw, cv, cw2, cv2, cr, F, w, v1, rate, acc,
+             m, a, b, da, db, dda, ddb)  # fmt: skip
+    return sp.lambdify(names, [sol[dw], sol[dv1], power, dissipated], "math")
 
 
 @given(st.integers(0, 2**32 - 1))
@@ -162,12 +176,16 @@ def test_equations_derived_with_sympy(seed):
     J, M, N = rng.uniform(1.5, 3.0, 3)
     L1, L2, Z, rho_alpha = rng.uniform(-0.5, 0.5, 4)
     jr, cw, cv, cw2, cv2, cr = rng.uniform(0.0, 0.5, 6)
-    F, w, v1, rate, acc = rng.uniform(-1.0, 1.0, 5)
-    law = Actuation(rotor_inertia=jr, law=lambda t: (0.0, rate, acc), thrust=F)
+    F, w, v1, rate, acc, t = rng.uniform(-1.0, 1.0, 6)
+    mover = MovingMass(rng.uniform(0.0, 1.0), centre=tuple(rng.uniform(-1, 1, 2)),
+                       stroke=tuple(rng.uniform(-1, 1, 2)), frequency=rng.uniform(0.2, 2.0),
+                       phase=rng.uniform(0, 6))  # fmt: skip
+    law = Actuation(rotor_inertia=jr, law=lambda t: (0.0, rate, acc), thrust=F,
+                    moving_mass=mover)  # fmt: skip
     y = np.array([w, v1, 0.4, 0.0, 0.0, 0, 0, 0, 0, 0.0])
-    got = actuated_rhs(0.0, y, J, M, L1, L2, Z, rho_alpha, law, Drag(cw, cv, cw2, cv2, cr))
+    got = actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, law, Drag(cw, cv, cw2, cv2, cr))
     want = derived(J, M, L1, L2, Z, N, 1.0, rho_alpha, jr, cw, cv, cw2, cv2, cr, F, w, v1,
-                   rate, acc)  # fmt: skip
+                   rate, acc, mover.mass, *mover.path(t))  # fmt: skip
     # omega', v1', the actuator's power and the dissipated power
     np.testing.assert_allclose(got[[0, 1, 8, 9]], want, rtol=1e-12, atol=1e-14)
 
@@ -246,3 +264,17 @@ def test_dry_sleigh_swims_forward():
     run = simulate(dry, (0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 20.0),
                    actuation=Actuation(law="sine", **GAIT), drag=Drag(0.3, 0.8))  # fmt: skip
     assert np.mean(run.v1[run.t > 10.0]) > 0.05  # forward along its fin (L1 > 0)
+
+
+def test_moving_mass_input():
+    with pytest.raises(ValueError, match="mass"):
+        MovingMass(-0.1)
+    with pytest.raises(ValueError, match="frequency"):
+        MovingMass(0.1, frequency=0.0)
+    with pytest.raises(TypeError, match="stroke"):
+        MovingMass(0.1, stroke=1.0)
+    with pytest.raises(TypeError, match="moving_mass"):
+        Actuation(moving_mass=0.5)
+    with pytest.raises(ValueError, match=r"moving_mass\.frequency"):
+        Actuation(law="sine", moving_mass=MovingMass(0.1, frequency=1.0), **GAIT)
+    assert Actuation(moving_mass=MASS).period == pytest.approx(2.0)

@@ -21,7 +21,7 @@ from hydrosleigh.analysis.swimming import (
     small_amplitude,
     steering_gait,
 )
-from hydrosleigh.dynamics import Actuation, Drag
+from hydrosleigh.dynamics import Actuation, Drag, MovingMass
 
 GAIT = Actuation(rotor_inertia=0.3, law="sine", amplitude=1.0, frequency=0.5)
 DRAG = Drag(0.3, 0.8)
@@ -208,3 +208,15 @@ def test_steering_gait_turns_by_the_wanted_angle():
         assert run.theta[-1] == pytest.approx(drift, abs=1e-9)
     with pytest.raises(ValueError, match="drift=5: no skew"):
         steering_gait(dry, gait, DRAG, 5.0)
+
+
+def test_cycle_of_a_moving_mass(cycle):
+    """A mass shaken across the fin, no rotor: the cycle is periodic, and attracts."""
+    sleigh, _ = cycle
+    gait = Actuation(moving_mass=MovingMass(0.5, centre=(0.3, 0.1), stroke=(0.0, 0.4),
+                                            frequency=0.5))  # fmt: skip
+    orbit = limit_cycle(sleigh, gait, DRAG)
+    rows, run = _period_samples(sleigh, orbit.state, 1, actuation=gait)
+    assert np.max(np.abs(rows[:, 1] - rows[:, 0])) <= 1e-10
+    assert np.max(np.abs(orbit.multipliers)) < 1.0
+    assert orbit.mean_power == pytest.approx(run.extra["actuator_work"][-1] / 2.0, rel=1e-9)

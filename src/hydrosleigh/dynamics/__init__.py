@@ -1,7 +1,7 @@
 """Vector fields: Kirchhoff, Chaplygin-Lamb, constrained and reduced (plain-float kernels),
 and the reduced one with a rotor, drag and thrust."""
 
-from hydrosleigh.dynamics.actuation import Actuation, Drag, actuated_rhs
+from hydrosleigh.dynamics.actuation import Actuation, Drag, MovingMass, actuated_rhs
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function, poisson_bracket, reduced_rhs
 from hydrosleigh.dynamics.unreduced import (
     chaplygin_lamb_force,
@@ -14,6 +14,7 @@ from hydrosleigh.dynamics.unreduced import (
 __all__ = [
     "Actuation",
     "Drag",
+    "MovingMass",
     "actuated_rhs",
     "chaplygin_lamb_force",
     "chaplygin_lamb_rhs",

@@ -39,6 +39,7 @@ __all__ = [
     "STATE",
     "Actuation",
     "Drag",
+    "MovingMass",
     "actuated_jacobian",
     "actuated_rhs",
     "heading_error",
@@ -94,6 +95,47 @@ class Drag:
 
 
 @dataclass(frozen=True)
+class MovingMass:
+    """A point mass moved inside the body along ``centre + stroke sin(2 pi f t + phase)``
+    (fin frame). The sleigh's tensor is the body's without it.
+
+    Parameters
+    ----------
+    mass
+        ``>= 0``.
+    centre, stroke
+        Points ``(a, b)`` of the fin frame.
+    frequency
+        ``f > 0``.
+    phase
+        Radians.
+    """
+
+    mass: float
+    centre: tuple[float, float] = (0.0, 0.0)
+    stroke: tuple[float, float] = (0.0, 0.0)
+    frequency: float = 1.0
+    phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mass", _nonnegative("mass", self.mass))
+        for name in ("centre", "stroke"):
+            object.__setattr__(self, name, check.point(name, getattr(self, name), "(a, b)"))
+        object.__setattr__(self, "frequency", check.positive("frequency", self.frequency))
+        object.__setattr__(self, "phase", check.real("phase", self.phase))
+
+    def path(self, t):
+        """``(a, b, a', b', a'', b'')`` at ``t``."""
+        w = 2.0 * math.pi * self.frequency
+        arg = w * t + self.phase
+        trig = (math.sin, math.cos) if isinstance(t, float) else (np.sin, np.cos)
+        sin, cos = trig[0](arg), trig[1](arg)
+        (a0, b0), (da, db) = self.centre, self.stroke
+        return (a0 + da * sin, b0 + db * sin, da * w * cos, db * w * cos,
+                -da * w * w * sin, -db * w * w * sin)  # fmt: skip
+
+
+@dataclass(frozen=True)
 class Actuation:
     """A rotor driven by a law of time or of the state, and a thrust along the fin.
 
@@ -131,6 +173,9 @@ class Actuation:
         reached within ``radius``, then the next is the target (the last stays the target).
     thrust
         A constant force ``F`` along the fin.
+    moving_mass
+        A :class:`MovingMass` inside the body; a periodic rotor law and it share one
+        frequency.
     """
 
     rotor_inertia: float = 0.0
@@ -148,6 +193,7 @@ class Actuation:
     waypoints: np.ndarray | None = None
     radius: float = 0.1
     thrust: float = 0.0
+    moving_mass: MovingMass | None = None
     _fourier: object = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -194,6 +240,15 @@ class Actuation:
             raise ValueError(f"waypoints are used by law 'waypoints' only, not by {law!r}")
         if callable(law):
             _check_callable(law)
+        mover = self.moving_mass
+        if mover is not None:
+            if not isinstance(mover, MovingMass):
+                raise TypeError(f"moving_mass must be a MovingMass or None, got "
+                                f"{type(mover).__name__}")  # fmt: skip
+            rotor = None if law == "none" else self.period
+            if rotor is not None and abs(rotor * mover.frequency - 1.0) > 1e-12:
+                raise ValueError(f"moving_mass.frequency={mover.frequency} must be the rotor "
+                                 f"law's, {1.0 / rotor}")  # fmt: skip
 
     @property
     def feedback(self) -> bool:
@@ -205,8 +260,11 @@ class Actuation:
         """The period of a law of time (``None`` if it has none, or depends on the state)."""
         if self.law == "samples":
             return self._fourier.period
-        if self.feedback or self.frequency is None:
+        if self.feedback:
             return None
+        if self.frequency is None:
+            mover = self.moving_mass
+            return None if mover is None or self.law != "none" else 1.0 / mover.frequency
         return 1.0 / self.frequency
 
     def time_law(self, t):
@@ -238,6 +296,18 @@ class Actuation:
                 -a * w * w * (sin + 4.0 * k * (1.0 - 2.0 * sin * sin)))  # fmt: skip
 
 
+def _moved(t, J, M, L1, L2, actuation: Actuation):
+    """The sleigh's ``J, M, L1, L2`` with the moving mass at its place at ``t``, and the
+    mass, its place ``(a, b)``, velocity and acceleration (zeros without one)."""
+    mover = actuation.moving_mass
+    if mover is None or mover.mass == 0.0:
+        return J, M, L1, L2, 0.0, (0.0,) * 6
+    m = mover.mass
+    path = mover.path(t)
+    a, b = path[0], path[1]
+    return J + m * (a * a + b * b), M + m, L1 + m * a, L2 + m * b, m, path
+
+
 def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag,
                  target=None):  # fmt: skip
     """Right-hand side of the actuated, dissipative reduced system (state :data:`STATE`).
@@ -257,15 +327,22 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
         e = psi_acc = zero
     acc = acc + psi_acc
     jr = actuation.rotor_inertia
-    q_omega = drag.torque(omega) - jr * acc
-    q_v = drag.force(v1) + actuation.thrust
-    s = L1 * omega + Z * v1 + rho_alpha
+    J, M, L1, L2, m, (a, b, da, db, dda, ddb) = _moved(t, J, M, L1, L2, actuation)
+    s = L1 * omega + Z * v1 + m * db + rho_alpha
+    r1 = (drag.torque(omega) - jr * acc - v1 * s
+          - m * (2.0 * (a * da + b * db) * omega - db * v1 + a * ddb - b * dda))  # fmt: skip
+    r2 = drag.force(v1) + actuation.thrust + omega * s + m * (db * omega - dda)
     D = J * M - L2 * L2
-    d_omega = (s * (L2 * omega - M * v1) + M * q_omega + L2 * q_v) / D
-    d_v1 = (s * (J * omega - L2 * v1) + L2 * q_omega + J * q_v) / D
+    d_omega = (M * r1 + L2 * r2) / D
+    d_v1 = (L2 * r1 + J * r2) / D
     rotor_rate = rate + psi_rate
     torque = jr * (d_omega + acc) + drag.c_rotor * rotor_rate
     power = torque * rotor_rate + actuation.thrust * v1
+    if m:  # the force that moves the mass, m (d/dt v_p + omega x v_p), times its velocity
+        px, py = v1 - omega * b + da, omega * a + db
+        fx = m * (d_v1 - d_omega * b - omega * db + dda - omega * py)
+        fy = m * (d_omega * a + omega * da + ddb + omega * px)
+        power = power + fx * da + fy * db
     return np.array([d_omega, d_v1, omega, v1 * np.cos(theta), v1 * np.sin(theta),
                      psi_rate + zero, psi_acc + zero, e + zero, power + zero,
                      drag.power(omega, v1, rotor_rate)])  # fmt: skip
@@ -275,13 +352,14 @@ def actuated_jacobian(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, dr
     """The 2x2 Jacobian of ``(omega', v1')`` of :func:`actuated_rhs` in ``(omega, v1)``, for
     a law of time (a feedback law adds the rotor's states)."""
     omega, v1 = y[0], y[1]
-    dq_omega = -(drag.c_omega + 2.0 * drag.c_omega2 * abs(omega))
-    dq_v = -(drag.c_v + 2.0 * drag.c_v2 * abs(v1))
-    s = L1 * omega + Z * v1 + rho_alpha
-    a, b = L2 * omega - M * v1, J * omega - L2 * v1
+    J, M, L1, L2, m, (a, b, da, db, _, _) = _moved(t, J, M, L1, L2, actuation)
+    s = L1 * omega + Z * v1 + m * db + rho_alpha
+    dr1 = (-v1 * L1 - (drag.c_omega + 2.0 * drag.c_omega2 * abs(omega))
+           - 2.0 * m * (a * da + b * db), -s - v1 * Z + m * db)  # fmt: skip
+    dr2 = (s + omega * L1 + m * db, omega * Z - (drag.c_v + 2.0 * drag.c_v2 * abs(v1)))
     D = J * M - L2 * L2
-    return np.array([[L1 * a + s * L2 + M * dq_omega, Z * a - s * M + L2 * dq_v],
-                     [L1 * b + s * J + L2 * dq_omega, Z * b - s * L2 + J * dq_v]]) / D  # fmt: skip
+    return np.array([[M * dr1[0] + L2 * dr2[0], M * dr1[1] + L2 * dr2[1]],
+                     [L2 * dr1[0] + J * dr2[0], L2 * dr1[1] + J * dr2[1]]]) / D  # fmt: skip
 
 
 def heading_error(actuation: Actuation, theta, x, y, target=None):

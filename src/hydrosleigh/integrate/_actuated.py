@@ -33,11 +33,18 @@ def check_actuation(sleigh: Sleigh, actuation, drag) -> tuple[Actuation, Drag]:
     return actuation, drag
 
 
-def kinetic_energy(sleigh: Sleigh, actuation: Actuation, omega, v1, rotor_rate):
-    """``T = H + J_r omega phi' + J_r phi'^2 / 2``: the sleigh's, fluid's and rotor's."""
+def kinetic_energy(sleigh: Sleigh, actuation: Actuation, omega, v1, rotor_rate, t):
+    """``T = H + J_r omega phi' + J_r phi'^2 / 2 + m |v_p|^2 / 2``: the sleigh's, fluid's,
+    rotor's and moving mass's (``v_p = (v1 - omega b + a', omega a + b')``)."""
     jr = actuation.rotor_inertia
     h = energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2)
-    return h + jr * rotor_rate * (omega + 0.5 * rotor_rate)
+    h = h + jr * rotor_rate * (omega + 0.5 * rotor_rate)
+    mover = actuation.moving_mass
+    if mover is not None:
+        a, b, da, db = mover.path(t)[:4]
+        px, py = v1 - omega * b + da, omega * a + db
+        h = h + 0.5 * mover.mass * (px * px + py * py)
+    return h
 
 
 def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuation, drag: Drag,
@@ -116,7 +123,7 @@ def _series(sleigh, actuation, drag, t, rows, aims, targets) -> dict:
         "dissipated_power": drag.power(rows[0], rows[1], rate),
         "actuator_work": rows[8],
         "dissipated_energy": rows[9],
-        "energy": kinetic_energy(sleigh, actuation, rows[0], rows[1], rate),
+        "energy": kinetic_energy(sleigh, actuation, rows[0], rows[1], rate, t),
     }
 
 
