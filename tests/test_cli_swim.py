@@ -62,6 +62,26 @@ def test_simulate_reports_the_energy_balance(tmp_path):
     assert summary["parameters"]["actuation"]["law"] == "sine"
 
 
+def test_moving_mass_from_the_configuration(tmp_path):
+    text = SWIM_EXAMPLE.replace(
+        "bias = 0.0\n",
+        "bias = 0.0\nmass = 0.3\nmass_centre = [0.2, 0.0]\n"
+        "mass_stroke = [0.0, 0.2]\nmass_frequency = 0.5\n",
+    )
+    (tmp_path / "mass.toml").write_text(text)
+    result = run("swim", tmp_path / "mass.toml", "--out", tmp_path / "out", "--sweep", "0")
+    assert result.exit_code == 0, result.output
+    record = json.loads((tmp_path / "out" / "swim.json").read_text())
+    mover = record["parameters"]["actuation"]["moving_mass"]
+    assert mover["mass"] == 0.3 and mover["stroke"] == [0.0, 0.2]
+    assert record["periodicity_residual"] <= 1e-10
+    bad = text.replace("mass = 0.3\n", "")
+    (tmp_path / "bad.toml").write_text(bad)
+    assert_refused(
+        run("swim", tmp_path / "bad.toml", "--out", tmp_path / "o2"), "needs [actuation] mass"
+    )
+
+
 def test_search_that_does_not_converge_exits_1(tmp_path):
     out = tmp_path / "out"
     result = run("swim", "--example", "--out", out, "--max-iterations", "1", "--sweep", "0")

@@ -24,7 +24,7 @@ import numpy as np
 import scipy
 
 from hydrosleigh import _validate as check
-from hydrosleigh.dynamics.actuation import Actuation, Drag, read_samples
+from hydrosleigh.dynamics.actuation import Actuation, Drag, MovingMass, read_samples
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
 from hydrosleigh.integrate import (
     DEFAULT_MAX_SAMPLES,
@@ -206,13 +206,16 @@ class Config:
 
 
 def _plain(terms) -> dict[str, Any]:
-    """The init fields of an :class:`Actuation` or :class:`Drag` as plain data."""
+    """The init fields of an :class:`Actuation`, :class:`Drag` or :class:`MovingMass` as
+    plain data."""
     out = {}
     for f in dataclasses.fields(terms):
         value = getattr(terms, f.name)
         if f.init and value is not None:
             if isinstance(value, np.ndarray):
                 value = value.tolist()
+            elif dataclasses.is_dataclass(value):
+                value = _plain(value)
             out[f.name] = getattr(value, "__name__", repr(value)) if callable(value) else value
     return out
 
@@ -346,6 +349,9 @@ _ACTUATION: _Schema = {
     "law": (_text, False),
     "samples": (_text, False),
     "waypoints": (_rows, False),
+    "mass_centre": (check.point, False),
+    "mass_stroke": (check.point, False),
+    **{k: (check.real, False) for k in ("mass", "mass_frequency", "mass_phase")},
     **{k: (check.real, False) for k in ("rotor_inertia", "amplitude", "frequency", "bias",
                                         "skew", "sharpness", "heading", "kp", "ki", "servo",
                                         "radius", "thrust")},
@@ -525,6 +531,12 @@ def _terms(doc: dict, base: Path | None) -> dict[str, Any]:
                 table["samples"] = read_samples(path)
             except (OSError, ValueError) as exc:
                 raise ConfigError(f"[actuation] samples {path}: {exc}") from None
+        mover = {k[5:]: table.pop(k) for k in list(table) if k.startswith("mass_")}
+        if "mass" in table:
+            mover = _build("actuation", MovingMass, table.pop("mass"), **mover)
+            table["moving_mass"] = mover
+        elif mover:
+            raise ConfigError(f"[actuation] mass_{next(iter(mover))} needs [actuation] mass")
         terms["actuation"] = _build("actuation", Actuation, **table)
     if "drag" in doc:
         terms["drag"] = _build("drag", Drag, **_table(doc, "drag"))
@@ -567,8 +579,9 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
         optionally ``theta, x, y, v2``) and optionally ``[run]`` (``t_final, samples, rtol,
         atol``), ``[actuation]`` (the keys of
         :class:`~hydrosleigh.dynamics.actuation.Actuation`; ``samples`` a CSV file of
-        ``t, phi``) and ``[drag]`` (``c_omega, c_v, c_omega2, c_v2, c_rotor``). :data:`EXAMPLE` is a
-        complete file.
+        ``t, phi``; ``mass`` and ``mass_centre, mass_stroke, mass_frequency, mass_phase`` a
+        :class:`~hydrosleigh.dynamics.actuation.MovingMass`) and ``[drag]`` (``c_omega, c_v,
+        c_omega2, c_v2, c_rotor``). :data:`EXAMPLE` is a complete file.
 
     Returns
     -------
