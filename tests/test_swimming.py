@@ -192,20 +192,20 @@ def test_pareto_front(points):
 
 
 def test_steering_gait_turns_by_the_wanted_angle():
-    """The dry sleigh's symmetric gait goes straight; its skew turns it, either way."""
+    """The dry sleigh's symmetric gait goes straight; its skew turns it. Mirrored and
+    shifted by half a period, skew ``k`` is skew ``-k``: the opposite turn."""
     dry = Sleigh(J=0.36, M=1.0, L1=0.4, L2=0.0, Z=0.0, rho=1.0, alpha=0.0)
     gait = Actuation(rotor_inertia=0.1, law="sine", amplitude=1.0, frequency=0.7)
     assert limit_cycle(dry, gait, DRAG).heading_drift == pytest.approx(0.0, abs=1e-10)
-    for drift in (0.02, -0.02):
-        found = steering_gait(dry, gait, DRAG, drift)
-        assert found.heading_drift == pytest.approx(drift, abs=1e-10)
-        T, skew = found.period, found.actuation.skew
-        assert (skew > 0) == (drift > 0)
-        skewed = Actuation(rotor_inertia=0.1, law="sine", amplitude=1.0, frequency=0.7,
-                           skew=skew)  # fmt: skip
-        run = simulate(dry, (*found.state, 0, 0, 0), (0, T), actuation=skewed, drag=DRAG,
-                       t_eval=[0, T], rtol=1e-12, atol=1e-14)  # fmt: skip
-        assert run.theta[-1] == pytest.approx(drift, abs=1e-9)
+    found = steering_gait(dry, gait, DRAG, 0.02)
+    assert found.heading_drift == pytest.approx(0.02, abs=1e-10)
+    T, skew = found.period, found.actuation.skew
+    run = simulate(dry, (*found.state, 0, 0, 0), (0, T), actuation=found.actuation, drag=DRAG,
+                   t_eval=[0, T], rtol=1e-12, atol=1e-14)  # fmt: skip
+    assert run.theta[-1] == pytest.approx(0.02, abs=1e-9)
+    mirrored = limit_cycle(dry, Actuation(rotor_inertia=0.1, law="sine", amplitude=1.0,
+                                          frequency=0.7, skew=-skew), DRAG)  # fmt: skip
+    assert mirrored.heading_drift == pytest.approx(-0.02, abs=1e-10)
     with pytest.raises(ValueError, match="drift=5: no skew"):
         steering_gait(dry, gait, DRAG, 5.0)
 
