@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,4 +41,24 @@ class AlwaysDie:
     def __call__(self, spec, index):
         if index == self.chunk:
             os._exit(4)
+        return compute_chunk(spec, index)
+
+
+@dataclass(frozen=True)
+class CancelOnce:
+    """Cancel its own dask future on the first attempt at chunk ``chunk`` (what the client
+    sees when the worker holding a result dies while the result is being fetched)."""
+
+    folder: str
+    chunk: int
+
+    def __call__(self, spec, index):
+        marker = Path(self.folder) / f"cancelled-{index}"
+        if index == self.chunk and not marker.exists():
+            from distributed import Future, get_client, get_worker
+
+            marker.touch()
+            client = get_client()
+            client.cancel(Future(get_worker().get_current_task(), client), force=True)
+            time.sleep(5.0)  # cancelled meanwhile: the result is never used
         return compute_chunk(spec, index)

@@ -16,7 +16,7 @@ import pytest
 import xarray as xr
 from hypothesis import given
 from hypothesis import strategies as st
-from sweep_faults import AlwaysDie, DieOnce
+from sweep_faults import AlwaysDie, CancelOnce, DieOnce
 from typer.testing import CliRunner
 
 import hydrosleigh
@@ -285,6 +285,17 @@ def test_a_dying_worker_loses_only_its_chunk(tmp_path, backend):
     if backend == "processes":
         assert calls == [0, 1, 2, 3]  # no other chunk computed twice
     # (dask also recomputes a finished chunk whose result was still on the dead worker)
+
+
+@pytest.mark.slow
+def test_a_cancelled_dask_future_is_submitted_again(tmp_path):
+    """A future that dask cancels (its result lost while being fetched) comes back from
+    ``as_completed`` holding the error: its chunk is computed again, never written as data."""
+    spec = small_spec()
+    got = hydrosleigh.sweep(spec, tmp_path / "o", backend="dask", workers=2,
+                            compute=CancelOnce(str(tmp_path), 2))  # fmt: skip
+    assert (tmp_path / "cancelled-2").exists()
+    xr.testing.assert_identical(got.load(), hydrosleigh.sweep(spec))
 
 
 @pytest.mark.slow

@@ -135,8 +135,8 @@ class Processes:
 class Dask:
     """Chunks as tasks on a dask.distributed cluster (a client connected on entry)."""
 
-    def __init__(self, client, workers: int):
-        self.client, self.workers = client, workers
+    def __init__(self, client, workers: int, retries: int = 3):
+        self.client, self.workers, self.retries = client, workers, retries
 
     def run(self, compute: Compute, spec, pending: Sequence[int], on_result: OnResult) -> None:
         from distributed import as_completed
@@ -145,17 +145,26 @@ class Dask:
         queue = deque(pending)
         shared = client.scatter(spec, broadcast=True)
         key = f"hydrosleigh-sweep-{spec.digest[:16]}"
+        lost: Counter[int] = Counter()
 
         def submit(index: int):
-            return client.submit(compute, shared, index, key=f"{key}-{index}", pure=False)
+            return client.submit(compute, shared, index, key=f"{key}-{index}-{lost[index]}",
+                                 pure=False)  # fmt: skip
 
         window = max(1, 2 * self.workers)
         first = [submit(queue.popleft()) for _ in range(min(window, len(queue)))]
         # results are fetched as soon as they exist: a result still held by a worker that
-        # dies is lost with it (dask computes it again)
+        # dies is lost with it (dask computes it again, or, if the fetch was under way,
+        # cancels the future: then the chunk is submitted again, up to ``retries`` times)
         running = as_completed(first, loop=client.loop, with_results=True, raise_errors=False)
         for future, result in running:
-            index = int(future.key.rsplit("-", 1)[1])
+            index = int(future.key.rsplit("-", 2)[1])
+            if future.status == "cancelled":
+                lost[index] += 1
+                if lost[index] > self.retries:
+                    raise WorkerLost(f"chunk {index} was lost {lost[index]} times ({result!r})")
+                running.add(submit(index))
+                continue
             try:
                 if future.status == "error":
                     future.result()
@@ -218,7 +227,7 @@ def _dask(workers: int, scheduler: str | None, timeout: float, retries: int) -> 
                 )
             )  # fmt: skip
             client = stack.enter_context(Client(cluster, set_as_default=False))
-        yield Dask(client, workers)
+        yield Dask(client, workers, retries)
 
 
 @contextlib.contextmanager
