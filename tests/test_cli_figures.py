@@ -49,7 +49,8 @@ def test_index_html_is_self_contained(report):
     out, _ = report
     page = (out / "index.html").read_text()
     sources = re.findall(r'(?:src|href)="([^"]*)"', page)
-    assert sources and all(s.startswith("data:image/png;base64,") for s in sources)
+    assert sources and all(s.startswith("data:image/png;base64,") for s in sources[1:])
+    assert sources[0] == "explore.html" and (out / "explore.html").is_file()
     assert "<script" not in page and "@import" not in page and "url(" not in page
     assert page.count("<img") == 7
 

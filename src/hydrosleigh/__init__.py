@@ -12,12 +12,16 @@ __version__ = "0.1.0"
 
 
 def __getattr__(name: str):
-    """``load_config`` and ``sweep`` are loaded on first use, so the numerical core imports no
-    file I/O and no xarray or dask."""
+    """``load_config``, ``explore`` and ``sweep`` are loaded on first use, so the numerical
+    core imports no file I/O, no plotting and no xarray or dask."""
     if name == "load_config":
         from hydrosleigh.io import load_config
 
         return load_config
+    if name == "explore":
+        from hydrosleigh.plotting.explore import explore
+
+        return explore
     if name == "sweep":
         import importlib
 
@@ -33,6 +37,7 @@ __all__ = [
     "__version__",
     "cite",
     "ensemble",
+    "explore",
     "load_config",
     "simulate",
     "sweep",

@@ -20,6 +20,7 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli import ensemble as ensemble_commands
+from hydrosleigh.cli import explore as explore_commands
 from hydrosleigh.cli import figures as figure_commands
 from hydrosleigh.cli import fluid as fluid_commands
 from hydrosleigh.cli import sweep as sweep_commands
@@ -204,6 +205,7 @@ def cite() -> None:
 
 
 ensemble_commands.register(app)
+explore_commands.register(app)
 figure_commands.register(app)
 fluid_commands.register(app)
 sweep_commands.register(app)

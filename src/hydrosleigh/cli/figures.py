@@ -25,6 +25,7 @@ REPORT_FILES = (
     *(f"figure-{n}.{ext}" for n in range(1, 8) for ext in ("png", "pdf")),
     "report.md",
     "index.html",
+    "explore.html",
 )
 """What ``hydrosleigh reproduce`` writes: all that ``--overwrite`` may replace."""
 
@@ -60,7 +61,8 @@ def reproduce(
     overwrite: OverwriteOpt = False,
     progress: ProgressOpt = None,
 ) -> None:
-    """Every figure of the paper (PNG and PDF), report.md and a self-contained index.html."""
+    """Every figure of the paper (PNG and PDF), report.md, a self-contained index.html and
+    the interactive explore.html it links to."""
     import time
 
     from hydrosleigh.io import load_config, load_config_text, output_folder
@@ -85,7 +87,7 @@ def reproduce(
     for number, entry in numbers.items():
         files = f"figure-{number}.png, .pdf ({entry['seconds']:.1f} s)"
         table.add_row(f"figure {number}", Text(files))
-    table.add_row("report", Text("report.md, index.html"))
+    table.add_row("report", Text("report.md, index.html, explore.html"))
     table.add_row("time", Text(f"{time.perf_counter() - start:.1f} s"))
     print_table(table, written=out)
 

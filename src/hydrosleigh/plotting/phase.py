@@ -206,12 +206,21 @@ def label_regions(ax: Axes, omega: np.ndarray, v1: np.ndarray, labels: np.ndarra
     """Write ``I`` .. ``VII`` (``gid="region-<label>"``) at the point of each region of the
     grid ``labels`` (codes of :func:`~hydrosleigh.analysis.region_labels`) farthest from the
     other regions."""
+    for n, (i, j) in region_centres(labels).items():
+        ax.text(omega[i, j], v1[i, j], LABELS[n - 1], ha="center", va="center", fontsize=10,
+                fontweight="bold", gid=f"region-{LABELS[n - 1]}")  # fmt: skip
+
+
+def region_centres(labels: np.ndarray) -> dict[int, tuple[int, int]]:
+    """The grid index ``(i, j)`` of each region of ``labels`` (codes 1 .. 7 of
+    :func:`~hydrosleigh.analysis.region_labels`) farthest from the other regions."""
+    centres = {}
     for n in np.unique(labels[labels > 0]):
         inside = np.pad(labels == n, 1)  # the box's edge counts as the region's edge
         depth = distance_transform_edt(inside)[1:-1, 1:-1]
         i, j = np.unravel_index(np.argmax(depth), depth.shape)
-        ax.text(omega[i, j], v1[i, j], LABELS[n - 1], ha="center", va="center", fontsize=10,
-                fontweight="bold", gid=f"region-{LABELS[n - 1]}")  # fmt: skip
+        centres[int(n)] = (int(i), int(j))
+    return centres
 
 
 def _finish(ax: Axes, window, title: str) -> None:

@@ -1,4 +1,5 @@
-"""``reproduce``: every figure of the paper as PNG and PDF, ``report.md`` and ``index.html``."""
+"""``reproduce``: every figure of the paper as PNG and PDF, ``report.md``, ``index.html`` and
+``explore.html``."""
 
 from __future__ import annotations
 
@@ -78,8 +79,9 @@ def reproduce(
 ) -> dict[str, Any]:
     """Build every figure of the paper for ``config`` into ``folder``.
 
-    Writes ``figure-N.png`` and ``figure-N.pdf`` for each figure, ``report.md`` and a
-    self-contained ``index.html``. ``progress`` is called with the name of each step before it
+    Writes ``figure-N.png`` and ``figure-N.pdf`` for each figure, ``report.md``, a
+    self-contained ``index.html`` and the interactive page it links to, ``explore.html``
+    (:func:`hydrosleigh.plotting.explore.explore`). ``progress`` is called with the name of each step before it
     starts.
 
     Returns
@@ -110,4 +112,7 @@ def reproduce(
         f.write(render_markdown(TITLE, summary, entries, rows))
     with atomic_write(folder / "index.html") as f:
         f.write(render_html(TITLE, summary, entries, rows, images))
+    from hydrosleigh.plotting.explore import explore
+
+    explore(config.sleigh, config.body, flow=config.flow, out=folder / "explore.html")
     return {e.number: {"numbers": e.numbers, "seconds": e.seconds} for e in entries}

@@ -97,6 +97,11 @@ code { font-size: 0.85rem; }
 """
 
 
+_EXPLORE = ('<p><a href="explore.html">Explore the phase plane</a> (explore.html, beside this '
+            "page): click to start trajectories, move the fin and the circulation, see the "
+            "flow; it works offline too.</p>")
+
+
 def _table(rows: list[tuple[str, ...]], head: tuple[str, ...]) -> str:
     body = "".join(
         "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows
@@ -114,7 +119,7 @@ def render_html(
 ) -> str:
     """The report as one HTML page with every image embedded (``images`` maps file names to
     PNG bytes)."""
-    parts = [f"<h1>{html.escape(title)}</h1>", "<h2>The sleigh</h2>",
+    parts = [f"<h1>{html.escape(title)}</h1>", _EXPLORE, "<h2>The sleigh</h2>",
              _table(_rows(summary), ("quantity", "value"))]  # fmt: skip
     for entry in figures:
         n = entry.number
