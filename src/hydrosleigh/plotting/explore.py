@@ -190,8 +190,8 @@ def _flow(body: Body, flow: PotentialFlow | None) -> dict:
 
     flow = PotentialFlow(body.shape, tol=1e-7) if flow is None else flow
     z = flow_grid(body.shape, margin=1.0, resolution=FLOW_GRID)
-    modes, _ = flow._modes(z)  # w of each unit motion: what stream_function adds up
-    fields = [modes[:, k].imag.reshape(z.shape) for k in range(4)]
+    modes, _ = flow._modes(z)  # w of each unit motion (NaN inside): stream_function's terms
+    fields = [np.where(np.isnan(w.real), np.nan, w.imag).reshape(z.shape) for w in modes.T]
     return {
         "n": FLOW_GRID, "x0": z[0, 0].real, "x1": z[0, -1].real, "y0": z[0, 0].imag,
         "y1": z[-1, 0].imag,
