@@ -13,6 +13,7 @@ import json
 import os
 import shutil
 import statistics
+import time
 from pathlib import Path
 
 import numpy as np
@@ -88,7 +89,7 @@ class Opened:
         self.page.on("pageerror", lambda e: self.errors.append(str(e)))
         self.page.route("**/*", self._route)
         self.page.goto(self.url + fragment)
-        self.page.wait_for_function("window.hydrosleigh && window.hydrosleigh.ready")
+        self.wait("window.hydrosleigh && window.hydrosleigh.ready")
 
     def _route(self, route) -> None:
         self.requests.append(route.request.url)
@@ -99,6 +100,14 @@ class Opened:
 
     def js(self, expression: str):
         return self.page.evaluate(expression)
+
+    def wait(self, expression: str, seconds: float = 60.0) -> None:
+        """Poll ``expression`` from here (Playwright's own polling evaluates strings in the
+        page, which its content security policy forbids)."""
+        deadline = time.monotonic() + seconds
+        while not self.js(expression):
+            assert time.monotonic() < deadline, f"timed out waiting for {expression}"
+            time.sleep(0.02)
 
     def close(self) -> None:
         assert self.errors == []
@@ -126,7 +135,7 @@ def _library_sleigh(config, params: dict) -> Sleigh:
 
 def test_page_opens_offline_and_matches_the_embedded_library_samples(context, page_file):
     opened = Opened(context, page_file)
-    opened.page.wait_for_function("window.hydrosleigh.selfCheck !== null")
+    opened.wait("window.hydrosleigh.selfCheck !== null")
     checks = opened.js("window.hydrosleigh.selfCheck")
     assert {c["region"] for c in checks} == set(LABELS)
     assert {c["direction"] for c in checks} == {"forward", "backward"}
@@ -208,7 +217,8 @@ def test_a_view_is_restored_from_its_address(context, page_file, config):
     for point in ((0.1, 0.4), (-0.5, -1.2)):
         opened.page.mouse.click(*opened.js(f"window.hydrosleigh.toClient({point[0]}, {point[1]})"))
     fragment = "#" + opened.js("location.hash").lstrip("#")
-    first = opened.js("window.hydrosleigh.traces.map((t) => [t.direction, t.x.at(-1), t.y.at(-1)])")
+    ends = "window.hydrosleigh.traces.map((t) => [t.direction, t.x.at(-1), t.y.at(-1)])"
+    first = opened.js(ends)
     csv = opened.js("window.hydrosleigh.csv()")
     with opened.page.expect_download() as download:
         opened.page.click("#export-csv")
@@ -218,7 +228,7 @@ def test_a_view_is_restored_from_its_address(context, page_file, config):
     assert lines[0] == "trajectory,direction,t,omega,v1,theta,x,y" and len(lines) == 1 + 2 * 1001
     restored = Opened(context, page_file, fragment)
     assert restored.js("window.hydrosleigh.params")["kappa"] == pytest.approx(-6.0, abs=0.02)
-    again = restored.js("window.hydrosleigh.traces.map((t) => [t.direction, t.x.at(-1), t.y.at(-1)])")
+    again = restored.js(ends)
     assert again == first and {d for d, *_ in again} == {"backward"}
     assert restored.js("document.getElementById('direction').value") == "backward"
     restored.close()

@@ -182,12 +182,12 @@
   }
 
   // ---- the motion: Dormand-Prince 5(4) with its dense output (Hairer's DOPRI5) -----------
-  function rhs(S, y) {  // dynamics/reduced.py reduced_rhs
+  function rhs(S, y, out) {  // dynamics/reduced.py reduced_rhs
     const s = (S.L1 * y[0] + S.Z * y[1] + S.a) / (S.J * S.M - S.L2 * S.L2);
-    return [s * (S.L2 * y[0] - S.M * y[1]), s * (S.J * y[0] - S.L2 * y[1]), y[0],
-            y[1] * Math.cos(y[2]), y[1] * Math.sin(y[2])];
+    out[0] = s * (S.L2 * y[0] - S.M * y[1]); out[1] = s * (S.J * y[0] - S.L2 * y[1]); out[2] = y[0];
+    out[3] = y[1] * Math.cos(y[2]); out[4] = y[1] * Math.sin(y[2]);
+    return out;
   }
-  const C = [0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1, 1];
   const A = [[], [1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
     [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
     [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
@@ -196,39 +196,39 @@
   const DC = [-12715105075 / 11282082432, 0, 87487479700 / 32700410799, -10690763975 / 1880347072,
     701980252875 / 199316789632, -1453857185 / 822651844, 69997945 / 29380423];
   /* Integrate from y0 over [0, T] (T < 0: backward) until stop(t, y) or |t| = |T|; returns the
-   * dense output's segments and the end time. */
+   * dense output's segments (Hairer's coefficients of each step) and the end time. */
   function integrate(S, y0, T, stop) {
     const dir = T < 0 ? -1 : 1, span = Math.abs(T), segs = [];
-    let t = 0, y = y0.slice(), k1 = rhs(S, y), steps = 0, rejected = 0;
-    const sc0 = Math.max(...y.map(Math.abs), 1e-300), d1 = Math.max(...k1.map(Math.abs), 1e-300);
+    const K = Array.from({ length: 7 }, () => new Float64Array(5)), yi = new Float64Array(5);
+    let y = Float64Array.from(y0), t = 0, steps = 0, rejected = 0;
+    rhs(S, y, K[0]);
+    const sc0 = Math.max(...y.map(Math.abs), 1e-300), d1 = Math.max(...K[0].map(Math.abs), 1e-300);
     let h = Math.min(span, 0.01 * sc0 / d1, 0.01 * span) || span;
     while (t < span) {
       if (steps + rejected > MAX_STEPS) return { segs: segs, t: dir * t, truncated: true, steps: steps };
       if (t + h > span) h = span - t;
-      const K = [k1];
+      const hd = dir * h;
       for (let i = 1; i < 7; i++) {
-        const yi = y.map((v, c) => { let acc = v; for (let j = 0; j < i; j++) acc += dir * h * A[i][j] * K[j][c]; return acc; });
-        K.push(rhs(S, yi));
-        if (i === 6) K.y1 = yi;
+        for (let c = 0; c < 5; c++) { let acc = y[c]; for (let j = 0; j < i; j++) acc += hd * A[i][j] * K[j][c]; yi[c] = acc; }
+        rhs(S, yi, K[i]);
       }
-      const y1 = K.y1;
       let err = 0;
       for (let c = 0; c < 5; c++) {
         let e = 0; for (let j = 0; j < 7; j++) e += EC[j] * K[j][c];
-        const sc = ATOL + RTOL * Math.max(Math.abs(y[c]), Math.abs(y1[c]));
+        const sc = ATOL + RTOL * Math.max(Math.abs(y[c]), Math.abs(yi[c]));
         err += (h * e / sc) ** 2;
       }
       err = Math.sqrt(err / 5);
       if (!isFinite(err)) { h *= 0.2; rejected++; continue; }
       if (err <= 1) {
-        const hd = dir * h, r = [];
+        const r = [];
         for (let c = 0; c < 5; c++) {
-          const r2 = y1[c] - y[c], r3 = hd * K[0][c] - r2, r4 = r2 - hd * K[6][c] - r3;
+          const r2 = yi[c] - y[c], r3 = hd * K[0][c] - r2, r4 = r2 - hd * K[6][c] - r3;
           let r5 = 0; for (let j = 0; j < 7; j++) r5 += DC[j] * K[j][c];
           r.push([y[c], r2, r3, r4, hd * r5]);
         }
         segs.push({ t0: t, h: h, r: r });
-        t += h; y = y1; k1 = K[6]; steps++;
+        t += h; y = Float64Array.from(yi); K[0].set(K[6]); steps++;
         h *= Math.min(10, Math.max(0.2, 0.9 * Math.pow(Math.max(err, 1e-10), -0.2)));
         if (stop && stop(t, y)) break;
       } else { h *= Math.max(0.2, 0.9 * Math.pow(err, -0.2)); rejected++; }
@@ -653,18 +653,16 @@
   function download(name, url) { const a = document.createElement("a"); a.href = url; a.download = name; document.body.append(a); a.click(); a.remove(); }
 
   // ---- the check against the library's own samples ----------------------------------------
-  function selfCheck() {
+  function checkReference(ref) {
     const S = libraryModel().sleigh;
-    return DATA.references.map((ref) => {
-      const sol = integrate(S, [ref.omega0, ref.v10, 0, 0, 0], ref.t[ref.t.length - 1], null);
-      const rows = dense(sol, ref.t), lib = [ref.omega, ref.v1, ref.theta, ref.x, ref.y];
-      let worst = 0;
-      lib.forEach((col, c) => {
-        const scale = Math.max(...col.map(Math.abs), 1e-300);
-        col.forEach((v, i) => { worst = Math.max(worst, Math.abs(rows[c][i] - v) / scale); });
-      });
-      return { region: ref.region, direction: ref.direction, max_relative_error: worst };
+    const sol = integrate(S, [ref.omega0, ref.v10, 0, 0, 0], ref.t[ref.t.length - 1], null);
+    const rows = dense(sol, ref.t), lib = [ref.omega, ref.v1, ref.theta, ref.x, ref.y];
+    let worst = 0;
+    lib.forEach((col, c) => {
+      const scale = Math.max(...col.map(Math.abs), 1e-300);
+      col.forEach((v, i) => { worst = Math.max(worst, Math.abs(rows[c][i] - v) / scale); });
     });
+    return { region: ref.region, direction: ref.direction, max_relative_error: worst };
   }
 
   const api = window.hydrosleigh = {
@@ -703,11 +701,16 @@
   window.addEventListener("hashchange", restore);
   window.addEventListener("resize", () => changed());
   restore();
-  api.ready = true;
-  api.readyAt = performance.now();
-  setTimeout(() => {
-    api.selfCheck = selfCheck();
-    const worst = Math.max(0, ...api.selfCheck.map((c) => c.max_relative_error));
-    $("check").textContent = "Agreement with the library's samples (" + api.selfCheck.length + " reference trajectories, scipy DOP853 at rtol 1e-12): largest relative difference " + worst.toExponential(1) + ".";
-  }, 0);
+  requestAnimationFrame(() => setTimeout(() => {  // the first frame is painted: interactive
+    api.ready = true;
+    api.readyAt = performance.now();
+    const done = [];
+    const next = () => {  // one reference trajectory a task, so that clicks go between them
+      if (done.length < DATA.references.length) { done.push(checkReference(DATA.references[done.length])); setTimeout(next, 0); return; }
+      api.selfCheck = done;
+      const worst = Math.max(0, ...done.map((c) => c.max_relative_error));
+      $("check").textContent = "Agreement with the library's samples (" + done.length + " reference trajectories, scipy DOP853 at rtol 1e-12): largest relative difference " + worst.toExponential(1) + ".";
+    };
+    next();
+  }));
 })();

@@ -81,8 +81,8 @@ def reproduce(
 
     Writes ``figure-N.png`` and ``figure-N.pdf`` for each figure, ``report.md``, a
     self-contained ``index.html`` and the interactive page it links to, ``explore.html``
-    (:func:`hydrosleigh.plotting.explore.explore`). ``progress`` is called with the name of each step before it
-    starts.
+    (:func:`hydrosleigh.plotting.explore.explore`). ``progress`` is called with the name of
+    each step before it starts.
 
     Returns
     -------
