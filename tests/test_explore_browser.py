@@ -150,6 +150,7 @@ def test_three_clicks_in_three_regions_agree_with_the_library(context, page_file
     om, v = np.meshgrid(np.linspace(-wx, wx, 120), np.linspace(-wy, wy, 120))
     centres = region_centres(region_labels(sleigh, om, v))
     opened = Opened(context, page_file)
+    worst = {}
     for n in (1, 4, 7):  # I (periodic), IV and VII (from one circle to another)
         i, j = centres[n]
         opened.page.mouse.click(*opened.js(f"window.hydrosleigh.toClient({om[i, j]}, {v[i, j]})"))
@@ -158,8 +159,9 @@ def test_three_clicks_in_three_regions_agree_with_the_library(context, page_file
                        "omega0: t.omega0, v10: t.v10}; })()")  # fmt: skip
         start = State(tr["omega0"], tr["v10"])
         lib = simulate(sleigh, start, (0.0, tr["t"][-1]), t_eval=np.asarray(tr["t"]))
-        for name in ("omega", "v1", "theta", "x", "y"):
-            assert _agree(tr[name], getattr(lib, name)) < AGREEMENT, (LABELS[n - 1], name)
+        names = ("omega", "v1", "theta", "x", "y")
+        worst[LABELS[n - 1]] = max(_agree(tr[k], getattr(lib, k)) for k in names)
+        assert worst[LABELS[n - 1]] < AGREEMENT, LABELS[n - 1]
         exact = exact_solution(sleigh, start).velocities(np.asarray(tr["t"]))
         assert _agree(tr["omega"], exact[0]) < AGREEMENT and _agree(tr["v1"], exact[1]) < AGREEMENT
         shown, record = opened.js("window.hydrosleigh.readouts"), analyze(sleigh, start)
@@ -172,6 +174,7 @@ def test_three_clicks_in_three_regions_agree_with_the_library(context, page_file
         for key in ("planar_motion", "cusps", "same_direction"):
             assert shown[key] == record[key], key
         assert f"{LABELS[n - 1]}\n" in opened.page.inner_text("#readouts") + "\n"
+    print(json.dumps({"largest relative difference from simulate": worst}))
     assert opened.js("window.hydrosleigh.traces.length") == 3
     opened.page.click("#undo")
     assert opened.js("window.hydrosleigh.traces.length") == 2
