@@ -24,10 +24,12 @@ nav:
       - added-mass: commands/added-mass.md
       - flow: commands/flow.md
       - animate: commands/animate.md
+      - explore: commands/explore.md
       - ensemble: commands/ensemble.md
       - sweep: commands/sweep.md
       - atlas: commands/atlas.md
       - cite: commands/cite.md
+  - Explore: explore.md
   - Sweeps and atlas: sweeps.md
   - API: api.md
   - Errata: errata.md
