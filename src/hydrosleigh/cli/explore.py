@@ -10,6 +10,7 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli._common import out_option, print_table, reported, signals_as_exceptions
+from hydrosleigh.cli.figures import OverwriteOpt
 
 __all__ = ["explore", "register"]
 
@@ -24,9 +25,7 @@ def explore(
             show_default=False,
         ),
     ] = None,
-    overwrite: Annotated[
-        bool, typer.Option("--overwrite", help="Replace an existing file.")
-    ] = False,
+    overwrite: OverwriteOpt = False,
 ) -> None:
     """One self-contained HTML page of the phase plane: click to start trajectories, move
     the fin and the circulation, see the flow; it works offline."""
