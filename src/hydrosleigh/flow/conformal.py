@@ -1,24 +1,223 @@
 """Exterior conformal maps ``z = f(zeta)`` from ``|zeta| > 1`` onto the fluid around a body.
 
 A map is the fluid's geometry for point vortices: it carries the exterior's Green's function
-(the images at ``1/conj(zeta)``) and Routh's correction of a vortex's own velocity.
+(the images at ``1/conj(zeta)``), Routh's correction of a vortex's own velocity, the inverse
+map and the Kirchhoff potentials with the added inertia. Every map offers ``f(zeta)``,
+``derivative(zeta, order)`` (orders 0, 1, 2), ``c``, ``a0``, :meth:`ExteriorMap.inverse` and
+``error`` (the boundary mismatch it reached). :meth:`ConformalMap.from_shape` builds one for
+any :class:`hydrosleigh.shapes.Shape`: in closed form for the ellipse and the
+Joukowski/Karman-Trefftz foils, by Wegmann's method for smooth curves, a Schwarz-Christoffel
+map for polygons. Method and accuracy: ``docs/fluid.md`` (Conformal maps).
 """
 
 from __future__ import annotations
 
+import math
+from functools import cached_property
+
 import numpy as np
+from scipy.spatial import cKDTree
 
-__all__ = ["ConformalMap"]
+from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
+
+__all__ = ["ConformalMap", "ExteriorMap", "KarmanTrefftzMap"]
+
+TWO_PI = 2.0 * math.pi
+_INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
+_FAR = 4.0  # beyond |zeta - a0| > _FAR |c| the Newton start (z - a0)/c is good
 
 
-class ConformalMap:
+def _points(name: str, z) -> np.ndarray:
+    """Complex points, finite (ValueError naming ``name`` otherwise)."""
+    try:
+        a = np.asarray(z, dtype=complex)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be complex numbers, got {z!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a[~np.isfinite(a)].ravel()[:3]}")
+    return a
+
+
+class ExteriorMap:
+    """What every exterior map shares: the inverse, the Green's function, Routh's correction,
+    the Kirchhoff potentials and the added inertia, from ``f``, ``f'``, ``f''``, ``c``, ``a0``
+    and the Laurent coefficients :meth:`laurent`.
+
+    Subclasses define :meth:`derivative`, :attr:`c`, :attr:`a0` and :meth:`laurent`.
+
+    Attributes
+    ----------
+    error
+        The largest distance between ``f(e^{it})`` and the body's boundary, relative to the
+        body's size (``shape.size``), measured at points between those the map was fitted on;
+        0 for a map given by its coefficients (it is its own body).
+    """
+
+    error: float = 0.0
+
+    @property
+    def c(self) -> complex:
+        """The leading coefficient: ``f(zeta) ~ c zeta`` at infinity (``|c|`` is the body's
+        logarithmic capacity)."""
+        raise NotImplementedError
+
+    @property
+    def a0(self) -> complex:
+        """The conformal centre: ``f(zeta) = c zeta + a0 + O(1/zeta)``."""
+        raise NotImplementedError
+
+    def derivative(self, zeta, order: int = 1):
+        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself)."""
+        raise NotImplementedError
+
+    def laurent(self) -> np.ndarray:
+        """Laurent coefficients ``(c, a0, a_1, a_2, ...)`` of ``f``, as many as its accuracy
+        needs."""
+        raise NotImplementedError
+
+    def __call__(self, zeta):
+        """``f(zeta)``."""
+        return self.derivative(zeta, 0)
+
+    # ---- the inverse ------------------------------------------------------------------------
+    @cached_property
+    def _seeds(self) -> tuple[cKDTree, np.ndarray]:
+        """Newton starts: a polar grid of ``1 <= |zeta| <= _FAR`` and its image."""
+        radius = np.geomspace(1.0, _FAR, 33)
+        angle = TWO_PI * np.arange(512) / 512
+        zeta = (radius[:, None] * np.exp(1j * angle)[None, :]).ravel()
+        z = self(zeta)
+        return cKDTree(np.column_stack([z.real, z.imag])), zeta
+
+    def inverse(self, z):
+        """The exterior point ``zeta``, ``|zeta| >= 1``, with ``f(zeta) = z`` (vectorised).
+
+        Newton's method from the nearest point of a polar grid, damped so that ``|f - z|``
+        decreases and kept in ``|zeta| >= 1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| +
+        |z - a0|)``. A point inside the body (it has no exterior preimage) raises
+        ``ValueError`` naming ``z``; a point on the boundary gives ``|zeta| = 1``.
+        """
+        z = _points("z", z)
+        flat = z.ravel()
+        scale = abs(self.c) + np.abs(flat - self.a0)
+        zeta = (flat - self.a0) / self.c
+        near = np.abs(zeta) < _FAR
+        if np.any(near):
+            tree, seeds = self._seeds
+            _, k = tree.query(np.column_stack([flat[near].real, flat[near].imag]))
+            zeta[near] = seeds[k]
+        zeta = np.where(np.abs(zeta) < 1.0, zeta / np.abs(zeta), zeta)
+        residual = self(zeta) - flat
+        for _ in range(100):
+            todo = np.abs(residual) > _INVERSE_TOL * scale
+            if not np.any(todo):
+                break
+            step = np.zeros_like(zeta)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step[todo] = residual[todo] / self.derivative(zeta[todo], 1)
+            step[~np.isfinite(step)] = 0.0
+            for _ in range(30):  # halve the step where it does not reduce |f - z|
+                trial = zeta - step
+                trial = np.where(np.abs(trial) < 1.0, trial / np.abs(trial), trial)
+                new = self(trial) - flat
+                better = np.abs(new) < np.abs(residual)
+                zeta = np.where(better, trial, zeta)
+                residual = np.where(better, new, residual)
+                step = np.where(better | ~todo, 0.0, 0.5 * step)
+                if not np.any(step):
+                    break
+        bad = np.abs(residual) > _INVERSE_TOL * scale
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(
+                f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior "
+                f"preimage (|f(zeta) - z| = {abs(residual[k]):.1e} at best)"
+            )
+        return zeta.reshape(z.shape)[()]
+
+    # ---- point vortices ---------------------------------------------------------------------
+    def green(self, z, z0):
+        """The exterior's Green's function ``G(z, z0) = log|(zeta - zeta0)/(zeta conj(zeta0)
+        - 1)| / (2 pi)`` with ``zeta = f^-1(z)``: zero on the body, symmetric, ``G ~ log|z -
+        z0|/(2 pi)`` at ``z0`` (``Laplacian G = delta``), bounded at infinity. The stream
+        function of a vortex of strength ``Gamma`` at ``z0`` (counter-clockwise positive) with
+        its image at ``1/conj(zeta0)``, the body a streamline ``psi = 0``, is ``-Gamma G``."""
+        zeta, zeta0 = self.inverse(z), self.inverse(z0)
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(zeta - zeta0) / np.abs(zeta * np.conj(zeta0) - 1.0)) / TWO_PI
+
+    def routh(self, zeta):
+        """Routh's correction, per unit strength, of the velocity of a vortex at ``f(zeta)``:
+        ``-f''(zeta) / (4 pi i f'(zeta)^2)``.
+
+        Convention: ``u - i v`` of a vortex of strength ``Gamma`` (counter-clockwise positive)
+        at ``z0 = f(zeta0)`` is ``dW/dzeta / f'(zeta0) + Gamma * routh(zeta0)``, where ``W`` is
+        the complex potential in the ``zeta`` plane without the vortex's own
+        ``Gamma log(zeta - zeta0)/(2 pi i)`` (images, other vortices, the body's motion).
+        """
+        d1, d2 = self.derivative(zeta, 1), self.derivative(zeta, 2)
+        return -d2 / (4j * math.pi * d1 * d1)
+
+    def vortex_velocity(self, z0, strength: float = 1.0, circulation: float = 0.0):
+        """``u + i v`` of a point vortex at ``z0`` (vectorised) beside the body at rest, with
+        ``circulation`` around the body (a contour around the body, not the vortex): the image
+        ``-strength`` at ``1/conj(zeta0)``, ``circulation + strength`` at ``zeta = 0``, and
+        :meth:`routh`."""
+        zeta = self.inverse(z0)
+        image = 1.0 / np.conj(zeta)
+        dw = (-strength / (zeta - image) + (circulation + strength) / zeta) / (TWO_PI * 1j)
+        return np.conj(dw / self.derivative(zeta, 1) + strength * self.routh(zeta))
+
+    # ---- Kirchhoff potentials and added inertia ----------------------------------------------
+    @cached_property
+    def _kirchhoff(self) -> np.ndarray:
+        """Rows ``e`` (modes omega, v1, v2) of ``w = sum_{n>=1} e[n] zeta^-n``."""
+        a = self.laurent()
+        c, tail = a[0], a[2:]
+        m = a.size
+        e = np.zeros((3, m), dtype=complex)
+        # v1: psi = Y = Im f; on |zeta| = 1, Im(c zeta) = Im(-conj(c)/zeta)
+        e[1, 1:] = tail
+        e[1, 1] -= np.conj(c)
+        # v2: psi = -X = Im(-i f)
+        e[2] = -1j * e[1]
+        e[2, 1] = -1j * (tail[0] + np.conj(c))
+        # omega: psi = -|f|^2/2, |f|^2 = sum_n F_n zeta^n on |zeta| = 1 with
+        # F_-n = sum_j a_(j+n) conj(a_j) (a_j multiplies zeta^(1-j)); w = -i sum F_-n zeta^-n
+        size = 1 << (2 * m - 1).bit_length()
+        spectrum = np.fft.fft(a, size)
+        e[0, 1:] = -1j * np.fft.ifft(spectrum * np.conj(spectrum))[1:m]
+        return e
+
+    def kirchhoff(self, zeta, derivative: bool = False) -> np.ndarray:
+        """The complex potentials ``w_omega, w_1, w_2`` (last axis) of the body's unit
+        rotation and translations (Kirchhoff; the body a streamline of the relative flow, no
+        circulation, ``w -> 0`` at infinity), at exterior points ``zeta``; or ``dw/dzeta``."""
+        zeta = _points("zeta", zeta)
+        e = self._kirchhoff
+        n = np.arange(e.shape[1])
+        w = zeta[..., None] ** -n
+        if derivative:
+            w = -n * w / zeta[..., None]
+        return w @ e.T
+
+    def added_inertia(self, rho: float = 1.0) -> np.ndarray:
+        """The 3x3 added-inertia tensor (order omega, v1, v2) in the shape frame:
+        ``-rho oint phi_i dpsi_j = pi rho sum_n n Re(e_i[n] conj(e_j[n]))``."""
+        e = self._kirchhoff
+        n = np.arange(e.shape[1])
+        return math.pi * rho * ((e * n) @ np.conj(e).T).real
+
+
+
+class ConformalMap(ExteriorMap):
     """The map ``f(zeta) = c zeta + a0 + sum_{k>=1} a_k zeta^-k`` given by its Laurent
     coefficients ``coefficients = (c, a0, a_1, a_2, ...)``, ``c != 0``.
 
     ``|c|`` is the body's logarithmic capacity, ``a0`` its conformal centre.
     """
 
-    def __init__(self, coefficients) -> None:
+    def __init__(self, coefficients, error: float = 0.0) -> None:
         a = np.asarray(coefficients, dtype=complex).ravel()
         if a.size < 2 or not np.all(np.isfinite(a)):
             raise ValueError(
@@ -27,32 +226,36 @@ class ConformalMap:
         if a[0] == 0:
             raise ValueError("coefficients: the leading coefficient c must be nonzero")
         self.coefficients = a
+        self.error = float(error)
         self._powers = 1 - np.arange(a.size)
+
+    def __repr__(self) -> str:
+        return f"ConformalMap({self.coefficients.size} coefficients, error={self.error:.1e})"
 
     @property
     def c(self) -> complex:
-        """The leading coefficient: ``f(zeta) ~ c zeta`` at infinity."""
         return complex(self.coefficients[0])
 
     @property
     def a0(self) -> complex:
-        """The conformal centre ``a0``."""
         return complex(self.coefficients[1])
 
-    def __call__(self, zeta):
-        """``f(zeta)``."""
-        return self.derivative(zeta, 0)
+    def laurent(self) -> np.ndarray:
+        return self.coefficients.copy()
 
     def derivative(self, zeta, order: int = 1):
-        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself)."""
+        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself), by
+        Horner's rule in ``1/zeta``."""
         zeta = np.asarray(zeta, dtype=complex)
         factor = np.ones(self.coefficients.size)
         for j in range(order):
             factor = factor * (self._powers - j)
+        b = self.coefficients * factor  # b_j multiplies zeta^(1 - j - order)
+        w = 1.0 / zeta
         out = np.zeros(zeta.shape, dtype=complex)
-        for a, f, p in zip(self.coefficients, factor, self._powers, strict=True):
-            if f != 0.0:
-                out = out + a * f * zeta ** (p - order)
+        for coef in b[:0:-1]:
+            out = out * w + coef
+        out = (out + b[0] * zeta) * w**order
         return out[()] if out.ndim == 0 else out
 
     @classmethod
@@ -65,3 +268,225 @@ class ConformalMap:
         """The ellipse of semi-axes ``A`` (along x) and ``B``:
         ``f = (A + B)/2 zeta + centre + (A - B)/2 / zeta``."""
         return cls([(A + B) / 2, centre, (A - B) / 2])
+
+    @classmethod
+    def from_shape(cls, shape: Shape, tol: float = 1e-10) -> ExteriorMap:
+        """The exterior map of any shape, to the boundary mismatch ``tol`` (relative to
+        ``shape.size``) where the method reaches it; ``error`` says what was reached.
+
+        Ellipse: the closed form. Joukowski and Karman-Trefftz foils: their own map
+        (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
+        (:class:`SchwarzChristoffelMap`). Other shapes: the Laurent series from the boundary
+        correspondence by Wegmann's method, truncated where the coefficients fall below
+        ``tol``.
+        """
+        if not isinstance(shape, Shape):
+            raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
+        if not (isinstance(tol, float | int) and 1e-15 <= tol < 1.0):
+            raise ValueError(f"tol must be a number in [1e-15, 1), got {tol!r}")
+        if isinstance(shape, Ellipse):
+            out = cls.ellipse(shape.A, shape.B)
+        elif isinstance(shape, KarmanTrefftzFoil):
+            out = KarmanTrefftzMap(shape)
+        elif isinstance(shape, Polygon):
+            out = SchwarzChristoffelMap(shape.vertices, tol)
+        elif shape.periodic:
+            out = cls(_wegmann(shape, tol))
+        else:
+            raise ValueError(f"from_shape: no method yet for {type(shape).__name__}")
+        out.error = _mismatch(out, shape)
+        return out
+
+
+def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
+    """``(c, a0, a_1, ...)`` from ``f`` at ``N`` equispaced points ``exp(2 pi i j/N)`` of the
+    unit circle (``a_k`` multiplies ``zeta^-k``; up to ``k = N/2 - 1``)."""
+    spectrum = np.fft.fft(values) / values.size
+    half = values.size // 2
+    return np.concatenate([spectrum[1:2], spectrum[:1], spectrum[: half : -1]])
+
+
+class KarmanTrefftzMap(ExteriorMap):
+    """The closed-form map of a :class:`hydrosleigh.shapes.KarmanTrefftzFoil` (or
+    :class:`~hydrosleigh.shapes.JoukowskiFoil`): the foil's Karman-Trefftz map of
+    ``zeta' = R zeta + centre``, the unit circle onto its circle ``|zeta' - centre| = R``.
+
+    Not a finite Laurent series; :meth:`laurent` samples it on the unit circle (geometric
+    decay for a Joukowski foil, ``k^-(1 + n)`` at a wedge of exponent ``n = 2 - tau/pi``).
+
+    Attributes
+    ----------
+    trailing_edge
+        The trailing edge's preimage ``zeta_te`` on the unit circle.
+    """
+
+    def __init__(self, foil: KarmanTrefftzFoil) -> None:
+        if not isinstance(foil, KarmanTrefftzFoil):
+            raise TypeError(f"foil must be a KarmanTrefftzFoil, got {type(foil).__name__}")
+        self.foil = foil
+        self.radius = abs(foil.scale - foil.centre)
+        self.trailing_edge = complex((foil.scale - foil.centre) / self.radius)
+
+    def __repr__(self) -> str:
+        return f"KarmanTrefftzMap({self.foil!r}, error={self.error:.1e})"
+
+    @property
+    def c(self) -> complex:
+        # z ~ n^2 lambda^2 ... : at infinity (z - n l)/(z + n l) ~ 1 - 2 n l/z and the same for
+        # zeta', so z ~ zeta' = R zeta + centre to leading order
+        return complex(self.radius)
+
+    @cached_property
+    def a0(self) -> complex:
+        # z = zeta' + O(1/zeta') for every n (the map is odd in its expansion at infinity)
+        return complex(self.foil.centre)
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        z, dz, d2z, _ = self.foil._map(self.radius * zeta + self.foil.centre)
+        out = (z, self.radius * dz, self.radius**2 * d2z)[order]
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        return self._laurent
+
+    @cached_property
+    def _laurent(self) -> np.ndarray:
+        n = 1 << (10 if self.foil.trailing_edge_angle == 0.0 else 16)
+        a = _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
+        keep = np.flatnonzero(np.abs(a) > 1e-17 * abs(a[0]))
+        return a[: keep[-1] + 1]
+
+
+def _exterior_part(values: np.ndarray) -> np.ndarray:
+    """Boundary values of the function analytic in ``|zeta| > 1`` (bounded at infinity)
+    whose real part on the circle is the real ``values``: ``u_0 + 2 sum_{k<0} u_k zeta^k``."""
+    u = np.fft.fft(values)
+    half = values.size // 2
+    u[1 : half + 1] = 0.0
+    u[half + 1 :] *= 2.0
+    return np.fft.ifft(u)
+
+
+def _wegmann(shape: Shape, tol: float) -> np.ndarray:
+    """Laurent coefficients of the exterior map of a smooth periodic shape by Wegmann's
+    method (Wegmann 1978; Henrici, *Applied and Computational Complex Analysis* III, 16.9).
+
+    Unknown: the boundary correspondence ``S(t)`` (the arc parameter of the point
+    ``f(e^{it})``). Each Newton step solves the linearised condition that ``f = zeta Phi``,
+    ``Phi`` analytic outside the circle with ``Phi(inf) = c > 0``, takes the values
+    ``gamma(S) + gamma'(S) U`` (``U`` real) on it: a Riemann-Hilbert problem
+    ``Im(B Phi) = b``, ``B = conj(gamma'(S)) e^{it}`` of index 0, solved by FFT. The
+    number of points doubles until the Laurent tail is below ``tol``.
+    """
+    (arc,) = shape.arcs
+    size = shape.size
+    centre = complex(np.mean(arc.evaluate(np.arange(256) / 256)[0]))
+
+    def curve(s, t):
+        """``gamma(S)``, ``gamma'(S)`` (scaled) and the defect: the largest positive frequency
+        of ``gamma(S) e^{-it}``, the part not analytic outside the circle (0 at the map)."""
+        z, dz, _ = arc.evaluate(np.mod(s, 1.0))
+        eta = (z - centre) / size
+        u = np.fft.fft(eta * np.exp(-1j * t)) / t.size
+        return eta, dz / size, float(np.abs(u[1 : t.size // 2]).max())
+
+    n = 256
+    s = np.arange(n) / n
+    while True:
+        t = TWO_PI * np.arange(n) / n
+        eta, deta, merit = curve(s, t)
+        for _ in range(40):
+            B = np.conj(deta) * np.exp(1j * t)
+            beta = np.unwrap(np.angle(B))
+            if abs(beta[-1] - beta[0]) > math.pi:
+                raise ValueError(f"from_shape: the Wegmann iteration lost the boundary of {shape!r}")
+            big_beta = _exterior_part(beta)
+            r = (np.conj(deta) * eta).imag * np.exp(-big_beta.imag) / np.abs(B)
+            psi = 1j * _exterior_part(r)
+            b0, p = np.mean(beta), np.mean(psi)
+            # Phi(inf) = e^{-i beta_0}(C + p) real fixes the real constant C
+            constant = (np.exp(-1j * b0) * p).imag / math.sin(b0)
+            f = np.exp(1j * t) * np.exp(-1j * big_beta) * (psi + constant)
+            step = (np.conj(deta) * (f - eta)).real / np.abs(deta) ** 2
+            # damped: S stays increasing and the defect decreases, else the grid is too coarse
+            for alpha in 0.5 ** np.arange(4):
+                trial = s + alpha * step
+                if np.all(np.diff(trial, append=trial[0] + 1.0) > 0.0):
+                    new = curve(trial, t)
+                    if new[2] < merit:
+                        break
+            else:
+                break
+            s, progress = trial, merit / new[2]
+            eta, deta, merit = new
+            if progress < 2.0:
+                break
+        a = _laurent_from_samples(eta)
+        if (np.abs(a[-n // 8 :]).sum() < 0.01 * tol and merit < 0.01 * tol) or n >= 1 << 17:
+            break
+        # the correspondence at twice the points: S - t/2pi is periodic and smooth
+        periodic = np.fft.fft(s - t / TWO_PI)
+        fine = np.zeros(2 * n, dtype=complex)
+        fine[: n // 2] = periodic[: n // 2]
+        fine[-n // 2 :] = periodic[-n // 2 :]
+        n *= 2
+        s = 2.0 * np.fft.ifft(fine).real + np.arange(n) / n
+    # the shortest series whose dropped tail sums to below tol
+    tail = np.cumsum(np.abs(a[::-1]))[::-1]
+    keep = max(2, int(np.argmax(tail < 0.5 * tol)))
+    a = a[:keep] * size
+    a[1] += centre
+    return a
+
+
+def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
+    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid)
+    to the shape's boundary, relative to ``shape.size``: Newton on the arc parameter from the
+    nearest point of a dense table of the boundary, and from the 8 nearest where they lie on
+    two parts of the boundary or near an arc's end (near a cusp or a corner the nearest may
+    be on the other side)."""
+    t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
+    z = fmap(np.exp(1j * t))
+    table, where = [], []
+    for k, arc in enumerate(shape.arcs):
+        s = np.linspace(0.0, 1.0, 4097)
+        table.append(arc.evaluate(s)[0])
+        where.append(np.column_stack([np.full(s.size, k), s]))
+    table, where = np.concatenate(table), np.concatenate(where)
+    _, nearest = cKDTree(np.column_stack([table.real, table.imag])).query(
+        np.column_stack([z.real, z.imag]), k=8)  # fmt: skip
+    distance = _distance(shape, z, where[nearest[:, 0]])
+    # where the 8 nearest lie on two parts of the boundary (a thin part) or near the end of
+    # an arc (a corner, a cusp), from all 8
+    rows = where[nearest]
+    first = rows[:, :1, 1]
+    far = np.any((rows[:, :, 0] != rows[:, :1, 0]) | (np.abs(rows[:, :, 1] - first) > 0.004)
+                 | (first < 0.004) | (first > 0.996), axis=1)  # fmt: skip
+    if np.any(far):
+        again = _distance(shape, np.repeat(z[far], 8), rows[far].reshape(-1, 2))
+        distance[far] = np.minimum(distance[far], again.reshape(-1, 8).min(axis=1))
+    return float(distance.max() / shape.size)
+
+
+def _distance(shape: Shape, z: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Distance from ``z`` to the boundary by Newton on ``|gamma(s) - z|^2`` from the rows
+    ``(arc, s)`` of ``start``, a step kept only where it gets closer."""
+    distance = np.empty(z.size)
+    for k, arc in enumerate(shape.arcs):
+        mine = np.flatnonzero(start[:, 0] == k)
+        s, w = start[mine, 1], z[mine]
+        g, dg, d2g = arc.evaluate(s)
+        for _ in range(8):
+            d = g - w
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = (np.conj(dg) * d).real / np.abs(np.abs(dg) ** 2 + (np.conj(d2g) * d).real)
+            trial = np.clip(s - np.nan_to_num(step, posinf=0.0, neginf=0.0), 0.0, 1.0)
+            new = arc.evaluate(trial)
+            closer = np.abs(new[0] - w) < np.abs(d)
+            s = np.where(closer, trial, s)
+            g, dg, d2g = (np.where(closer, x, y) for x, y in zip(new, (g, dg, d2g), strict=True))
+        distance[mine] = np.abs(g - w)
+    return distance
