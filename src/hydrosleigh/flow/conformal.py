@@ -82,9 +82,10 @@ class ExteriorMap:
     # ---- the inverse ------------------------------------------------------------------------
     @cached_property
     def _seeds(self) -> tuple[cKDTree, np.ndarray]:
-        """Newton starts: a polar grid of ``1 <= |zeta| <= _FAR`` and its image."""
-        radius = np.geomspace(1.0, _FAR, 33)
-        angle = TWO_PI * np.arange(512) / 512
+        """Newton starts: a polar grid of ``1 < |zeta| <= _FAR`` and its image (off the
+        circle, where ``f'`` may vanish)."""
+        radius = np.geomspace(1.001, _FAR, 33)
+        angle = TWO_PI * (np.arange(512) + 0.5) / 512
         zeta = (radius[:, None] * np.exp(1j * angle)[None, :]).ravel()
         z = self(zeta)
         return cKDTree(np.column_stack([z.real, z.imag])), zeta
@@ -177,7 +178,7 @@ class ExteriorMap:
         m = a.size
         e = np.zeros((3, m), dtype=complex)
         # v1: psi = Y = Im f; on |zeta| = 1, Im(c zeta) = Im(-conj(c)/zeta)
-        e[1, 1:] = tail
+        e[1, 1 : m - 1] = tail
         e[1, 1] -= np.conj(c)
         # v2: psi = -X = Im(-i f)
         e[2] = -1j * e[1]
@@ -466,20 +467,21 @@ def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
     far = np.any((rows[:, :, 0] != rows[:, :1, 0]) | (np.abs(rows[:, :, 1] - first) > 0.004)
                  | (first < 0.004) | (first > 0.996), axis=1)  # fmt: skip
     if np.any(far):
-        again = _distance(shape, np.repeat(z[far], 8), rows[far].reshape(-1, 2))
+        again = _distance(shape, np.repeat(z[far], 8), rows[far].reshape(-1, 2), 30)
         distance[far] = np.minimum(distance[far], again.reshape(-1, 8).min(axis=1))
     return float(distance.max() / shape.size)
 
 
-def _distance(shape: Shape, z: np.ndarray, start: np.ndarray) -> np.ndarray:
+def _distance(shape: Shape, z: np.ndarray, start: np.ndarray, steps: int = 8) -> np.ndarray:
     """Distance from ``z`` to the boundary by Newton on ``|gamma(s) - z|^2`` from the rows
-    ``(arc, s)`` of ``start``, a step kept only where it gets closer."""
+    ``(arc, s)`` of ``start``, ``steps`` steps, each kept only where it gets closer (at a
+    corner, where ``gamma' = 0``, Newton converges only linearly)."""
     distance = np.empty(z.size)
     for k, arc in enumerate(shape.arcs):
         mine = np.flatnonzero(start[:, 0] == k)
         s, w = start[mine, 1], z[mine]
         g, dg, d2g = arc.evaluate(s)
-        for _ in range(8):
+        for _ in range(steps):
             d = g - w
             with np.errstate(divide="ignore", invalid="ignore"):
                 step = (np.conj(dg) * d).real / np.abs(np.abs(dg) ** 2 + (np.conj(d2g) * d).real)
@@ -490,3 +492,234 @@ def _distance(shape: Shape, z: np.ndarray, start: np.ndarray) -> np.ndarray:
             g, dg, d2g = (np.where(closer, x, y) for x, y in zip(new, (g, dg, d2g), strict=True))
         distance[mine] = np.abs(g - w)
     return distance
+
+
+# ---- Schwarz-Christoffel ----------------------------------------------------------------------
+_ORDER = 24  # Gauss nodes a panel
+
+
+def _legendre() -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(_ORDER)
+
+
+def _jacobi(mu: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Jacobi nodes and weights on ``[-1, 1]`` for the weight ``(1 + x)^mu``."""
+    from scipy.special import roots_jacobi
+
+    return roots_jacobi(_ORDER, 0.0, mu)
+
+
+def _graded(h: np.ndarray, first: np.ndarray, mu: np.ndarray):
+    """Quadrature of integrals ``int_0^h F(u) du`` with ``F ~ u^mu`` at ``u = 0`` and no other
+    singularity closer to ``u`` than ``u`` itself (nor than ``2 first`` for ``u < first``):
+    Gauss-Jacobi on ``[0, first]``, then Gauss-Legendre panels doubling in length. Returns
+    ``(owner, u, w)``: ``sum w F(u)`` over the nodes of ``owner == k`` is integral ``k``."""
+    owners, nodes, weights = [], [], []
+    for m in np.unique(mu):
+        sel = np.flatnonzero(mu == m)
+        x, wj = _jacobi(float(m))
+        f = first[sel, None]
+        u = 0.5 * (x + 1.0) * f
+        owners.append(np.repeat(sel, x.size))
+        nodes.append(u.ravel())
+        weights.append((wj * (0.5 * f) ** (1.0 + m) / u**m).ravel())
+    count = np.maximum(np.ceil(np.log2(h / first) - 1e-9), 0).astype(int)
+    owner = np.repeat(np.arange(h.size), count)
+    j = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    lo = first[owner] * 2.0**j
+    hi = np.minimum(2.0 * lo, h[owner])
+    x, wl = _legendre()
+    owners.append(np.repeat(owner, x.size))
+    nodes.append((0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * x).ravel())
+    weights.append((0.5 * (hi - lo)[:, None] * wl).ravel())
+    return np.concatenate(owners), np.concatenate(nodes), np.concatenate(weights)
+
+
+def _sums(owner: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """``sum values[owner == k]`` for ``k < size`` (complex)."""
+    return np.bincount(owner, values.real, size) + 1j * np.bincount(owner, values.imag, size)
+
+
+class SchwarzChristoffelMap(ExteriorMap):
+    """The Schwarz-Christoffel map of the exterior of a polygon,
+
+    .. math:: f'(\\zeta) = C \\prod_k (1 - \\zeta_k/\\zeta)^{\\mu_k},\\qquad
+              \\mu_k = 1 - \\theta_k
+
+    with ``theta_k pi`` the interior angle at vertex ``k`` and prevertices ``zeta_k`` on the
+    unit circle (Driscoll and Trefethen, *Schwarz-Christoffel Mapping*, section 4.5). The
+    parameter problem (``sum mu_k zeta_k = 0``, so that ``f`` has no logarithm, and the
+    ratios of the side lengths) is solved by ``scipy.optimize.root``; the integrals along
+    the circle and outwards from the nearest prevertex by compound Gauss-Jacobi quadrature.
+    For ``|zeta| >= 2``, ``f`` is the Laurent series from ``log f'`` (its coefficients by
+    the recurrence of the exponential of a power series).
+
+    Parameters
+    ----------
+    vertices
+        The polygon's vertices, counter-clockwise (as :class:`hydrosleigh.shapes.Polygon`
+        holds them).
+    """
+
+    def __init__(self, vertices, tol: float = 1e-10) -> None:
+        from scipy.optimize import root
+
+        z = np.asarray(vertices, dtype=complex)
+        n = z.size
+        turn = np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))
+        self.vertices, self.mu = z, turn / math.pi
+        sides = np.abs(np.roll(z, -1) - z)
+        want = np.log(sides[1 : n - 2] / sides[0])
+
+        def residual(y):
+            t = self._angles(y)
+            zeta = np.exp(1j * t)
+            s = np.sum(self.mu * zeta)
+            side = np.abs(self._sides(t))
+            return np.concatenate([[s.real, s.imag], np.log(side[1 : n - 2] / side[0]) - want])
+
+        sol = root(residual, np.zeros(n - 1), method="hybr", options={"xtol": 1e-15})
+        self.angles = self._angles(sol.x)
+        self.prevertices = np.exp(1j * self.angles)
+        self.parameter_residual = float(np.abs(residual(sol.x)).max())
+        if not self.parameter_residual < max(tol, 1e-8):
+            raise ValueError(
+                f"vertices: the Schwarz-Christoffel parameter problem did not converge "
+                f"(residual {self.parameter_residual:.1e}; crowded prevertices?)"
+            )
+        self._c = complex((z[1] - z[0]) / self._sides(self.angles)[0])
+
+    def __repr__(self) -> str:
+        return f"SchwarzChristoffelMap({self.vertices.size} vertices, error={self.error:.1e})"
+
+    @staticmethod
+    def _angles(y: np.ndarray) -> np.ndarray:
+        """Prevertex angles from ``n - 1`` free numbers: the gaps are ``2 pi softmax``."""
+        g = np.exp(np.append(y, 0.0) - np.max(np.append(y, 0.0)))
+        return np.concatenate([[0.0], np.cumsum(TWO_PI * g / g.sum())[:-1]])
+
+    def _integrand(self, zeta, angles, start=None, factor=None) -> np.ndarray:
+        """``f'(zeta) / C``; with the prevertex ``start`` of each point and ``factor = 1 -
+        zeta_start/zeta`` given without cancellation (next to the prevertex)."""
+        with np.errstate(divide="ignore"):
+            logs = np.log(1.0 - np.exp(1j * angles)[None, :] / zeta[:, None])
+        if start is not None:
+            logs[np.arange(zeta.size), start] = np.log(factor)
+        return np.exp(logs @ self.mu)
+
+    def _arcs(self, start, length, direction, angles) -> np.ndarray:
+        """``int f'/C dzeta`` along the circle from the prevertex ``start`` (indices) over
+        the angles ``length > 0`` in ``direction`` (+-1): graded at the prevertex."""
+        gaps = np.diff(angles, append=angles[0] + TWO_PI)
+        near = np.minimum(gaps, np.roll(gaps, 1))[start]
+        first = np.minimum(length, 0.5 * near)
+        owner, u, w = _graded(length, first, self.mu[start])
+        step = direction[owner] * u
+        zeta = np.exp(1j * (angles[start][owner] + step))
+        factor = 2j * np.sin(0.5 * step) * np.exp(-0.5j * step)  # 1 - e^{-i step}
+        g = self._integrand(zeta, angles, start[owner], factor) * 1j * zeta * direction[owner] * w
+        return _sums(owner, g, length.size)
+
+    def _sides(self, angles: np.ndarray) -> np.ndarray:
+        """``int f'/C`` over every side, from ``zeta_k`` to ``zeta_{k+1}``: half from each
+        end."""
+        n = angles.size
+        half = 0.5 * np.diff(angles, append=angles[0] + TWO_PI)
+        k = np.arange(n)
+        out = self._arcs(np.concatenate([k, (k + 1) % n]), np.tile(half, 2),
+                         np.repeat([1.0, -1.0], n), angles)  # fmt: skip
+        return out[:n] - out[n:]
+
+    @property
+    def c(self) -> complex:
+        return self._c
+
+    def _series(self, m: int) -> np.ndarray:
+        """``b_0 .. b_(m-1)`` of ``f'/C = sum_m b_m zeta^-m``: ``log f'/C = -sum_m p_m
+        zeta^-m / m``, ``p_m = sum_k mu_k zeta_k^m``, and ``m b_m = -sum_j p_j b_(m-j)``."""
+        p = (self.mu[None, :] * self.prevertices[None, :] ** np.arange(m)[:, None]).sum(1)
+        backwards = np.zeros(m, dtype=complex)  # b_j at m - 1 - j: the sums read it forwards
+        backwards[-1] = 1.0
+        for j in range(1, m):
+            backwards[m - 1 - j] = -np.dot(p[1 : j + 1], backwards[m - j :]) / j
+        return backwards[::-1].copy()
+
+    @cached_property
+    def a0(self) -> complex:
+        probe = np.array([2.0 * np.exp(0.5j * (self.angles[0] + self.angles[1]))])
+        return complex(self._near(probe)[0] - self._far(probe, 0.0)[0])
+
+    @cached_property
+    def _head(self) -> np.ndarray:
+        return self._series(81)
+
+    def _far(self, zeta: np.ndarray, a0: complex) -> np.ndarray:
+        """The Laurent series, for ``|zeta| >= 2`` (80 terms)."""
+        b = self._head
+        k = np.arange(1, 80)
+        a = -self._c * b[2:] / k  # a_k zeta^-k from b_(k+1) zeta^-(k+1)
+        w = 1.0 / zeta
+        out = np.zeros(zeta.shape, dtype=complex)
+        for coef in a[::-1]:
+            out = (out + coef) * w
+        return self._c * zeta + a0 + out
+
+    def _near(self, zeta: np.ndarray) -> np.ndarray:
+        """``f`` from the nearest prevertex ``zeta_k``: where ``zeta`` is closer in angle than
+        in radius to it, along the straight segment; else along the circle to ``arg zeta``,
+        then radially out (no singularity nearer than the path's length)."""
+        angles = self.angles
+        phi = np.angle(zeta)
+        delta = np.angle(np.exp(1j * (phi[:, None] - angles[None, :])))
+        k = np.argmin(np.abs(delta), axis=1)
+        d = delta[np.arange(zeta.size), k]
+        radial = np.abs(zeta) - 1.0
+        out = self.vertices[k].astype(complex)
+        gaps = np.diff(angles, append=angles[0] + TWO_PI)
+        near = 2.0 * np.sin(0.5 * np.minimum(gaps, np.roll(gaps, 1)))[k]  # to the next one
+        line = np.abs(d) < radial
+        if np.any(line):
+            start = self.prevertices[k[line]]
+            span = zeta[line] - start
+            first = np.minimum(1.0, 0.5 * near[line] / np.abs(span))
+            owner, u, w = _graded(np.ones(span.size), first, self.mu[k[line]])
+            zeta_u = start[owner] + u * span[owner]
+            g = self._integrand(zeta_u, angles, k[line][owner], u * span[owner] / zeta_u)
+            g = g * span[owner] * w
+            out[line] += self._c * _sums(owner, g, span.size)
+        arc = ~line & (d != 0.0)
+        if np.any(arc):
+            out[arc] += self._c * self._arcs(k[arc], np.abs(d[arc]), np.sign(d[arc]), angles)
+        leg = ~line & (radial > 0.0)
+        if np.any(leg):
+            length = radial[leg]
+            first = np.minimum(length, np.abs(2.0 * np.sin(0.5 * d[leg])))
+            owner, u, w = _graded(length, first, np.zeros(length.size))
+            direction = np.exp(1j * phi[leg])
+            g = self._integrand((1.0 + u) * direction[owner], angles) * direction[owner] * w
+            out[leg] += self._c * _sums(owner, g, length.size)
+        return out
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        flat = zeta.ravel()
+        if order == 0:
+            out = np.empty(flat.shape, dtype=complex)
+            far = np.abs(flat) >= 2.0
+            out[far] = self._far(flat[far], self.a0)
+            out[~far] = self._near(flat[~far])
+        else:
+            out = self._c * self._integrand(flat, self.angles)
+            if order == 2:
+                pre = self.prevertices[None, :]
+                out = out * ((self.mu * pre) / (flat[:, None] * (flat[:, None] - pre))).sum(1)
+        out = out.reshape(zeta.shape)
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        """The first 4096 Laurent coefficients (they decay like ``k^-(2 + min mu)``)."""
+        b = self._series(4096)
+        k = np.arange(1, b.size - 1)
+        return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
