@@ -7,6 +7,7 @@ velocity, pressure) near and far from the body, the pressure force, the Kutta ci
 foil and the flow of a point vortex. Method, conventions and accuracy: ``docs/fluid.md``.
 """
 
+from hydrosleigh.flow.conformal import ConformalMap
 from hydrosleigh.flow.potential import ConvergenceError, Field, PotentialFlow
 
-__all__ = ["ConvergenceError", "Field", "PotentialFlow"]
+__all__ = ["ConformalMap", "ConvergenceError", "Field", "PotentialFlow"]

@@ -19,8 +19,9 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
+from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
 
-__all__ = ["ConformalMap", "ExteriorMap", "KarmanTrefftzMap"]
+__all__ = ["ConformalMap", "ExteriorMap", "KarmanTrefftzMap", "SchwarzChristoffelMap"]
 
 TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
@@ -81,35 +82,68 @@ class ExteriorMap:
 
     # ---- the inverse ------------------------------------------------------------------------
     @cached_property
-    def _seeds(self) -> tuple[cKDTree, np.ndarray]:
+    def _seeds(self) -> tuple[cKDTree, np.ndarray, np.ndarray, float]:
         """Newton starts: a polar grid of ``1 < |zeta| <= _FAR`` and its image (off the
-        circle, where ``f'`` may vanish)."""
+        circle, where ``f'`` may vanish); the polygon of 4096 points of the boundary and how
+        far the boundary strays from it (its sag, measured at the mid-angles)."""
         radius = np.geomspace(1.001, _FAR, 33)
         angle = TWO_PI * (np.arange(512) + 0.5) / 512
         zeta = (radius[:, None] * np.exp(1j * angle)[None, :]).ravel()
         z = self(zeta)
-        return cKDTree(np.column_stack([z.real, z.imag])), zeta
+        ring = self(np.exp(1j * np.pi * np.arange(8192) / 4096))
+        polygon, middle = ring[::2], ring[1::2]
+        sag = float(np.abs(middle - 0.5 * (polygon + np.roll(polygon, -1))).max())
+        return cKDTree(np.column_stack([z.real, z.imag])), zeta, polygon, sag
 
     def inverse(self, z):
         """The exterior point ``zeta``, ``|zeta| >= 1``, with ``f(zeta) = z`` (vectorised).
 
-        Newton's method from the nearest point of a polar grid, damped so that ``|f - z|``
-        decreases and kept in ``|zeta| >= 1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| +
-        |z - a0|)``. A point inside the body (it has no exterior preimage) raises
-        ``ValueError`` naming ``z``; a point on the boundary gives ``|zeta| = 1``.
+        Newton's method from the nearest point of a polar grid (then from the next nearest
+        ones, where it fails), damped so that ``|f - z|`` decreases and kept in ``|zeta| >=
+        1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| + |z - a0|)``. A point inside the
+        body (it has no exterior preimage) raises ``ValueError`` naming ``z``; a point on the
+        boundary gives ``|zeta| = 1``.
         """
         z = _points("z", z)
         flat = z.ravel()
+        tree, seeds, polygon, sag = self._seeds
+        deep = _inside_polygon(flat, polygon)
+        deep[deep] = _distance_to_polygon(flat[deep], polygon) > 2.0 * sag + 1e-12 * abs(self.c)
+        if np.any(deep):
+            self._refuse(flat, np.flatnonzero(deep)[0], None)
         scale = abs(self.c) + np.abs(flat - self.a0)
         zeta = (flat - self.a0) / self.c
-        near = np.abs(zeta) < _FAR
-        if np.any(near):
-            tree, seeds = self._seeds
-            _, k = tree.query(np.column_stack([flat[near].real, flat[near].imag]))
-            zeta[near] = seeds[k]
+        near = np.flatnonzero(np.abs(zeta) < _FAR)
+        order = tree.query(np.column_stack([flat[near].real, flat[near].imag]), k=6)[1]
+        todo = np.ones(flat.size, dtype=bool)
+        residual = np.full(flat.size, np.inf + 0j)
+        for attempt in range(order.shape[1]):
+            start = zeta.copy()
+            start[near] = seeds[order[:, attempt]]
+            trial, error = self._newton(start[todo], flat[todo])
+            better = np.abs(error) < np.abs(residual[todo])
+            where = np.flatnonzero(todo)[better]
+            zeta[where], residual[where] = trial[better], error[better]
+            todo = np.abs(residual) > _INVERSE_TOL * scale
+            if not np.any(todo):
+                return zeta.reshape(z.shape)[()]
+        self._refuse(flat, np.flatnonzero(todo)[0], residual)
+
+    @staticmethod
+    def _refuse(flat, k, residual):
+        how = "" if residual is None else f" (|f(zeta) - z| = {abs(residual[k]):.1e} at best)"
+        raise ValueError(
+            f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior "
+            f"preimage{how}"
+        )
+
+    def _newton(self, zeta, z):
+        """Damped Newton for ``f(zeta) = z`` from ``zeta``, kept in ``|zeta| >= 1``; returns
+        the iterate and its residual ``f(zeta) - z``."""
+        scale = abs(self.c) + np.abs(z - self.a0)
         zeta = np.where(np.abs(zeta) < 1.0, zeta / np.abs(zeta), zeta)
-        residual = self(zeta) - flat
-        for _ in range(100):
+        residual = self(zeta) - z
+        for _ in range(60):
             todo = np.abs(residual) > _INVERSE_TOL * scale
             if not np.any(todo):
                 break
@@ -117,24 +151,22 @@ class ExteriorMap:
             with np.errstate(divide="ignore", invalid="ignore"):
                 step[todo] = residual[todo] / self.derivative(zeta[todo], 1)
             step[~np.isfinite(step)] = 0.0
-            for _ in range(30):  # halve the step where it does not reduce |f - z|
-                trial = zeta - step
-                trial = np.where(np.abs(trial) < 1.0, trial / np.abs(trial), trial)
-                new = self(trial) - flat
-                better = np.abs(new) < np.abs(residual)
-                zeta = np.where(better, trial, zeta)
-                residual = np.where(better, new, residual)
-                step = np.where(better | ~todo, 0.0, 0.5 * step)
-                if not np.any(step):
+            moved = False
+            for _ in range(20):  # halve the step where it does not reduce |f - z|
+                live = np.flatnonzero(step)
+                if not live.size:
                     break
-        bad = np.abs(residual) > _INVERSE_TOL * scale
-        if np.any(bad):
-            k = int(np.flatnonzero(bad)[0])
-            raise ValueError(
-                f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior "
-                f"preimage (|f(zeta) - z| = {abs(residual[k]):.1e} at best)"
-            )
-        return zeta.reshape(z.shape)[()]
+                trial = zeta[live] - step[live]
+                trial = np.where(np.abs(trial) < 1.0, trial / np.abs(trial), trial)
+                new = self(trial) - z[live]
+                better = np.abs(new) < np.abs(residual[live])
+                zeta[live[better]], residual[live[better]] = trial[better], new[better]
+                step[live[better]] = 0.0
+                step[live[~better]] *= 0.5
+                moved = moved or bool(np.any(better))
+            if not moved:
+                break
+        return zeta, residual
 
     # ---- point vortices ---------------------------------------------------------------------
     def green(self, z, z0):
@@ -403,7 +435,7 @@ def _wegmann(shape: Shape, tol: float) -> np.ndarray:
             B = np.conj(deta) * np.exp(1j * t)
             beta = np.unwrap(np.angle(B))
             if abs(beta[-1] - beta[0]) > math.pi:
-                raise ValueError(f"from_shape: the Wegmann iteration lost the boundary of {shape!r}")
+                raise ValueError(f"from_shape: Wegmann's iteration lost the boundary of {shape!r}")
             big_beta = _exterior_part(beta)
             r = (np.conj(deta) * eta).imag * np.exp(-big_beta.imag) / np.abs(B)
             psi = 1j * _exterior_part(r)
