@@ -133,8 +133,7 @@ class ExteriorMap:
     def _refuse(flat, k, residual):
         how = "" if residual is None else f" (|f(zeta) - z| = {abs(residual[k]):.1e} at best)"
         raise ValueError(
-            f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior "
-            f"preimage{how}"
+            f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior preimage{how}"
         )
 
     def _newton(self, zeta, z):
@@ -242,7 +241,6 @@ class ExteriorMap:
         return math.pi * rho * ((e * n) @ np.conj(e).T).real
 
 
-
 class ConformalMap(ExteriorMap):
     """The map ``f(zeta) = c zeta + a0 + sum_{k>=1} a_k zeta^-k`` given by its Laurent
     coefficients ``coefficients = (c, a0, a_1, a_2, ...)``, ``c != 0``.
@@ -336,7 +334,7 @@ def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
     unit circle (``a_k`` multiplies ``zeta^-k``; up to ``k = N/2 - 1``)."""
     spectrum = np.fft.fft(values) / values.size
     half = values.size // 2
-    return np.concatenate([spectrum[1:2], spectrum[:1], spectrum[: half : -1]])
+    return np.concatenate([spectrum[1:2], spectrum[:1], spectrum[:half:-1]])
 
 
 class KarmanTrefftzMap(ExteriorMap):
