@@ -456,7 +456,7 @@ def _wegmann(shape: Shape, tol: float) -> np.ndarray:
             if progress < 2.0:
                 break
         a = _laurent_from_samples(eta)
-        if (np.abs(a[-n // 8 :]).sum() < 0.01 * tol and merit < 0.01 * tol) or n >= 1 << 17:
+        if (np.abs(a[-n // 8 :]).sum() < 0.1 * tol and merit < 0.1 * tol) or n >= 1 << 17:
             break
         # the correspondence at twice the points: S - t/2pi is periodic and smooth
         periodic = np.fft.fft(s - t / TWO_PI)
