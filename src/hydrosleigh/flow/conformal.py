@@ -21,7 +21,13 @@ from scipy.spatial import cKDTree
 from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
 from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
 
-__all__ = ["ConformalMap", "ExteriorMap", "KarmanTrefftzMap", "SchwarzChristoffelMap"]
+__all__ = [
+    "ConformalMap",
+    "ExteriorMap",
+    "KarmanTrefftzMap",
+    "SchwarzChristoffelMap",
+    "TrailingEdgeMap",
+]
 
 TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
@@ -321,8 +327,11 @@ class ConformalMap(ExteriorMap):
             out = KarmanTrefftzMap(shape)
         elif isinstance(shape, Polygon):
             out = SchwarzChristoffelMap(shape.vertices, tol)
+        elif shape.trailing_edge is not None:
+            out = TrailingEdgeMap(shape, tol)
         elif shape.periodic:
-            out = cls(_wegmann(shape, tol))
+            (arc,) = shape.arcs
+            out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
         else:
             raise ValueError(f"from_shape: no method yet for {type(shape).__name__}")
         out.error = _mismatch(out, shape)
@@ -401,7 +410,7 @@ def _exterior_part(values: np.ndarray) -> np.ndarray:
     return np.fft.ifft(u)
 
 
-def _wegmann(shape: Shape, tol: float) -> np.ndarray:
+def _wegmann(curve, size: float, tol: float) -> np.ndarray:
     """Laurent coefficients of the exterior map of a smooth periodic shape by Wegmann's
     method (Wegmann 1978; Henrici, *Applied and Computational Complex Analysis* III, 16.9).
 
@@ -411,21 +420,23 @@ def _wegmann(shape: Shape, tol: float) -> np.ndarray:
     ``gamma(S) + gamma'(S) U`` (``U`` real) on it: a Riemann-Hilbert problem
     ``Im(B Phi) = b``, ``B = conj(gamma'(S)) e^{it}`` of index 0, solved by FFT. The
     number of points doubles until the Laurent tail is below ``tol``.
+
+    ``curve(s) -> (gamma, gamma')`` is the boundary, counter-clockwise, periodic in ``s``
+    with period 1 and smooth; ``size`` its length scale.
     """
-    (arc,) = shape.arcs
-    size = shape.size
-    centre = complex(np.mean(arc.evaluate(np.arange(256) / 256)[0]))
+    centre = complex(np.mean(curve((np.arange(256) + 0.5) / 256)[0]))
+    boundary = curve
 
     def curve(s, t):
         """``gamma(S)``, ``gamma'(S)`` (scaled) and the defect: the largest positive frequency
         of ``gamma(S) e^{-it}``, the part not analytic outside the circle (0 at the map)."""
-        z, dz, _ = arc.evaluate(np.mod(s, 1.0))
+        z, dz = boundary(np.mod(s, 1.0))
         eta = (z - centre) / size
         u = np.fft.fft(eta * np.exp(-1j * t)) / t.size
         return eta, dz / size, float(np.abs(u[1 : t.size // 2]).max())
 
     n = 256
-    s = np.arange(n) / n
+    s = (np.arange(n) + 0.5) / n
     while True:
         t = TWO_PI * np.arange(n) / n
         eta, deta, merit = curve(s, t)
@@ -433,7 +444,7 @@ def _wegmann(shape: Shape, tol: float) -> np.ndarray:
             B = np.conj(deta) * np.exp(1j * t)
             beta = np.unwrap(np.angle(B))
             if abs(beta[-1] - beta[0]) > math.pi:
-                raise ValueError(f"from_shape: Wegmann's iteration lost the boundary of {shape!r}")
+                raise ValueError("from_shape: Wegmann's iteration lost the boundary")
             big_beta = _exterior_part(beta)
             r = (np.conj(deta) * eta).imag * np.exp(-big_beta.imag) / np.abs(B)
             psi = 1j * _exterior_part(r)
@@ -460,14 +471,16 @@ def _wegmann(shape: Shape, tol: float) -> np.ndarray:
             break
         # the correspondence at twice the points: S - t/2pi is periodic and smooth
         periodic = np.fft.fft(s - t / TWO_PI)
+        t_fine = TWO_PI * np.arange(2 * n) / (2 * n)
         fine = np.zeros(2 * n, dtype=complex)
         fine[: n // 2] = periodic[: n // 2]
         fine[-n // 2 :] = periodic[-n // 2 :]
         n *= 2
-        s = 2.0 * np.fft.ifft(fine).real + np.arange(n) / n
+        s = 2.0 * np.fft.ifft(fine).real + t_fine / TWO_PI
     # the shortest series whose dropped tail sums to below tol
     tail = np.cumsum(np.abs(a[::-1]))[::-1]
-    keep = max(2, int(np.argmax(tail < 0.5 * tol)))
+    small = np.flatnonzero(tail < 0.5 * tol)
+    keep = max(2, int(small[0]) if small.size else a.size)
     a = a[:keep] * size
     a[1] += centre
     return a
@@ -753,3 +766,113 @@ class SchwarzChristoffelMap(ExteriorMap):
         b = self._series(4096)
         k = np.arange(1, b.size - 1)
         return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
+
+
+# ---- a foil's trailing edge opened by a Karman-Trefftz factor -------------------------------
+class TrailingEdgeMap(ExteriorMap):
+    """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
+
+    ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
+    Karman-Trefftz factor at the edge, ``z_in`` a point inside near the leading edge, the
+    branch cut the segment between them), opens the wedge of interior angle ``tau`` into a
+    smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
+    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
+    1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
+    curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
+    reached.
+    """
+
+    def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
+        te = shape.trailing_edge
+        self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
+        rim = shape.outline(1024)
+        lead = rim[np.argmax(np.abs(rim - self.edge))]
+        inner = lead + 0.01 * (self.edge - lead)
+        segment = inner + np.linspace(0.0, 1.0, 257)[:-1] * (self.edge - inner)
+        if not np.all(shape.contains(segment)):
+            raise ValueError(f"shape: the chord of {type(shape).__name__} leaves the body: no "
+                             "branch cut for the trailing edge's factor")  # fmt: skip
+        self.inner = complex(inner)
+        arcs = shape.arcs
+        k = len(arcs)
+        half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+
+        def opened(sigma):
+            sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
+            sigma[sigma >= 1.0] = 0.0  # mod of a tiny negative number
+            piece = np.minimum((sigma * k).astype(int), k - 1)
+            x = sigma * k - piece
+            Z, dZ = np.empty(sigma.shape, complex), np.empty(sigma.shape, complex)
+            for j, arc in enumerate(arcs):
+                mine = piece == j
+                xs = x[mine]
+                s, ds = xs, np.ones(xs.size)
+                if j == 0:
+                    s, ds = xs**half, half * xs ** (half - 1.0)
+                if j == k - 1:
+                    s, ds = 1.0 - (1.0 - xs) ** half, half * (1.0 - xs) ** (half - 1.0)
+                z, dz, _ = arc.evaluate(s)
+                # z - z_te without cancellation next to the edge
+                if j == 0:
+                    offset = arc.relative(s, False)
+                elif j == k - 1:
+                    offset = arc.relative(1.0 - s, True)
+                else:
+                    offset = z - self.edge
+                Z[mine], dZ[mine] = self._opened(z, offset, dz * ds * k)
+            return Z, dZ
+
+        self.inner_map = ConformalMap(_wegmann(opened, 1.0, tol))
+
+    def _opened(self, z, offset, dz):
+        """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
+        u = offset / (z - self.inner)
+        v = u ** (1.0 / self.exponent)
+        du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
+        dv = v / (self.exponent * u) * du
+        return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
+
+    def __repr__(self) -> str:
+        return f"TrailingEdgeMap({self.shape!r}, error={self.error:.1e})"
+
+    @property
+    def c(self) -> complex:
+        # z = z_in - D Z/n + D (n - 1)/(2 n) + O(1/Z), D = z_te - z_in
+        return -(self.edge - self.inner) * self.inner_map.c / self.exponent
+
+    @property
+    def a0(self) -> complex:
+        d, n = self.edge - self.inner, self.exponent
+        return self.inner - d * self.inner_map.a0 / n + d * (n - 1.0) / (2.0 * n)
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        F = self.inner_map
+        Z = F.derivative(zeta, 0)
+        n, d = self.exponent, self.edge - self.inner
+        v = 1.0 + 1.0 / Z
+        u = v**n
+        if order == 0:
+            out = self.inner + d / (1.0 - u)
+        else:
+            z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u_v, u_vv = n * v ** (n - 1.0), n * (n - 1.0) * v ** (n - 2.0)
+            v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
+            z_Z = z_u * u_v * v_Z
+            Z1 = F.derivative(zeta, 1)
+            out = z_Z * Z1
+            if order == 2:
+                z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
+                out = z_ZZ * Z1**2 + z_Z * F.derivative(zeta, 2)
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        return self._laurent
+
+    @cached_property
+    def _laurent(self) -> np.ndarray:
+        n = 1 << 16
+        return _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
