@@ -24,8 +24,15 @@ import numpy as np
 from _timing import timed
 
 from hydrosleigh.flow import ConformalMap, PotentialFlow
-from hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil, KarmanTrefftzFoil, Outline
-from hydrosleigh.shapes import Polygon
+from hydrosleigh.shapes import (
+    Ellipse,
+    FourierCurve,
+    JoukowskiFoil,
+    KarmanTrefftzFoil,
+    Naca4,
+    Outline,
+    Polygon,
+)
 
 
 def blob(n: int) -> Outline:
@@ -43,6 +50,8 @@ SHAPES = {
     "Karman-Trefftz 17 deg": lambda: KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3),
     "square": lambda: Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]),
     "pentagon, reflex corner": lambda: Polygon([(0, 0), (2, 0), (2, 2), (1, 0.5), (0, 2)]),
+    "NACA 0012": lambda: Naca4("0012"),
+    "NACA 2412": lambda: Naca4("2412"),
 }
 
 

@@ -18,7 +18,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients
 
 from hydrosleigh.flow import ConformalMap, PotentialFlow
-from hydrosleigh.flow.conformal import KarmanTrefftzMap, SchwarzChristoffelMap
+from hydrosleigh.flow.conformal import KarmanTrefftzMap, SchwarzChristoffelMap, TrailingEdgeMap
 from hydrosleigh.shapes import (
     Ellipse,
     FourierCurve,
@@ -38,6 +38,8 @@ SHAPES = {
     "kt": KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3),
     "square": Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]),
     "pentagon": Polygon([(0, 0), (2, 0), (2, 2), (1, 0.5), (0, 2)]),  # one reflex corner
+    "naca0012": Naca4("0012"),
+    "naca2412": Naca4("2412"),
 }
 
 
@@ -48,7 +50,8 @@ def cmap(name: str):
 
 @cache
 def flow(name: str) -> PotentialFlow:
-    return PotentialFlow(SHAPES[name], nodes={"square": 1024, "pentagon": 2048}.get(name))
+    nodes = {"square": 1024, "pentagon": 2048, "naca0012": 2048}.get(name)
+    return PotentialFlow(SHAPES[name], nodes=nodes)
 
 
 def blob(n: int) -> Outline:
@@ -69,12 +72,15 @@ def exterior_points(rng, n=60):
     ("name", "kind"),
     [("ellipse", ConformalMap), ("fourier", ConformalMap), ("joukowski", KarmanTrefftzMap),
      ("kt", KarmanTrefftzMap), ("square", SchwarzChristoffelMap),
-     ("pentagon", SchwarzChristoffelMap)],
+     ("pentagon", SchwarzChristoffelMap), ("naca0012", TrailingEdgeMap),
+     ("naca2412", TrailingEdgeMap)],
 )  # fmt: skip
 def test_every_map_reaches_its_tolerance(name, kind):
     m = cmap(name)
     assert isinstance(m, kind)
-    assert m.error < 1e-10
+    # a cambered NACA section's mean line has a curvature jump (C^1,1 there): its Laurent
+    # coefficients decay like k^-3 and 2^16 of them reach 1.2e-9 (measured)
+    assert m.error < (1e-8 if name == "naca2412" else 1e-10)
 
 
 def test_a_measured_outline_of_1000_points_to_1e_10():
@@ -128,7 +134,7 @@ def test_derivatives_are_the_derivatives():
 
 
 # ---- a0 is the centre of circulation, |c| the capacity ----------------------------------------
-@pytest.mark.parametrize("name", ["fourier", "joukowski", "kt", "pentagon"])
+@pytest.mark.parametrize("name", ["fourier", "joukowski", "kt", "pentagon", "naca0012"])
 def test_conformal_centre_is_the_centre_of_circulation(name):
     assert abs(cmap(name).a0 - flow(name).centre_of_circulation) < 1e-9
 
@@ -146,7 +152,9 @@ def test_logarithmic_capacities():
 
 
 # ---- Kirchhoff potentials and added inertia ---------------------------------------------------
-@pytest.mark.parametrize("name", ["ellipse", "fourier", "joukowski", "kt", "square", "pentagon"])
+@pytest.mark.parametrize(
+    "name", ["ellipse", "fourier", "joukowski", "kt", "square", "pentagon", "naca0012"]
+)
 def test_added_inertia_against_the_flow_solver(name):
     got, want = cmap(name).added_inertia(1.3), flow(name).added_inertia(1.3)
     # at a reflex corner (mu < 0) the Laurent coefficients decay like k^-(2 + mu): 4096 of
@@ -176,7 +184,9 @@ def test_kirchhoff_potentials_against_the_flow_solver():
 
 
 # ---- the inverse ------------------------------------------------------------------------------
-@pytest.mark.parametrize("name", ["ellipse", "fourier", "joukowski", "kt", "square", "pentagon"])
+@pytest.mark.parametrize(
+    "name", ["ellipse", "fourier", "joukowski", "kt", "square", "pentagon", "naca0012"]
+)
 def test_inverse_of_the_map(name):
     m = cmap(name)
     zeta = exterior_points(np.random.default_rng(11))
@@ -202,7 +212,7 @@ def test_green_is_symmetric_and_zero_on_the_body():
     assert abs(regular[0] - regular[1]) < 1e-3
 
 
-@pytest.mark.parametrize("name", ["fourier", "kt", "pentagon"])
+@pytest.mark.parametrize("name", ["fourier", "kt", "pentagon", "naca0012"])
 def test_vortex_flow_and_routh_against_the_flow_solver(name):
     """A unit vortex without circulation about the body: the velocity at points, and the
     vortex's own velocity as the mean of the solver's velocity on a small circle about it
@@ -268,5 +278,5 @@ def test_bad_tolerances_are_refused(tol):
 def test_bad_shapes_are_refused():
     with pytest.raises(TypeError, match="shape"):
         ConformalMap.from_shape("ellipse")
-    with pytest.raises(ValueError, match="Naca4"):
-        ConformalMap.from_shape(Naca4("0012"))
+    with pytest.raises(TypeError, match="foil"):
+        KarmanTrefftzMap(SHAPES["ellipse"])

@@ -481,7 +481,8 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
     tail = np.cumsum(np.abs(a[::-1]))[::-1]
     small = np.flatnonzero(tail < 0.5 * tol)
     keep = max(2, int(small[0]) if small.size else a.size)
-    a = a[:keep] * size
+    # turned so that c > 0 (the iteration fixes the rotation only to second order)
+    a = a[:keep] * size * np.exp(-1j * np.angle(a[0]) * (1 - np.arange(keep)))
     a[1] += centre
     return a
 
@@ -799,9 +800,9 @@ class TrailingEdgeMap(ExteriorMap):
 
         def opened(sigma):
             sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
-            sigma[sigma >= 1.0] = 0.0  # mod of a tiny negative number
             piece = np.minimum((sigma * k).astype(int), k - 1)
-            x = sigma * k - piece
+            # 1e-12 off the arcs' ends: at the edge itself P' is a limit 0/0
+            x = np.clip(sigma * k - piece, 1e-12, 1.0 - 1e-12)
             Z, dZ = np.empty(sigma.shape, complex), np.empty(sigma.shape, complex)
             for j, arc in enumerate(arcs):
                 mine = piece == j
