@@ -234,10 +234,14 @@ class ExteriorMap:
         zeta = _points("zeta", zeta)
         e = self._kirchhoff
         n = np.arange(e.shape[1])
-        w = zeta[..., None] ** -n
-        if derivative:
-            w = -n * w / zeta[..., None]
-        return w @ e.T
+        flat = zeta.ravel()
+        out = np.empty((flat.size, 3), dtype=complex)
+        chunk = max(1, (1 << 20) // n.size)  # points at a time: at most 2^20 powers
+        for start in range(0, flat.size, chunk):
+            z = flat[start : start + chunk, None]
+            w = z**-n
+            out[start : start + chunk] = (-n * w / z if derivative else w) @ e.T
+        return out.reshape(*zeta.shape, 3)
 
     def added_inertia(self, rho: float = 1.0) -> np.ndarray:
         """The 3x3 added-inertia tensor (order omega, v1, v2) in the shape frame:
