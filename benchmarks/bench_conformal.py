@@ -17,8 +17,9 @@ busy machine.
 from __future__ import annotations
 
 import argparse
-import math
 import os
+import sys
+from pathlib import Path
 
 import numpy as np
 from _timing import timed
@@ -30,17 +31,11 @@ from hydrosleigh.shapes import (
     JoukowskiFoil,
     KarmanTrefftzFoil,
     Naca4,
-    Outline,
     Polygon,
 )
 
-
-def blob(n: int) -> Outline:
-    """``n`` measured points of a smooth non-convex blob."""
-    t = 2 * math.pi * np.arange(n) / n
-    r = 1.0 + 0.2 * np.cos(3 * t) + 0.1 * np.sin(2 * t)
-    return Outline(np.c_[2.0 * r * np.cos(t), r * np.sin(t)])
-
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from test_conformal import blob
 
 SHAPES = {
     "outline, 1000 points": lambda: blob(1000),
