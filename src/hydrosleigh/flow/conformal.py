@@ -7,7 +7,8 @@ map and the Kirchhoff potentials with the added inertia. Every map offers ``f(ze
 ``error`` (the boundary mismatch it reached). :meth:`ConformalMap.from_shape` builds one for
 any :class:`hydrosleigh.shapes.Shape`: in closed form for the ellipse and the
 Joukowski/Karman-Trefftz foils, by Wegmann's method for smooth curves, a Schwarz-Christoffel
-map for polygons. Method and accuracy: ``docs/fluid.md`` (Conformal maps).
+map for polygons, a Karman-Trefftz factor and Wegmann's method for NACA sections. Method and
+accuracy: ``docs/fluid.md`` (Conformal maps).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ __all__ = [
 
 TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
-_FAR = 4.0  # beyond |zeta - a0| > _FAR |c| the Newton start (z - a0)/c is good
+_FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
 
 
 def _points(name: str, z) -> np.ndarray:
@@ -288,6 +289,8 @@ class ConformalMap(ExteriorMap):
         """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself), by
         Horner's rule in ``1/zeta``."""
         zeta = np.asarray(zeta, dtype=complex)
+        if not (isinstance(order, int) and order >= 0):
+            raise ValueError(f"order must be an integer >= 0, got {order!r}")
         factor = np.ones(self.coefficients.size)
         for j in range(order):
             factor = factor * (self._powers - j)
@@ -317,9 +320,9 @@ class ConformalMap(ExteriorMap):
 
         Ellipse: the closed form. Joukowski and Karman-Trefftz foils: their own map
         (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
-        (:class:`SchwarzChristoffelMap`). Other shapes: the Laurent series from the boundary
-        correspondence by Wegmann's method, truncated where the coefficients fall below
-        ``tol``.
+        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
+        Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
+        method, cut where the dropped tail sums to ``tol/2``.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
