@@ -12,7 +12,7 @@ from functools import cache
 import numpy as np
 import pytest
 from conformal import ConformalBody
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.special import gamma
 from test_flow import joukowski_map_coefficients
@@ -88,6 +88,23 @@ def test_a_measured_outline_of_1000_points_to_1e_10():
     assert m.error < 1e-10
     # the measured mismatch is real: a coarser tolerance gives a larger one
     assert 1e-10 < ConformalMap.from_shape(blob(1000), tol=1e-6).error < 1e-5
+
+
+@settings(max_examples=5)
+@given(
+    radii=st.lists(st.floats(0.5, 1.5), min_size=3, max_size=6),
+    turn=st.floats(0.0, TWO_PI),
+)
+def test_schwarz_christoffel_maps_of_random_star_polygons(radii, turn):
+    """Vertices at equal angles and random radii: the map reaches 1e-10 and the capacity
+    lies between the radii of the discs inside and around the polygon."""
+    n = len(radii)
+    z = np.array(radii) * np.exp(1j * (turn + TWO_PI * np.arange(n) / n))
+    m = ConformalMap.from_shape(Polygon(z))
+    assert m.error < 1e-10
+    edges = np.roll(z, -1) - z
+    inner = np.min(np.abs((np.conj(edges) * z).imag) / np.abs(edges))  # origin to the sides
+    assert inner - 1e-12 <= abs(m.c) <= np.abs(z).max() + 1e-12
 
 
 # ---- closed forms against the general paths ---------------------------------------------------
