@@ -1,4 +1,5 @@
-"""Vector fields: Kirchhoff, Chaplygin-Lamb, constrained and reduced (plain-float kernels)."""
+"""Vector fields: Kirchhoff, Chaplygin-Lamb, constrained and reduced (plain-float kernels),
+and the terms of free point vortices."""
 
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function, poisson_bracket, reduced_rhs
 from hydrosleigh.dynamics.unreduced import (
@@ -8,14 +9,17 @@ from hydrosleigh.dynamics.unreduced import (
     fin_force,
     kirchhoff_rhs,
 )
+from hydrosleigh.dynamics.vortices import PointVortices, fin_frame_map
 
 __all__ = [
+    "PointVortices",
     "chaplygin_lamb_force",
     "chaplygin_lamb_rhs",
     "constrained_rhs",
     "energy",
     "equilibrium_function",
     "fin_force",
+    "fin_frame_map",
     "kirchhoff_rhs",
     "poisson_bracket",
     "reduced_rhs",

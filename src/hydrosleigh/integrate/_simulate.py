@@ -18,6 +18,7 @@ from hydrosleigh.dynamics.unreduced import (
     fin_force,
     kirchhoff_rhs,
 )
+from hydrosleigh.dynamics.vortices import PointVortices
 from hydrosleigh.integrate.budget import (
     DEFAULT_MAX_SAMPLES,
     DEFAULT_MAX_STEPS,
@@ -75,6 +76,7 @@ def simulate(
     max_steps: int = DEFAULT_MAX_STEPS,
     max_samples: int = DEFAULT_MAX_SAMPLES,
     progress: Callable[[float], None] | None = None,
+    vortices: PointVortices | None = None,
 ) -> Trajectory:
     """Integrate the sleigh from ``initial`` over ``t_span``.
 
@@ -116,6 +118,13 @@ def simulate(
     progress
         Called now and then with the fraction of ``t_span`` done (0 to 1), e.g. to draw a
         progress bar; ``None`` (the default) reports nothing.
+    vortices
+        Free point vortices around the body (:class:`~hydrosleigh.dynamics.PointVortices`),
+        for the ``"constrained"`` system (with the fin) or ``"chaplygin-lamb"`` (the free
+        body), with a scipy method. Their paths are ``extra["vortex_x"]``, ``["vortex_y"]``
+        (``(N, len(t))``, space frame); ``extra`` also holds the total ``energy`` and, without
+        the fin, the space-frame ``impulse_x``, ``impulse_y`` and ``angular_impulse``. The
+        run stops at the terminal events ``"vortex_near_boundary"`` and ``"vortex_collision"``.
 
     Returns
     -------
@@ -159,6 +168,12 @@ def simulate(
             f"the {system} system needs v2 = 0 (the fin's constraint), got v2={state.v2}"
         )
     _check_energy(sleigh, state, system)
+    if vortices is not None:
+        if not isinstance(vortices, PointVortices):
+            raise TypeError(f"vortices must be PointVortices, got {type(vortices).__name__}")
+        if system not in ("constrained", "chaplygin-lamb") or method in ("compiled", "exact"):
+            raise ValueError("vortices: need system='constrained' or 'chaplygin-lamb' and a "
+                             f"scipy method, got system={system!r}, method={method!r}")  # fmt: skip
     if method == "exact":
         if system != "reduced":
             raise ValueError("method='exact' solves the reduced system only")
@@ -177,6 +192,12 @@ def simulate(
     if system != "reduced":
         xi = np.array([state.omega, state.v1, state.v2])
         y0 = np.concatenate([sleigh.tensor @ xi, state.pose])
+    if vortices is not None:
+        from hydrosleigh.dynamics._vortex_kernels import rhs
+
+        zeta = vortices.circle_plane(state.pose)
+        args = vortices.arguments(sleigh, fin=system == "constrained")
+        y0 = np.concatenate([y0, np.column_stack([zeta.real, zeta.imag]).ravel()])
     steps = estimate_steps(
         sleigh, state, (t0, t1), system=system, method="DOP853" if method == "compiled" else
         method, rtol=rtol, max_step=max_step,
@@ -198,6 +219,8 @@ def simulate(
         return _compiled(sleigh, state, (t0, t1), system, t_eval, rtol, atol, events, max_step,
                          max_steps, steps, notes)  # fmt: skip
     event_fns = [_event(e, system, sleigh) if isinstance(e, str) else e for e in events]
+    if vortices is not None:
+        event_fns += vortices.events(args)
     sol, stats = solve(
         rhs, args, y0, (t0, t1), method=method, t_eval=t_eval, rtol=rtol, atol=atol,
         events=event_fns, dense_output=dense_output, max_step=max_step, max_steps=max_steps,
@@ -205,7 +228,7 @@ def simulate(
     )  # fmt: skip
     names = [getattr(f, "__name__", f"event{i}") for i, f in enumerate(event_fns)]
     found = {n: te for n, te in zip(names, sol.t_events or [], strict=True)}
-    to_rows = _velocity_rows(system, sleigh)
+    to_rows = _velocity_rows(system if vortices is None else "chaplygin-lamb", sleigh)
     dense = None
     if dense_output:
 
@@ -215,7 +238,11 @@ def simulate(
     rows = to_rows(sol.y)
     extra = {}
     if system != "reduced":
-        extra = {"v2": rows[5], "fin_force": rows[6] if system == "constrained" else None}
+        extra = {"v2": rows[5], "fin_force": rows[6] if len(rows) > 6 else None}
+    if vortices is not None:
+        series = vortices.series(sol.y, args)
+        force = series.pop("fin_force")
+        extra |= {"fin_force": force if system == "constrained" else None, "extra": series}
     return Trajectory(
         t=sol.t, omega=rows[0], v1=rows[1], theta=rows[2], x=rows[3], y=rows[4],
         sleigh=sleigh, system=system, method=method, stats=stats, events=found,

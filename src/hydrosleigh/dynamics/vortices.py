@@ -1,0 +1,195 @@
+"""Free point vortices around the sleigh's body: the body-vortex system, with or without fin.
+
+The body (any shape, through its exterior conformal map in the fin frame), its circulation
+``kappa`` and ``N`` point vortices of strengths ``Gamma_k`` in an unbounded ideal fluid. The
+terms are compiled (:mod:`hydrosleigh.dynamics._vortex_kernels`, loaded on first use); this
+module holds their parameters and the map between a configuration and the solver's state.
+The model and its derivation are in ``docs/vortices.md``.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hydrosleigh import _validate as check
+from hydrosleigh.flow.conformal import ConformalMap
+
+__all__ = ["PointVortices", "fin_frame_map"]
+
+EVENTS = ("vortex_near_boundary", "vortex_collision")
+"""The terminal events of a run with vortices."""
+
+
+def fin_frame_map(boundary: ConformalMap, contact=(0.0, 0.0), angle: float = 0.0) -> ConformalMap:
+    """The map of ``boundary`` (shape frame) seen in the fin frame of a fin at ``contact``
+    with ``angle`` (:class:`~hydrosleigh.model.Body`): ``F = e^(-i angle) (f - contact)``."""
+    if not isinstance(boundary, ConformalMap):
+        raise TypeError(f"boundary must be a ConformalMap, got {type(boundary).__name__}")
+    r, s = check.point("contact", contact)
+    turn = cmath.exp(-1j * check.real("angle", angle))
+    a = turn * boundary.coefficients
+    a[1] -= turn * complex(r, s)
+    return ConformalMap(a)
+
+
+@dataclass(frozen=True)
+class PointVortices:
+    """``N >= 0`` point vortices in the fluid around the sleigh's body.
+
+    Parameters
+    ----------
+    boundary
+        The body's exterior conformal map ``Z = F(zeta)`` in the fin frame
+        (:func:`fin_frame_map`; :meth:`around` builds it from a body).
+    positions
+        ``(N, 2)``: the vortices in the space frame at the start of the run.
+    strengths
+        ``(N,)``: their circulations, counter-clockwise positive (the sign rule of ``kappa``).
+    min_distance
+        A run stops (terminal event ``"vortex_near_boundary"``) when a vortex comes within
+        about this distance of the boundary (``(|zeta| - 1) |F'(zeta)|``), and
+        (``"vortex_collision"``) when two vortices come this close. Default ``1e-3 |c|``.
+    """
+
+    boundary: ConformalMap
+    positions: np.ndarray
+    strengths: np.ndarray
+    min_distance: float | None = None
+    _h: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.boundary, ConformalMap):
+            raise TypeError(f"boundary must be a ConformalMap, got {type(self.boundary).__name__}")
+        gam = check.reals("strengths", self.strengths)
+        if gam.ndim > 1:
+            raise ValueError(f"strengths must be 1-D, got shape {gam.shape}")
+        gam = np.atleast_1d(gam)
+        bad = np.flatnonzero(~np.isfinite(gam))
+        if bad.size:
+            raise ValueError(f"strengths: vortex {bad[0]} has a non-finite strength {gam[bad[0]]}")
+        pos = check.reals("positions", self.positions)
+        if pos.size == 0 and gam.size == 0:
+            pos = pos.reshape(0, 2)
+        if pos.shape != (gam.size, 2):
+            raise ValueError(
+                f"positions must have shape (N, 2) = ({gam.size}, 2) for {gam.size} strengths, "
+                f"got shape {pos.shape}"
+            )
+        bad = np.flatnonzero(~np.all(np.isfinite(pos), axis=1))
+        if bad.size:
+            raise ValueError(f"positions: vortex {bad[0]} at {pos[bad[0]].tolist()} is not finite")
+        size = abs(self.boundary.c)
+        distance = 1e-3 * size if self.min_distance is None else self.min_distance
+        distance = check.positive("min_distance", distance)
+        for k in range(gam.size):
+            for j in range(k):
+                if math.dist(pos[k], pos[j]) <= distance:
+                    raise ValueError(
+                        f"positions: vortices {j} and {k} are within min_distance={distance:g} "
+                        f"of each other ({pos[j].tolist()}, {pos[k].tolist()})"
+                    )
+        b = self.boundary.coefficients
+        h = np.array([np.sum(np.conj(b[: b.size - m]) * b[m:]) for m in range(1, b.size)])
+        for name, value in (("positions", pos), ("strengths", gam), ("min_distance", distance),
+                            ("_h", h.astype(complex))):  # fmt: skip
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def around(cls, body, positions, strengths, *, boundary: ConformalMap | None = None,
+               min_distance: float | None = None) -> PointVortices:  # fmt: skip
+        """Vortices around ``body`` (:class:`~hydrosleigh.model.Body`): its map in the fin
+        frame, from ``boundary`` (the shape frame's map) or, for an ellipse, the closed form."""
+        from hydrosleigh.shapes import Ellipse
+
+        if boundary is None:
+            if not isinstance(body.shape, Ellipse):
+                raise ValueError(
+                    "boundary: give the conformal map of this body's shape "
+                    f"({type(body.shape).__name__}); only an ellipse has one built in"
+                )
+            boundary = ConformalMap.ellipse(body.shape.A, body.shape.B)
+        return cls(fin_frame_map(boundary, body.contact, body.angle), positions, strengths,
+                   min_distance)  # fmt: skip
+
+    @property
+    def count(self) -> int:
+        """``N``."""
+        return int(self.strengths.size)
+
+    def circle_plane(self, pose) -> np.ndarray:
+        """The vortices' ``zeta`` for the body at ``pose = (theta, x, y)``; a ``ValueError``
+        names a vortex inside the body, on its boundary or within ``min_distance`` of it."""
+        theta, x, y = (float(v) for v in pose)
+        zeta = np.empty(self.count, complex)
+        for k, (px, py) in enumerate(self.positions):
+            body_frame = cmath.exp(-1j * theta) * complex(px - x, py - y)
+            zeta[k] = _inverse(self.boundary, body_frame)
+            gap = (abs(zeta[k]) - 1.0) * abs(self.boundary.derivative(zeta[k]))
+            if not np.isfinite(zeta[k]) or gap <= self.min_distance:
+                where = "inside the body or on its boundary" if not gap > 0 else (
+                    f"within min_distance={self.min_distance:g} of the boundary")  # fmt: skip
+                raise ValueError(f"positions: vortex {k} at {[px, py]} is {where}")
+        return zeta
+
+    def arguments(self, sleigh, fin: bool) -> tuple:
+        """The compiled terms' parameters ``(Iinv, rho, kappa, alpha, beta, gam, b, h, fin)``."""
+        Iinv, rho, kappa, alpha, beta = sleigh.full_args
+        return (Iinv, rho, kappa, alpha, beta, np.array(self.strengths),
+                np.array(self.boundary.coefficients), np.array(self._h), bool(fin))  # fmt: skip
+
+    def events(self, args: tuple) -> list:
+        """The two terminal events on the solver's state (see ``min_distance``)."""
+        from hydrosleigh.dynamics._vortex_kernels import clearance
+
+        b, h, distance = args[6], args[7], self.min_distance
+
+        def vortex_near_boundary(t, y):
+            return clearance(y, b, h)[0] - distance
+
+        def vortex_collision(t, y):
+            return clearance(y, b, h)[1] - distance
+
+        for fn in (vortex_near_boundary, vortex_collision):
+            fn.terminal, fn.direction = True, -1
+        return [vortex_near_boundary, vortex_collision]
+
+    def series(self, ys: np.ndarray, args: tuple) -> dict[str, np.ndarray]:
+        """Named series at the solver's states ``ys``: ``vortex_x``, ``vortex_y`` (``(N, T)``,
+        space frame), ``energy``, the space-frame impulses ``impulse_x``, ``impulse_y``,
+        ``angular_impulse`` (up to a constant) and ``fin_force``."""
+        from hydrosleigh.dynamics._vortex_kernels import invariants
+
+        ys = np.ascontiguousarray(ys, dtype=float)
+        zeta = ys[6::2] + 1j * ys[7::2]
+        z = (ys[4] + 1j * ys[5]) + np.exp(1j * ys[3]) * self.boundary(zeta)
+        rows = invariants(ys, *args)
+        out = {"vortex_x": z.real, "vortex_y": z.imag, "energy": rows[0]}
+        if not args[-1]:
+            out |= {"impulse_x": rows[1], "impulse_y": rows[2], "angular_impulse": rows[3]}
+        return out | {"fin_force": rows[4]}
+
+
+def _inverse(boundary: ConformalMap, z: complex) -> complex:
+    """``zeta`` with ``|zeta| > 1`` and ``F(zeta) = z`` by Newton's method from the root of
+    the first three terms; NaN when there is none (``z`` inside the body or on it)."""
+    a = boundary.coefficients
+    a1 = a[2] if a.size > 2 else 0.0
+    roots = np.roots([a[0], a[1] - z, a1]) if a1 != 0 else np.array([(z - a[1]) / a[0]])
+    zeta = complex(roots[np.argmax(np.abs(roots))])
+    scale = abs(z) + abs(a[0])
+    for _ in range(100):
+        if not abs(zeta) > 1.0 + 1e-15:
+            return complex(math.nan, math.nan)
+        step = (boundary(zeta) - z) / boundary.derivative(zeta)
+        zeta -= step
+        if abs(step) * abs(a[0]) <= 1e-15 * scale:
+            break
+    else:
+        return complex(math.nan, math.nan)
+    return zeta if abs(zeta) > 1.0 else complex(math.nan, math.nan)
