@@ -130,10 +130,12 @@ class PointVortices:
         for k, (px, py) in enumerate(self.positions):
             body_frame = cmath.exp(-1j * theta) * complex(px - x, py - y)
             zeta[k] = _inverse(self.boundary, body_frame)
-            gap = (abs(zeta[k]) - 1.0) * abs(self.boundary.derivative(zeta[k]))
-            if not np.isfinite(zeta[k]) or gap <= self.min_distance:
-                where = "inside the body or on its boundary" if not gap > 0 else (
+            where = "inside the body or on its boundary"
+            if np.isfinite(zeta[k]):
+                gap = (abs(zeta[k]) - 1.0) * abs(self.boundary.derivative(zeta[k]))
+                where = "" if gap > self.min_distance else (
                     f"within min_distance={self.min_distance:g} of the boundary")  # fmt: skip
+            if where:
                 raise ValueError(f"positions: vortex {k} at {[px, py]} is {where}")
         return zeta
 
