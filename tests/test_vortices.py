@@ -67,7 +67,8 @@ def test_foppl_pair_is_a_relative_equilibrium(fin):
         assert np.abs(dy - expected).max() < 8 * np.finfo(float).eps * U * abs(s.tensor).max()
         # off the curve it is no equilibrium: the test can fail
         v = PointVortices.around(CIRCLE, [[x, 1.1 * y], [x, -1.1 * y]], [gamma, -gamma])
-        assert np.abs(rhs(0.0, state_of(s, v, (0.0, -U, 0.0)), *v.arguments(s, fin))[6:]).max() > 1e-3
+        moved = rhs(0.0, state_of(s, v, (0.0, -U, 0.0)), *v.arguments(s, fin))
+        assert np.abs(moved[6:]).max() > 1e-3
 
 
 def test_circle_and_one_vortex_is_integrable():
@@ -172,7 +173,7 @@ def test_a_vortex_inside_or_on_the_body_is_refused(where):
     p = [1.5 * radius * math.cos(angle), 0.8 * radius * math.sin(angle)]
     v = PointVortices.around(Body.from_mass(Ellipse(1.5, 0.8), density=1.0), [[5.0, 0.0], p],
                              [1.0, 2.0])  # fmt: skip
-    with pytest.raises(ValueError, match="positions: vortex 1 .* (inside the body|boundary)"):
+    with pytest.raises(ValueError, match=r"positions: vortex 1 .* (inside the body|boundary)"):
         v.circle_plane((0.0, 0.0, 0.0))
     s = Sleigh.from_body(ELLIPSE)
     with pytest.raises(ValueError, match="positions: vortex 1"):
