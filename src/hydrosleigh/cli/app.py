@@ -46,6 +46,7 @@ from hydrosleigh.io import (
     load_config_text,
     output_folder,
     run_summary,
+    vortex_columns,
     write_csv,
     write_json,
     write_netcdf,
@@ -112,7 +113,8 @@ def simulate(
         ),
     ] = None,
 ) -> None:
-    """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json."""
+    """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json
+    (and vortices.csv with [[vortex]] entries)."""
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)
@@ -123,6 +125,8 @@ def simulate(
                     max_samples=max_samples, progress=report,
                 )  # fmt: skip
             write_csv(folder / "trajectory.csv", trajectory.columns())
+            if cfg.vortices is not None:
+                write_csv(folder / "vortices.csv", vortex_columns(trajectory))
             from hydrosleigh.plotting import trajectory_figure
 
             write_png(folder / "trajectory.png", trajectory_figure(trajectory, body=cfg.body))
@@ -145,6 +149,8 @@ def simulate(
         ("right-hand side evaluations", str(run.get("nfev", "none (closed form)"))),
         ("files", ", ".join(files)),
     ]
+    rows += [(f"vortices: {key}", "undefined" if value is None else f"{value:.3g}")
+             for key, value in summary.get("vortices", {}).items() if key.endswith("drift")]
     rows += [("note", note) for note in summary["notes"]]
     for key, value in rows:
         table.add_row(key, Text(value))

@@ -107,7 +107,7 @@ def rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
 @_jit
 def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
     """Rows ``(energy, Px, Py, A, lambda)`` at the states ``ys`` (columns): the energy, the
-    linear and angular impulse in the space frame (``A`` up to a constant) and the fin force."""
+    linear and angular impulse in the space frame (about its origin) and the fin force."""
     out = np.empty((5, ys.shape[1]))
     dy = np.empty(ys.shape[0])
     n = gam.size
@@ -137,6 +137,7 @@ def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
         impulse = turn * p - 1j * rho * total * zb
         out[0, i] = kinetic + rho * pair / (4.0 * math.pi)
         out[1, i], out[2, i] = impulse.real, impulse.imag
+        kv -= 0.5 * rho * kappa * np.sum(np.abs(b) ** 2)  # the bound vorticity of kappa
         out[3, i] = y[0] + kv + (np.conj(zb) * turn * p).imag - 0.5 * rho * total * abs(zb) ** 2
         out[4, i] = field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy)
     return out

@@ -127,7 +127,7 @@ class PointVortices:
         names a vortex inside the body, on its boundary or within ``min_distance`` of it."""
         theta, x, y = (float(v) for v in pose)
         zeta = np.empty(self.count, complex)
-        for k, (px, py) in enumerate(self.positions):
+        for k, (px, py) in enumerate(self.positions.tolist()):
             body_frame = cmath.exp(-1j * theta) * complex(px - x, py - y)
             zeta[k] = _inverse(self.boundary, body_frame)
             where = "inside the body or on its boundary"
@@ -164,7 +164,7 @@ class PointVortices:
     def series(self, ys: np.ndarray, args: tuple) -> dict[str, np.ndarray]:
         """Named series at the solver's states ``ys``: ``vortex_x``, ``vortex_y`` (``(N, T)``,
         space frame), ``energy``, the space-frame impulses ``impulse_x``, ``impulse_y``,
-        ``angular_impulse`` (up to a constant) and ``fin_force``."""
+        ``angular_impulse`` (about the origin) and ``fin_force``."""
         from hydrosleigh.dynamics._vortex_kernels import invariants
 
         ys = np.ascontiguousarray(ys, dtype=float)

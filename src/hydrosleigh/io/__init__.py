@@ -11,6 +11,7 @@ from hydrosleigh.io.config import (
     load_config_text,
     read_points,
     run_summary,
+    vortex_columns,
 )
 from hydrosleigh.io.files import (
     OUTPUT_FILES,
@@ -41,6 +42,7 @@ __all__ = [
     "output_folder",
     "read_points",
     "run_summary",
+    "vortex_columns",
     "write_csv",
     "write_json",
     "write_netcdf",

@@ -24,6 +24,7 @@ import numpy as np
 import scipy
 
 from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.vortices import PointVortices
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
 from hydrosleigh.integrate import (
     DEFAULT_MAX_SAMPLES,
@@ -56,6 +57,7 @@ __all__ = [
     "load_config_text",
     "read_points",
     "run_summary",
+    "vortex_columns",
 ]
 
 EXAMPLE = """\
@@ -123,6 +125,8 @@ class Config:
     body: Body | None = None
     flow: PotentialFlow | None = None
     notes: tuple[str, ...] = ()
+    vortices: PointVortices | None = None
+    fin: bool = True
 
     def __post_init__(self) -> None:
         for name, kind in (("sleigh", Sleigh), ("initial", State), ("run", RunSettings)):
@@ -146,8 +150,16 @@ class Config:
 
         ``max_steps``, ``max_samples`` and ``progress`` are those of
         :func:`~hydrosleigh.integrate.simulate`; ``samples`` above ``max_samples`` is
-        refused before any memory is taken.
+        refused before any memory is taken. With ``[[vortex]]`` entries or ``[fin] constraint
+        = false`` the configuration sets the system: ``"constrained"`` with the fin,
+        ``"chaplygin-lamb"`` without (the default ``"reduced"`` gives way to it).
         """
+        if self.vortices is not None or not self.fin:
+            implied = "constrained" if self.fin else "chaplygin-lamb"
+            if system not in ("reduced", implied):
+                why = "[[vortex]]" if self.fin else "[fin] constraint = false"
+                raise ConfigError(f"{why} runs the {implied} system, not {system!r}")
+            system = implied
         r = self.run
         max_samples = check.count("max_samples", max_samples, minimum=1)
         if r.samples > max_samples:
@@ -167,6 +179,7 @@ class Config:
             max_steps=max_steps,
             max_samples=max_samples,
             progress=progress,
+            vortices=self.vortices,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -194,6 +207,10 @@ class Config:
             "initial": dataclasses.asdict(self.initial),
             "run": dataclasses.asdict(self.run),
             "body": body,
+            "fin_constraint": self.fin,
+            "vortices": None if self.vortices is None else [
+                {"position": p.tolist(), "strength": float(g)}
+                for p, g in zip(self.vortices.positions, self.vortices.strengths, strict=True)],
             "notes": list(self.notes),
         }  # fmt: skip
 
@@ -210,6 +227,12 @@ def _rows(name: str, value) -> list:
         raise TypeError(f"{name} must be a list of rows [[...], ...], got {value!r}")
     return [[check.real(f"{name}[{i}][{j}]", v) for j, v in enumerate(row)]
             for i, row in enumerate(value)]  # fmt: skip
+
+
+def _flag(name: str, value) -> bool:
+    if not isinstance(value, bool):
+        raise TypeError(f"{name} must be true or false, got {value!r}")
+    return value
 
 
 def _kappa(name: str, value) -> float | str:
@@ -311,7 +334,8 @@ _BODY: _Schema = {
     "nodes": (check.nodes, False),
     "tolerance": (check.tolerance, False),
 }
-_FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True)}
+_FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True),
+                 "constraint": (_flag, False)}  # fmt: skip
 _FLUID: _Schema = {"rho": (check.positive, True), "kappa": (_kappa, True)}
 _INITIAL: _Schema = {
     **{k: (check.real, True) for k in ("omega", "v1")},
@@ -323,6 +347,7 @@ _RUN: _Schema = {
     "rtol": (check.positive, False),
     "atol": (check.positive, False),
 }
+_VORTEX: _Schema = {"position": (check.point, True), "strength": (check.real, True)}
 _TABLES = {
     "sleigh": _SLEIGH,
     "body": _BODY,
@@ -330,25 +355,29 @@ _TABLES = {
     "fluid": _FLUID,
     "initial": _INITIAL,
     "run": _RUN,
+    "vortex": _VORTEX,
 }
 
 
-def _table(doc: dict, name: str, schema: _Schema | None = None) -> dict[str, Any]:
-    """The checked values of table ``[name]`` (empty if the table is absent)."""
+def _table(doc: dict, name: str, schema: _Schema | None = None,
+           label: str | None = None) -> dict[str, Any]:  # fmt: skip
+    """The checked values of table ``[name]`` (empty if the table is absent); messages name
+    it ``label`` (``"[name]"`` by default)."""
     table = doc.get(name, {})
+    label = f"[{name}]" if label is None else label
     if not isinstance(table, dict):
-        raise ConfigError(f"[{name}] must be a table, got {type(table).__name__}")
+        raise ConfigError(f"{label} must be a table, got {type(table).__name__}")
     schema = _TABLES[name] if schema is None else schema
     for key in table:
         if key not in schema:
-            raise ConfigError(f"unknown key [{name}] {key} (known keys: {', '.join(schema)})")
+            raise ConfigError(f"unknown key {label} {key} (known keys: {', '.join(schema)})")
     for key, (_, required) in schema.items():
         if required and key not in table:
-            raise ConfigError(f"missing key [{name}] {key}")
+            raise ConfigError(f"missing key {label} {key}")
     out = {}
     for key, value in table.items():
         try:
-            out[key] = schema[key][0](f"[{name}] {key}", value)
+            out[key] = schema[key][0](f"{label} {key}", value)
         except (TypeError, ValueError) as exc:
             raise ConfigError(str(exc)) from None
     return out
@@ -425,7 +454,8 @@ def _body_sleigh(doc: dict, initial: State, base: Path | None):
     solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-7)}
     shape, flow = _shape_and_flow(name, table, base, fluid["kappa"] == "kutta", solver)
     mass = {k: table[k] for k in ("density", "mass", "inertia", "centre_of_mass") if k in table}
-    body = _build("body", Body.from_mass, shape, **mass, **fin)
+    body = _build("body", Body.from_mass, shape, **mass, contact=fin["contact"],
+                  angle=fin["angle"])  # fmt: skip
     notes = []
     if shape.reoriented:
         notes.append(f"[body] the {name} outline was given clockwise and has been reversed")
@@ -439,6 +469,31 @@ def _body_sleigh(doc: dict, initial: State, base: Path | None):
         notes.append(f"[fluid] kappa = {kappa!r}: the Kutta circulation of the initial velocity")
     sleigh = _build("fluid", Sleigh.from_body, body, rho=fluid["rho"], kappa=kappa, flow=flow)
     return body, flow, sleigh, tuple(notes)
+
+
+def _vortices(doc: dict, body: Body | None, initial: State) -> PointVortices | None:
+    """The ``[[vortex]]`` entries (``position``, ``strength``) around ``body`` at ``initial``;
+    messages name an entry by its index (0, 1, ...), the ``index`` of ``vortices.csv``."""
+    entries = doc.get("vortex")
+    if entries is None:
+        return None
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ConfigError("[[vortex]] must be an array of tables, each with position = [x, y] "
+                          "and strength")  # fmt: skip
+    if body is None:
+        raise ConfigError("[[vortex]] goes with [body] (the vortices move around its shape), "
+                          "not with [sleigh]")  # fmt: skip
+    rows = [_table({"vortex": e}, "vortex", label=f"[[vortex]] {i}") for i, e in enumerate(entries)]
+    try:
+        vortices = PointVortices.around(body, [r["position"] for r in rows],
+                                        [r["strength"] for r in rows])  # fmt: skip
+        vortices.circle_plane(initial.pose)
+    except ValueError as exc:
+        message = str(exc)
+        for prefix in ("positions: vortices ", "positions: vortex ", "strengths: vortex "):
+            message = message.removeprefix(prefix)
+        raise ConfigError(f"[[vortex]] {message}") from None
+    return vortices
 
 
 def load_config_document(
@@ -470,12 +525,15 @@ def load_config_document(
             if name in doc:
                 raise ConfigError(f"[{name}] goes with [body], not with [sleigh]")
         sleigh = _build("sleigh", Sleigh, **_table(doc, "sleigh"))
+        _vortices(doc, None, initial)
         return Config(sleigh=sleigh, initial=initial, run=run)
     for name in ("fin", "fluid"):
         if name not in doc:
             raise ConfigError(f"missing table [{name}]: [body] needs [fin] and [fluid]")
     body, flow, sleigh, notes = _body_sleigh(doc, initial, None if base is None else Path(base))
-    return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes)
+    fin = _table(doc, "fin").get("constraint", True)
+    return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes,
+                  vortices=_vortices(doc, body, initial), fin=fin)  # fmt: skip
 
 
 def _parse(text: str) -> dict:
@@ -544,6 +602,34 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
     return load_config_document(_parse(text), Path(path).parent, require_initial=require_initial)
 
 
+def _relative_drift(q: np.ndarray) -> float | None:
+    """``max |q(t) - q(0)| / |q(0)|`` over the rows' norm (``None`` if ``q(0) = 0``)."""
+    q = np.atleast_2d(q)
+    size = float(np.linalg.norm(q[:, 0]))
+    return float(np.max(np.linalg.norm(q - q[:, :1], axis=0))) / size if size > 0 else None
+
+
+def _vortex_summary(trajectory: Trajectory) -> dict[str, Any]:
+    """The ``vortices`` table of ``summary.json``: the total energy's drift and, without the
+    fin, the larger of the linear and the angular impulse's drifts."""
+    extra = trajectory.extra
+    out = {"count": int(extra["vortex_x"].shape[0]), "energy_initial": float(extra["energy"][0]),
+           "energy_max_relative_drift": _relative_drift(extra["energy"])}  # fmt: skip
+    if "impulse_x" in extra:
+        drifts = (_relative_drift(np.vstack([extra["impulse_x"], extra["impulse_y"]])),
+                  _relative_drift(extra["angular_impulse"]))  # fmt: skip
+        out["impulse_max_relative_drift"] = max((d for d in drifts if d is not None), default=None)
+    return out
+
+
+def vortex_columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
+    """The columns ``t, index, x, y`` of ``vortices.csv``: one row per vortex per sample."""
+    x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
+    n = x.shape[0]
+    return {"t": np.repeat(trajectory.t, n), "index": np.tile(np.arange(n), trajectory.t.size),
+            "x": x.T.ravel(), "y": y.T.ravel()}  # fmt: skip
+
+
 def run_summary(
     config: Config, trajectory: Trajectory, notes: Sequence[str] = ()
 ) -> dict[str, Any]:
@@ -567,6 +653,7 @@ def run_summary(
         "parameters": config.to_dict(),
         "derived": {name: getattr(s, name) for name in ("D", "E", "h0", "h1", "h2")},
         "energy": {"initial": h_initial, "max_relative_drift": drift},
+        **({} if config.vortices is None else {"vortices": _vortex_summary(trajectory)}),
         "integrator": {
             "system": trajectory.system,
             "method": trajectory.method,

@@ -167,7 +167,7 @@ def output_file(path: str | os.PathLike[str], overwrite: bool = False) -> Iterat
     _fsync_dir(target.parent)
 
 
-OUTPUT_FILES = ("summary.json", "trajectory.csv", "trajectory.png", "trajectory.nc")
+OUTPUT_FILES = ("summary.json", "trajectory.csv", "trajectory.png", "trajectory.nc", "vortices.csv")
 """The files ``hydrosleigh simulate`` writes: all that ``overwrite`` may replace."""
 
 

@@ -1,0 +1,117 @@
+"""``hydrosleigh simulate`` with ``[[vortex]]`` entries and ``[fin] constraint = false``."""
+
+from __future__ import annotations
+
+import cmath
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from hydrosleigh.cli import app
+
+runner = CliRunner()
+
+CONFIG = """\
+[body]
+shape = "ellipse"
+A = 1.5
+B = 0.8
+density = 1.0
+
+[fin]
+contact = [0.3, 0.1]
+angle = 0.2
+
+[fluid]
+rho = 1.0
+kappa = 0.7
+
+[initial]
+omega = 0.3
+v1 = 0.8
+
+[run]
+t_final = 10.0
+samples = 51
+
+[[vortex]]
+position = [3.0, 1.0]
+strength = 1.3
+
+[[vortex]]
+position = [-2.0, 2.5]
+strength = -0.8
+"""
+FREE = CONFIG.replace("angle = 0.2\n", "angle = 0.2\nconstraint = false\n")
+
+
+def simulate(tmp_path, text: str, name: str = "run"):
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text)
+    out = tmp_path / name
+    return runner.invoke(app, ["simulate", str(path), "--out", str(out)]), out
+
+
+@pytest.mark.parametrize("text, system", [(CONFIG, "constrained"), (FREE, "chaplygin-lamb")])
+def test_simulate_writes_the_vortices_and_their_drifts(tmp_path, text, system):
+    result, out = simulate(tmp_path, text)
+    assert result.exit_code == 0, result.output
+    lines = (out / "vortices.csv").read_text().splitlines()
+    assert lines[0] == "t,index,x,y" and len(lines) == 1 + 2 * 51
+    rows = np.loadtxt(out / "vortices.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(rows[:2, :2], [[0, 0], [0, 1]])
+    np.testing.assert_allclose(rows[:2, 2:], [[3.0, 1.0], [-2.0, 2.5]], atol=1e-14)
+    assert rows[-1, 0] == 10.0 and np.abs(rows[-2:, 2:] - rows[:2, 2:]).max() > 0.05
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["integrator"]["system"] == system
+    table = summary["vortices"]
+    assert table["count"] == 2 and 0 <= table["energy_max_relative_drift"] < 1e-10
+    assert ("impulse_max_relative_drift" in table) == (system == "chaplygin-lamb")
+    if system == "chaplygin-lamb":
+        assert 0 <= table["impulse_max_relative_drift"] < 1e-10
+    assert summary["parameters"]["vortices"][1] == {"position": [-2.0, 2.5], "strength": -0.8}
+    assert "vortices: energy_max_relative_drift" in result.stdout
+
+
+ON = cmath.exp(-0.2j) * (1.5 - 0.3 - 0.1j)  # the tip of the ellipse, space frame at t = 0
+BAD = [
+    (CONFIG.replace("position = [-2.0, 2.5]", "position = [0.5, 0.1]"),
+     "[[vortex]] 1 at [0.5, 0.1] is inside the body"),
+    (CONFIG.replace("position = [-2.0, 2.5]", f"position = [{ON.real!r}, {ON.imag!r}]"),
+     "[[vortex]] 1 at"),
+    (CONFIG.replace("position = [-2.0, 2.5]", "position = [3.0, 1.0]"),
+     "[[vortex]] 0 and 1 are within"),
+    (CONFIG.replace("strength = -0.8", "strength = nan"), "[[vortex]] 1 strength must be finite"),
+    (CONFIG.replace("strength = -0.8", "strength = inf"), "[[vortex]] 1 strength must be finite"),
+    (CONFIG.replace("strength = -0.8", 'strength = "big"'), "[[vortex]] 1 strength must be a real"),
+    (CONFIG.replace("strength = -0.8", ""), "missing key [[vortex]] 1 strength"),
+    (CONFIG.replace("strength = -0.8", "strength = 1\nspin = 2"), "unknown key [[vortex]] 1 spin"),
+    (CONFIG.replace("position = [-2.0, 2.5]", "position = [1.0]"), "[[vortex]] 1 position"),
+    ("vortex = 3\n" + CONFIG, "invalid TOML"),
+    ("vortex = [1, 2]\n" + CONFIG.split("[[vortex]]")[0], "[[vortex]] must be an array of tables"),
+    (CONFIG.replace("angle = 0.2\n", "angle = 0.2\nconstraint = 0\n"),
+     "[fin] constraint must be true or false"),
+    ("[sleigh]\nJ = 2.5\nM = 1.2\nL1 = 0.4\nL2 = 0.2\nZ = -0.6\nN = 3.0\nrho = 1.0\nalpha = -0.9\n"
+     "[initial]\nomega = 0.0\nv1 = 0.8\n[[vortex]]\nposition = [3.0, 1.0]\nstrength = 1.0\n",
+     "[[vortex]] goes with [body]"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("text, needle", BAD)
+def test_bad_vortices_are_one_line_exit_2_and_nothing_written(tmp_path, text, needle):
+    result, out = simulate(tmp_path, text)
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and needle in lines[0], lines
+    assert not out.exists()
+
+
+def test_the_system_is_the_configuration_s(tmp_path):
+    path = tmp_path / "free.toml"
+    path.write_text(FREE)
+    result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "o"),
+                                 "--system", "constrained"])  # fmt: skip
+    assert result.exit_code == 2 and "runs the chaplygin-lamb system" in result.stderr
+    assert not (tmp_path / "o").exists()
