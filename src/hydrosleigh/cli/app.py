@@ -149,8 +149,10 @@ def simulate(
         ("right-hand side evaluations", str(run.get("nfev", "none (closed form)"))),
         ("files", ", ".join(files)),
     ]
-    rows += [(f"vortices: {key}", "undefined" if value is None else f"{value:.3g}")
-             for key, value in summary.get("vortices", {}).items() if key.endswith("drift")]
+    drifts = {k: v for k, v in summary.get("vortices", {}).items() if k.endswith("drift")}
+    rows += [
+        (f"vortices: {k}", "undefined" if v is None else f"{v:.3g}") for k, v in drifts.items()
+    ]
     rows += [("note", note) for note in summary["notes"]]
     for key, value in rows:
         table.add_row(key, Text(value))
