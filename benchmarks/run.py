@@ -31,6 +31,7 @@ CASES = [  # (name, script arguments, numba threads or None)
     ("budget", ["bench_budget.py"], None),
     ("planar", ["bench_planar.py"], None),
     ("flow", ["bench_flow.py"], None),
+    ("vortices", ["bench_vortices.py"], None),
     ("sweep", ["bench_sweep.py"], None),
     ("one", ["bench_ensemble.py", "one"], 1),
     ("near", ["bench_ensemble.py", "near"], 1),

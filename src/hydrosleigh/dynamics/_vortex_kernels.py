@@ -50,6 +50,32 @@ def _geometry(y, b, h):
     return zeta, f0, f1, f2, s0, s1
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def _pair_sums(x, y, ix, iy, gam):
+    """The O(N^2) sums ``sum_j gam_j (1/(zeta_k - zeta_j) [j != k] - 1/(zeta_k - image_j))``
+    in real arithmetic, a loop LLVM vectorises (the reassociated reductions)."""
+    n = x.size
+    re, im = np.zeros(n), np.zeros(n)
+    for k in range(n):
+        xk, yk, gk = x[k], y[k], gam[k]
+        sr, si = 0.0, 0.0
+        for j in range(n):  # images: 1/(zeta_k - image_j) = conj(d) / |d|^2
+            dx, dy = xk - ix[j], yk - iy[j]
+            q = gam[j] / (dx * dx + dy * dy)
+            sr -= dx * q
+            si += dy * q
+        for j in range(k + 1, n):  # each pair once, for both of its vortices
+            dx, dy = xk - x[j], yk - y[j]
+            q = 1.0 / (dx * dx + dy * dy)
+            sr += gam[j] * dx * q
+            si -= gam[j] * dy * q
+            re[j] -= gk * dx * q
+            im[j] += gk * dy * q
+        re[k] += sr
+        im[k] += si
+    return re + 1j * im
+
+
 @_jit
 def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
     """Write the vector field at ``y`` into ``dy``; return the fin's multiplier ``lambda``
@@ -60,29 +86,23 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
     vel = complex(v1, v2)
     c, a0 = b[0], b[1]
     zeta, f0, f1, f2, _, s1 = _geometry(y, b, h)
-    image = np.empty(n, np.complex128)
-    for j in range(n):
-        image[j] = 1.0 / np.conj(zeta[j])
-    total = kappa
+    image = 1.0 / np.conj(zeta)
+    sums = _pair_sums(zeta.real.copy(), zeta.imag.copy(), image.real.copy(), image.imag.copy(),
+                      gam)  # fmt: skip
+    total = kappa + np.sum(gam)
     pv, dpv, dkv = 0j, 0j, 0.0
     for k in range(n):
-        zk = zeta[k]
-        pairs = 0j  # the O(N^2) sum: other vortices and every image, circle plane
-        for j in range(n):
-            term = 1.0 / zk - 1.0 / (zk - image[j])
-            if j != k:
-                term += 1.0 / (zk - zeta[j])
-            pairs += gam[j] * term
-        w = (vel * np.conj(c) / (zk * zk) + np.conj(vel) * (f1[k] - c) - 1j * omega * s1[k]
-             + (kappa / zk + pairs - 0.5 * gam[k] * f2[k] / f1[k]) / _TWO_PI_I)  # fmt: skip
-        rel = np.conj(w / f1[k]) - vel - 1j * omega * f0[k]  # dZ/dt in the body frame
-        dz = rel / f1[k]
+        zk, inv = zeta[k], 1.0 / f1[k]
+        q = 1.0 / zk
+        w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1[k] - c) - 1j * omega * s1[k]
+             + (total * q + sums[k] - 0.5 * gam[k] * f2[k] * inv) / _TWO_PI_I)  # fmt: skip
+        rel = np.conj(w * inv) - vel - 1j * omega * f0[k]  # dZ/dt in the body frame
+        dz = rel * inv
         dy[6 + 2 * k], dy[7 + 2 * k] = dz.real, dz.imag
         g = rho * gam[k]
         pv += -1j * g * (a0 + c * (zk - image[k]))
         dpv += -1j * g * c * (dz + np.conj(dz) * image[k] * image[k])
         dkv += -g * ((np.conj(f0[k]) * rel).real - (s1[k] * dz).real)
-        total += gam[k]
     p = complex(y[1], y[2]) + 1j * rho * complex(alpha, beta) + pv
     dp = -1j * omega * p + 1j * rho * total * vel - dpv
     dy[0] = (vel * np.conj(p)).imag - dkv
