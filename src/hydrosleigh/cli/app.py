@@ -129,7 +129,8 @@ def simulate(
                 write_csv(folder / "vortices.csv", vortex_columns(trajectory))
             from hydrosleigh.plotting import trajectory_figure
 
-            write_png(folder / "trajectory.png", trajectory_figure(trajectory, body=cfg.body))
+            figure = trajectory_figure(trajectory, cfg.body, cfg.vortices)
+            write_png(folder / "trajectory.png", figure)
             if netcdf:
                 write_netcdf(folder / "trajectory.nc", trajectory.to_xarray())
             summary = run_summary(cfg, trajectory, notes=_notes(caught))

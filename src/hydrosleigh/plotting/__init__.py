@@ -4,7 +4,8 @@ from hydrosleigh.plotting.trajectory import (
     outline_indices,
     plot_path,
     plot_velocities,
+    plot_vortices,
     trajectory_figure,
 )
 
-__all__ = ["outline_indices", "plot_path", "plot_velocities", "trajectory_figure"]
+__all__ = ["outline_indices", "plot_path", "plot_velocities", "plot_vortices", "trajectory_figure"]

@@ -15,10 +15,18 @@ from hydrosleigh.plotting._axes import axes_or_current
 from hydrosleigh.plotting.paths import plot_bodies
 
 if TYPE_CHECKING:
+    from hydrosleigh.dynamics import PointVortices
     from hydrosleigh.integrate import Trajectory
     from hydrosleigh.model import Body
 
-__all__ = ["DRAWABLE", "outline_indices", "plot_path", "plot_velocities", "trajectory_figure"]
+__all__ = [
+    "DRAWABLE",
+    "outline_indices",
+    "plot_path",
+    "plot_velocities",
+    "plot_vortices",
+    "trajectory_figure",
+]
 
 
 DRAWABLE = 1e300
@@ -101,6 +109,35 @@ def plot_path(
     return ax
 
 
+def plot_vortices(trajectory: Trajectory, vortices: PointVortices,
+                  ax: Axes | None = None) -> Axes:  # fmt: skip
+    """The vortices' paths (``trajectory.extra["vortex_x"]``, ``["vortex_y"]``), each drawn
+    in the colour of its strength (``coolwarm``: counter-clockwise red, clockwise blue), its
+    width and its end marker sized by ``|strength|``; the start is a hollow circle. Every
+    artist has ``gid="vortex"``."""
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize
+
+    if "vortex_x" not in trajectory.extra:
+        raise ValueError("the trajectory has no vortices: simulate(..., vortices=...)")
+    x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
+    gam = np.asarray(vortices.strengths, dtype=float)
+    if gam.size != x.shape[0]:
+        raise ValueError(f"vortices has {gam.size} strengths for {x.shape[0]} paths")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))) or max(
+        np.abs(x).max(initial=0.0), np.abs(y).max(initial=0.0)) > DRAWABLE:  # fmt: skip
+        raise ValueError(f"cannot draw the vortices: a path goes beyond {DRAWABLE:g}")
+    ax = axes_or_current(ax)
+    top = float(np.abs(gam).max(initial=0.0)) or 1.0
+    colour = colormaps["coolwarm"](Normalize(-top, top)(gam))
+    for k in range(gam.size):
+        size = abs(gam[k]) / top
+        ax.plot(x[k], y[k], color=colour[k], lw=0.5 + 1.5 * size, alpha=0.8, gid="vortex")
+        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=3 + 5 * size, gid="vortex")
+        ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=3 + 5 * size, gid="vortex")
+    return ax
+
+
 def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
     """The angular velocity ``omega`` and the forward velocity ``v1`` against time."""
     _drawable(trajectory, ("t", "omega", "v1"))
@@ -113,13 +150,18 @@ def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
     return ax
 
 
-def trajectory_figure(trajectory: Trajectory, body: Body | None = None) -> Figure:
-    """A figure with :func:`plot_path` (left) and :func:`plot_velocities` (right).
+def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
+                      vortices: PointVortices | None = None) -> Figure:  # fmt: skip
+    """A figure with :func:`plot_path` (left, with :func:`plot_vortices` when ``vortices``
+    are given) and :func:`plot_velocities` (right).
 
     The figure is not registered with pyplot: save it with ``fig.savefig``.
     """
     fig = Figure(figsize=(11.0, 4.5), layout="constrained")
     path_ax, velocity_ax = fig.subplots(1, 2)
     plot_path(trajectory, ax=path_ax, body=body)
+    if vortices is not None:
+        plot_vortices(trajectory, vortices, ax=path_ax)
+        path_ax.set_title("paths of the contact point and the vortices")
     plot_velocities(trajectory, ax=velocity_ax)
     return fig
