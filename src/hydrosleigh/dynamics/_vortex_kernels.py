@@ -53,27 +53,22 @@ def _geometry(y, b, h):
 @numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
 def _pair_sums(x, y, ix, iy, gam):
     """The O(N^2) sums ``sum_j gam_j (1/(zeta_k - zeta_j) [j != k] - 1/(zeta_k - image_j))``
-    in real arithmetic, a loop LLVM vectorises (the reassociated reductions)."""
+    in real arithmetic (``1/d = conj(d) / |d|^2``), one branch-free loop that LLVM
+    vectorises: ``|d|^2 + 1e-300`` makes the term ``j = k`` an exact ``0 * 1e300 = 0``."""
     n = x.size
-    re, im = np.zeros(n), np.zeros(n)
+    out = np.empty(n, np.complex128)
     for k in range(n):
-        xk, yk, gk = x[k], y[k], gam[k]
+        xk, yk = x[k], y[k]
         sr, si = 0.0, 0.0
-        for j in range(n):  # images: 1/(zeta_k - image_j) = conj(d) / |d|^2
-            dx, dy = xk - ix[j], yk - iy[j]
-            q = gam[j] / (dx * dx + dy * dy)
-            sr -= dx * q
-            si += dy * q
-        for j in range(k + 1, n):  # each pair once, for both of its vortices
+        for j in range(n):
             dx, dy = xk - x[j], yk - y[j]
-            q = 1.0 / (dx * dx + dy * dy)
-            sr += gam[j] * dx * q
-            si -= gam[j] * dy * q
-            re[j] -= gk * dx * q
-            im[j] += gk * dy * q
-        re[k] += sr
-        im[k] += si
-    return re + 1j * im
+            q = 1.0 / (dx * dx + dy * dy + 1e-300)
+            ex, ey = xk - ix[j], yk - iy[j]
+            r = 1.0 / (ex * ex + ey * ey)
+            sr += gam[j] * (dx * q - ex * r)
+            si += gam[j] * (ey * r - dy * q)
+        out[k] = complex(sr, si)
+    return out
 
 
 @_jit
