@@ -15,6 +15,7 @@ nav:
   - Gallery: gallery.md
   - Theory: theory.md
   - The fluid: fluid.md
+  - Vortices: vortices.md
   - User guide: guide.md
   - Command line:
       - Overview: cli.md
