@@ -15,7 +15,7 @@ from hydrosleigh.dynamics import PointVortices
 from hydrosleigh.dynamics._vortex_kernels import rhs
 from hydrosleigh.flow.conformal import ConformalMap
 from hydrosleigh.model import Body
-from hydrosleigh.shapes import Ellipse
+from hydrosleigh.shapes import Ellipse, FourierCurve
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-14}
 ELLIPSE = Body.from_mass(Ellipse(1.5, 0.8), density=1.0, contact=(0.3, 0.1), angle=0.2)
@@ -111,6 +111,23 @@ def test_conservation_any_body(system):
     assert np.abs(tr.extra["vortex_x"][:, -1] - v.positions[:, 0]).max() > 0.1  # they move
 
 
+def test_the_ellipse_by_its_closed_form_and_by_the_general_map_moves_alike():
+    """The ellipse's closed-form map and Wegmann's map of the same curve given as a Fourier
+    series (hydrosleigh.flow.conformal) give the same motion."""
+    s = Sleigh.from_body(ELLIPSE, kappa=0.7)
+    curve = FourierCurve([[1, 1.15, 0.0], [-1, 0.35, 0.0]])  # x = 1.5 cos t, y = 0.8 sin t
+    runs = []
+    for boundary in (ConformalMap.ellipse(1.5, 0.8), ConformalMap.from_shape(curve)):
+        v = PointVortices.around(ELLIPSE, [[3.0, 1.0], [-2.0, 2.5]], [1.3, -0.8],
+                                 boundary=boundary)  # fmt: skip
+        runs.append(simulate(s, START["constrained"], (0.0, 20.0), system="constrained",
+                             vortices=v, t_eval=np.linspace(0.0, 20.0, 41), **TIGHT))  # fmt: skip
+    a, b = runs
+    for name in ("omega", "v1", "theta", "x", "y"):
+        np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(b.extra["vortex_x"], a.extra["vortex_x"], rtol=0, atol=1e-10)
+
+
 def test_energy_over_a_thousand_time_units():
     s = Sleigh.from_body(ELLIPSE, kappa=0.7)
     v = PointVortices.around(ELLIPSE, [[3.0, 1.0], [-2.0, 2.5]], [1.3, -0.8])
@@ -201,10 +218,8 @@ def test_shapes_and_systems_are_checked():
         PointVortices.around(CIRCLE, [[3.0, 0.0]], ["a"])
     with pytest.raises(ValueError, match="min_distance"):
         PointVortices.around(CIRCLE, [[3.0, 0.0]], [1.0], min_distance=-1.0)
-    with pytest.raises(ValueError, match="boundary: give the conformal map"):
-        from hydrosleigh.shapes import Polygon
-
-        PointVortices.around(Body.from_mass(Polygon([0, 1, 1j]), density=1.0), [[3, 0]], [1])
+    with pytest.raises(TypeError, match="boundary must be an ExteriorMap"):
+        PointVortices.around(CIRCLE, [[3.0, 0.0]], [1.0], boundary=[1.0, 0.0])
     v = PointVortices(ConformalMap.circle(1.0), [[3.0, 0.0]], [1.0])
     s = Sleigh.from_body(CIRCLE)
     for system, method in (("reduced", "DOP853"), ("kirchhoff", "DOP853"),

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hydrosleigh import _validate as check
-from hydrosleigh.flow.conformal import ConformalMap
+from hydrosleigh.flow.conformal import ConformalMap, ExteriorMap
 
 __all__ = ["PointVortices", "fin_frame_map"]
 
@@ -24,14 +24,15 @@ EVENTS = ("vortex_near_boundary", "vortex_collision")
 """The terminal events of a run with vortices."""
 
 
-def fin_frame_map(boundary: ConformalMap, contact=(0.0, 0.0), angle: float = 0.0) -> ConformalMap:
+def fin_frame_map(boundary: ExteriorMap, contact=(0.0, 0.0), angle: float = 0.0) -> ConformalMap:
     """The map of ``boundary`` (shape frame) seen in the fin frame of a fin at ``contact``
-    with ``angle`` (:class:`~hydrosleigh.model.Body`): ``F = e^(-i angle) (f - contact)``."""
-    if not isinstance(boundary, ConformalMap):
-        raise TypeError(f"boundary must be a ConformalMap, got {type(boundary).__name__}")
+    with ``angle`` (:class:`~hydrosleigh.model.Body`): ``F = e^(-i angle) (f - contact)``,
+    by its Laurent coefficients (``boundary.laurent()``)."""
+    if not isinstance(boundary, ExteriorMap):
+        raise TypeError(f"boundary must be an ExteriorMap, got {type(boundary).__name__}")
     r, s = check.point("contact", contact)
     turn = cmath.exp(-1j * check.real("angle", angle))
-    a = turn * boundary.coefficients
+    a = turn * np.asarray(boundary.laurent(), dtype=complex)
     a[1] -= turn * complex(r, s)
     return ConformalMap(a)
 
@@ -101,19 +102,13 @@ class PointVortices:
             object.__setattr__(self, name, value)
 
     @classmethod
-    def around(cls, body, positions, strengths, *, boundary: ConformalMap | None = None,
+    def around(cls, body, positions, strengths, *, boundary: ExteriorMap | None = None,
                min_distance: float | None = None) -> PointVortices:  # fmt: skip
         """Vortices around ``body`` (:class:`~hydrosleigh.model.Body`): its map in the fin
-        frame, from ``boundary`` (the shape frame's map) or, for an ellipse, the closed form."""
-        from hydrosleigh.shapes import Ellipse
-
+        frame, from ``boundary`` (the shape frame's map), by default
+        :meth:`ConformalMap.from_shape` of its shape."""
         if boundary is None:
-            if not isinstance(body.shape, Ellipse):
-                raise ValueError(
-                    "boundary: give the conformal map of this body's shape "
-                    f"({type(body.shape).__name__}); only an ellipse has one built in"
-                )
-            boundary = ConformalMap.ellipse(body.shape.A, body.shape.B)
+            boundary = ConformalMap.from_shape(body.shape)
         return cls(fin_frame_map(boundary, body.contact, body.angle), positions, strengths,
                    min_distance)  # fmt: skip
 
