@@ -15,7 +15,7 @@ from hydrosleigh.dynamics import PointVortices
 from hydrosleigh.dynamics._vortex_kernels import rhs
 from hydrosleigh.flow.conformal import ConformalMap
 from hydrosleigh.model import Body
-from hydrosleigh.shapes import Ellipse, FourierCurve
+from hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-14}
 ELLIPSE = Body.from_mass(Ellipse(1.5, 0.8), density=1.0, contact=(0.3, 0.1), angle=0.2)
@@ -126,6 +126,19 @@ def test_the_ellipse_by_its_closed_form_and_by_the_general_map_moves_alike():
     for name in ("omega", "v1", "theta", "x", "y"):
         np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=0, atol=1e-10)
     np.testing.assert_allclose(b.extra["vortex_x"], a.extra["vortex_x"], rtol=0, atol=1e-10)
+
+
+def test_conservation_around_a_foil():
+    """A Joukowski foil (its map a Laurent series of hundreds of terms) with an off-centre
+    fin, circulation and a vortex, without the fin: energy and impulses conserved."""
+    body = Body.from_mass(JoukowskiFoil(complex(-0.1, 0.05)), density=1.0, contact=(0.2, 0.0),
+                          angle=0.1)  # fmt: skip
+    v = PointVortices.around(body, [[2.5, 1.0]], [1.0])
+    assert v.boundary.coefficients.size > 100
+    tr = simulate(Sleigh.from_body(body, kappa=0.3), State(0.2, 0.5, 0.0, 0.0, 0.0, v2=0.1),
+                  (0.0, 20.0), system="chaplygin-lamb", vortices=v, **TIGHT)  # fmt: skip
+    for name in ("energy", "impulse_x", "impulse_y", "angular_impulse"):
+        assert drift(tr.extra[name]) < 1e-10, name
 
 
 def test_energy_over_a_thousand_time_units():
