@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from hydrosleigh import _validate as check
 from hydrosleigh.flow.conformal import ConformalMap, ExteriorMap
@@ -86,13 +87,13 @@ class PointVortices:
         size = abs(self.boundary.c)
         distance = 1e-3 * size if self.min_distance is None else self.min_distance
         distance = check.positive("min_distance", distance)
-        for k in range(gam.size):
-            for j in range(k):
-                if math.dist(pos[k], pos[j]) <= distance:
-                    raise ValueError(
-                        f"positions: vortices {j} and {k} are within min_distance={distance:g} "
-                        f"of each other ({pos[j].tolist()}, {pos[k].tolist()})"
-                    )
+        close = sorted(cKDTree(pos).query_pairs(distance)) if gam.size > 1 else ()
+        if close:
+            j, k = close[0]
+            raise ValueError(
+                f"positions: vortices {j} and {k} are within min_distance={distance:g} "
+                f"of each other ({pos[j].tolist()}, {pos[k].tolist()})"
+            )
         b = self.boundary.coefficients
         h = np.array([np.sum(np.conj(b[: b.size - m]) * b[m:]) for m in range(1, b.size)])
         for name, value in (("positions", pos), ("strengths", gam), ("min_distance", distance),
