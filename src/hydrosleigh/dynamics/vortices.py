@@ -95,7 +95,7 @@ class PointVortices:
                 f"of each other ({pos[j].tolist()}, {pos[k].tolist()})"
             )
         b = self.boundary.coefficients
-        h = np.array([np.sum(np.conj(b[: b.size - m]) * b[m:]) for m in range(1, b.size)])
+        h = np.correlate(b, b, "full")[b.size :]  # h_m = sum_n conj(b_n) b_(n+m), m >= 1
         for name, value in (("positions", pos), ("strengths", gam), ("min_distance", distance),
                             ("_h", h.astype(complex))):  # fmt: skip
             if isinstance(value, np.ndarray):
