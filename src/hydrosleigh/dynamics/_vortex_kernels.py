@@ -20,6 +20,15 @@ _TWO_PI_I = 2j * math.pi
 
 
 @_jit
+def _velocity(Iinv, y):
+    """``xi = Iinv mu`` (a 3 x 3 product written out: no BLAS call)."""
+    xi = np.empty(3)
+    for i in range(3):
+        xi[i] = Iinv[i, 0] * y[0] + Iinv[i, 1] * y[1] + Iinv[i, 2] * y[2]
+    return xi
+
+
+@_jit
 def _geometry(y, b, h):
     """``zeta_k``, ``F``, ``F'``, ``F''``, ``S``, ``S'`` at every vortex."""
     n = (y.size - 6) // 2
@@ -76,7 +85,7 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
     """Write the vector field at ``y`` into ``dy``; return the fin's multiplier ``lambda``
     (0 without the fin, ``fin = False``)."""
     n = gam.size
-    xi = Iinv @ y[:3]
+    xi = _velocity(Iinv, y)
     omega, v1, v2 = xi[0], xi[1], xi[2]
     vel = complex(v1, v2)
     c, a0 = b[0], b[1]
@@ -129,7 +138,7 @@ def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
     for i in range(ys.shape[1]):
         y = ys[:, i].copy()
         zeta, f0, f1, _, s0, _ = _geometry(y, b, h)
-        xi = Iinv @ y[:3]
+        xi = _velocity(Iinv, y)
         kinetic = 0.5 * (xi[0] * y[0] + xi[1] * y[1] + xi[2] * y[2])
         pair, total = 0.0, kappa
         pv, kv = 0j, 0.0
