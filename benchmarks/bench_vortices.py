@@ -1,10 +1,12 @@
 """Free point vortices: the compiled right-hand side against a plain numpy implementation of
 the same equations, in one run, for N = 10, 100, 1000 vortices around an ellipse with a fin.
 
-Run ``python benchmarks/bench_vortices.py [--quick]``. For each N: the median time of one
-evaluation of each, their ratio and the largest difference of their results relative to the
-largest entry. The requirement is a ratio of at least 50 at N = 100; a full run asserts it,
-``--quick`` (the smoke run of CI) only reports it.
+Run ``python benchmarks/bench_vortices.py [--quick]``. For each N: the time of one evaluation
+of each (the two timed in turn, repeat after repeat, so that a load on the machine meets
+both; the least of the repeats, the one least disturbed), their ratio and the largest
+difference of their results relative to the largest entry. The requirement is a ratio of
+at least 50 at N = 100; a full run asserts it, ``--quick`` (the smoke run of CI) only
+reports it.
 """
 
 from __future__ import annotations
@@ -82,13 +84,17 @@ def main() -> None:
     rng = np.random.default_rng(1)
     y, args = case(3, rng)
     rhs(0.0, y, *args)  # compile (or load numba's cache)
-    print(f"right-hand side, one evaluation (median of {repeat}); ellipse with fin, kappa = 0.7")
+    print(f"right-hand side, one evaluation (least of {repeat}); ellipse with fin, kappa = 0.7")
     print(f"{'N':>6} {'compiled':>12} {'numpy':>12} {'ratio':>8} {'difference':>11}")
     ratios = {}
     for n in (10, 100, 1000):
         y, args = case(n, rng)
-        fast, _, a = timed(lambda y=y, args=args: rhs(0.0, y, *args), repeat)
-        slow, _, b = timed(lambda y=y, args=args: numpy_rhs(0.0, y, *args), repeat)
+        fast, slow = [], []
+        for _ in range(repeat):  # in turn: the same load for both
+            fast.append(timed(lambda y=y, args=args: rhs(0.0, y, *args), 1)[0])
+            slow.append(timed(lambda y=y, args=args: numpy_rhs(0.0, y, *args), 1)[0])
+        fast, slow = min(fast), min(slow)
+        a, b = rhs(0.0, y, *args), numpy_rhs(0.0, y, *args)
         ratios[n] = slow / fast
         difference = np.abs(a - b).max() / np.abs(b).max()
         print(f"{n:>6} {1e6 * fast:>9.1f} us {1e6 * slow:>9.1f} us {ratios[n]:>7.1f}x "
