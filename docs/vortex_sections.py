@@ -7,9 +7,11 @@ circle has its centre of mass at its centre and the fin at ``(0.5, 0)`` along th
 start at rest in rotation (``omega = 0``), the vortex at ``(r, 0.2)`` in the body frame, ``v1``
 from the energy; the section is the vortex crossing the fin's line ahead of the centre
 (``Im zeta = 0 < Re zeta``, either way), where ``(|zeta|, omega)`` is drawn. ``lyapunov`` is
-the largest Lyapunov exponent of an orbit over a finite time. The right-hand side is the library's
-(:func:`hydrosleigh.dynamics._vortex_kernels.rhs`), integrated by scipy's DOP853 at rtol 1e-11
-with the section as an event.
+the largest Lyapunov exponent of an orbit over a finite time. The right-hand side is the
+library's (:func:`hydrosleigh.dynamics._vortex_kernels.rhs`), integrated by scipy's DOP853
+at rtol 1e-11 with the section as an event. ``--foppl`` prints instead the largest real part
+of the spectrum of Foppl's equilibria (``foppl_spectrum``) with the fin at the centre, behind
+and ahead of it, and without the fin.
 """
 
 from __future__ import annotations
@@ -95,10 +97,47 @@ def orbit(r: float, energy: float, t_final: float):
     return np.column_stack([points[:, 6], omega]), drift, sol.t[-1]
 
 
+def foppl_spectrum(contact, r: float, fin: bool = True, speed: float = 1.0) -> np.ndarray:
+    """Eigenvalues of the reduced vector field (``omega, v1`` [``, v2``], the vortices'
+    ``zeta``) at Foppl's pair ``r^2 - 1 = 2 r y`` behind the unit circle (density 2) moving
+    at ``-speed`` along the fin, the fin at ``contact`` (shape frame), by central differences."""
+    body = Body.from_mass(Ellipse(1.0, 1.0), density=2.0, contact=contact)
+    sleigh = Sleigh.from_body(body)
+    y = (r * r - 1.0) / (2.0 * r)
+    x, gamma = math.sqrt(r * r - y * y) - contact[0], -4.0 * math.pi * speed * y * (1 - r**-4)
+    v = PointVortices.around(body, [[x, y], [x, -y]], [gamma, -gamma])
+    args = v.arguments(sleigh, fin)
+    zeta = v.circle_plane((0.0, 0.0, 0.0))
+    moving = 2 if fin else 3
+
+    def field(u):
+        xi = np.r_[u[:moving], 0.0][:3]
+        dy = rhs(0.0, np.concatenate([sleigh.tensor @ xi, [0.0, 0.0, 0.0], u[moving:]]), *args)
+        return np.concatenate([(args[0] @ dy[:3])[:moving], dy[6:]])
+
+    base = np.concatenate([[0.0, -speed, 0.0][:moving],
+                           np.column_stack([zeta.real, zeta.imag]).ravel()])  # fmt: skip
+    h = 1e-6
+    jac = np.column_stack([(field(base + h * e) - field(base - h * e)) / (2 * h)
+                           for e in np.eye(base.size)])  # fmt: skip
+    return np.linalg.eigvals(jac)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="short orbits (smoke run)")
-    quick = parser.parse_args().quick
+    parser.add_argument("--foppl", action="store_true", help="the Foppl equilibria's spectra")
+    options = parser.parse_args()
+    quick = options.quick
+    if options.foppl:
+        for r in (1.3, 2.0, 4.0):
+            cases = {"no fin": ((0.0, 0.0), False), "fin at the centre": ((0.0, 0.0), True),
+                     "fin behind (0.5, 0)": ((0.5, 0.0), True),
+                     "fin ahead (-0.5, 0)": ((-0.5, 0.0), True)}  # fmt: skip
+            for name, (contact, fin) in cases.items():
+                ev = foppl_spectrum(contact, r, fin)
+                print(f"r = {r:g}, {name}: largest real part {ev.real.max():.4f}")
+        return
     t_final = 200.0 if quick else 10000.0
     import matplotlib
 
