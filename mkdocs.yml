@@ -16,6 +16,7 @@ nav:
   - Theory: theory.md
   - The fluid: fluid.md
   - Swimming and steering: swimming.md
+  - Vortices: vortices.md
   - User guide: guide.md
   - Command line:
       - Overview: cli.md
@@ -25,11 +26,13 @@ nav:
       - added-mass: commands/added-mass.md
       - flow: commands/flow.md
       - animate: commands/animate.md
+      - explore: commands/explore.md
       - ensemble: commands/ensemble.md
       - sweep: commands/sweep.md
       - swim: commands/swim.md
       - atlas: commands/atlas.md
       - cite: commands/cite.md
+  - Explore: explore.md
   - Sweeps and atlas: sweeps.md
   - API: api.md
   - Errata: errata.md

@@ -20,6 +20,7 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrosleigh.cli import ensemble as ensemble_commands
+from hydrosleigh.cli import explore as explore_commands
 from hydrosleigh.cli import figures as figure_commands
 from hydrosleigh.cli import fluid as fluid_commands
 from hydrosleigh.cli import sweep as sweep_commands
@@ -47,6 +48,7 @@ from hydrosleigh.io import (
     load_config_text,
     output_folder,
     run_summary,
+    vortex_columns,
     write_csv,
     write_json,
     write_netcdf,
@@ -113,7 +115,8 @@ def simulate(
         ),
     ] = None,
 ) -> None:
-    """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json."""
+    """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json
+    (and vortices.csv with [[vortex]] entries)."""
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)
@@ -124,9 +127,12 @@ def simulate(
                     max_samples=max_samples, progress=report,
                 )  # fmt: skip
             write_csv(folder / "trajectory.csv", trajectory.columns())
+            if cfg.vortices is not None:
+                write_csv(folder / "vortices.csv", vortex_columns(trajectory))
             from hydrosleigh.plotting import trajectory_figure
 
-            write_png(folder / "trajectory.png", trajectory_figure(trajectory, body=cfg.body))
+            figure = trajectory_figure(trajectory, cfg.body, cfg.vortices)
+            write_png(folder / "trajectory.png", figure)
             if netcdf:
                 write_netcdf(folder / "trajectory.nc", trajectory.to_xarray())
             summary = run_summary(cfg, trajectory, notes=_notes(caught))
@@ -145,6 +151,10 @@ def simulate(
         ("max |H(t) - H(0)| / H(0)", drift),
         ("right-hand side evaluations", str(run.get("nfev", "none (closed form)"))),
         ("files", ", ".join(files)),
+    ]
+    drifts = {k: v for k, v in summary.get("vortices", {}).items() if k.endswith("drift")}
+    rows += [
+        (f"vortices: {k}", "undefined" if v is None else f"{v:.3g}") for k, v in drifts.items()
     ]
     rows += [("note", note) for note in summary["notes"]]
     for key, value in rows:
@@ -205,6 +215,7 @@ def cite() -> None:
 
 
 ensemble_commands.register(app)
+explore_commands.register(app)
 figure_commands.register(app)
 fluid_commands.register(app)
 sweep_commands.register(app)

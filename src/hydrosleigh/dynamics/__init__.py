@@ -1,5 +1,5 @@
 """Vector fields: Kirchhoff, Chaplygin-Lamb, constrained and reduced (plain-float kernels),
-and the reduced one with a rotor, drag and thrust."""
+the terms of free point vortices, and those of a rotor, a moving mass, drag and thrust."""
 
 from hydrosleigh.dynamics.actuation import Actuation, Drag, MovingMass, actuated_rhs
 from hydrosleigh.dynamics.reduced import energy, equilibrium_function, poisson_bracket, reduced_rhs
@@ -10,11 +10,13 @@ from hydrosleigh.dynamics.unreduced import (
     fin_force,
     kirchhoff_rhs,
 )
+from hydrosleigh.dynamics.vortices import PointVortices, fin_frame_map
 
 __all__ = [
     "Actuation",
     "Drag",
     "MovingMass",
+    "PointVortices",
     "actuated_rhs",
     "chaplygin_lamb_force",
     "chaplygin_lamb_rhs",
@@ -22,6 +24,7 @@ __all__ = [
     "energy",
     "equilibrium_function",
     "fin_force",
+    "fin_frame_map",
     "kirchhoff_rhs",
     "poisson_bracket",
     "reduced_rhs",

@@ -1,24 +1,265 @@
 """Exterior conformal maps ``z = f(zeta)`` from ``|zeta| > 1`` onto the fluid around a body.
 
 A map is the fluid's geometry for point vortices: it carries the exterior's Green's function
-(the images at ``1/conj(zeta)``) and Routh's correction of a vortex's own velocity.
+(the images at ``1/conj(zeta)``), Routh's correction of a vortex's own velocity, the inverse
+map and the Kirchhoff potentials with the added inertia. Every map offers ``f(zeta)``,
+``derivative(zeta, order)`` (orders 0, 1, 2), ``c``, ``a0``, :meth:`ExteriorMap.inverse` and
+``error`` (the boundary mismatch it reached). :meth:`ConformalMap.from_shape` builds one for
+any :class:`hydrosleigh.shapes.Shape`: in closed form for the ellipse and the
+Joukowski/Karman-Trefftz foils, by Wegmann's method for smooth curves, a Schwarz-Christoffel
+map for polygons, a Karman-Trefftz factor and Wegmann's method for NACA sections. Method and
+accuracy: ``docs/fluid.md`` (Conformal maps).
 """
 
 from __future__ import annotations
 
+import math
+from functools import cached_property
+
 import numpy as np
+from scipy.spatial import cKDTree
 
-__all__ = ["ConformalMap"]
+from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
+from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
+
+__all__ = [
+    "ConformalMap",
+    "ExteriorMap",
+    "KarmanTrefftzMap",
+    "SchwarzChristoffelMap",
+    "TrailingEdgeMap",
+]
+
+TWO_PI = 2.0 * math.pi
+_INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
+_FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
 
 
-class ConformalMap:
+def _points(name: str, z) -> np.ndarray:
+    """Complex points, finite (ValueError naming ``name`` otherwise)."""
+    try:
+        a = np.asarray(z, dtype=complex)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be complex numbers, got {z!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a[~np.isfinite(a)].ravel()[:3]}")
+    return a
+
+
+class ExteriorMap:
+    """What every exterior map shares: the inverse, the Green's function, Routh's correction,
+    the Kirchhoff potentials and the added inertia, from ``f``, ``f'``, ``f''``, ``c``, ``a0``
+    and the Laurent coefficients :meth:`laurent`.
+
+    Subclasses define :meth:`derivative`, :attr:`c`, :attr:`a0` and :meth:`laurent`.
+
+    Attributes
+    ----------
+    error
+        The largest distance between ``f(e^{it})`` and the body's boundary, relative to the
+        body's size (``shape.size``), measured at points between those the map was fitted on;
+        0 for a map given by its coefficients (it is its own body).
+    """
+
+    error: float = 0.0
+
+    @property
+    def c(self) -> complex:
+        """The leading coefficient: ``f(zeta) ~ c zeta`` at infinity (``|c|`` is the body's
+        logarithmic capacity)."""
+        raise NotImplementedError
+
+    @property
+    def a0(self) -> complex:
+        """The conformal centre: ``f(zeta) = c zeta + a0 + O(1/zeta)``."""
+        raise NotImplementedError
+
+    def derivative(self, zeta, order: int = 1):
+        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself)."""
+        raise NotImplementedError
+
+    def laurent(self) -> np.ndarray:
+        """Laurent coefficients ``(c, a0, a_1, a_2, ...)`` of ``f``, as many as its accuracy
+        needs."""
+        raise NotImplementedError
+
+    def __call__(self, zeta):
+        """``f(zeta)``."""
+        return self.derivative(zeta, 0)
+
+    # ---- the inverse ------------------------------------------------------------------------
+    @cached_property
+    def _seeds(self) -> tuple[cKDTree, np.ndarray, np.ndarray, float]:
+        """Newton starts: a polar grid of ``1 < |zeta| <= _FAR`` and its image (off the
+        circle, where ``f'`` may vanish); the polygon of 4096 points of the boundary and how
+        far the boundary strays from it (its sag, measured at the mid-angles)."""
+        radius = np.geomspace(1.001, _FAR, 33)
+        angle = TWO_PI * (np.arange(512) + 0.5) / 512
+        zeta = (radius[:, None] * np.exp(1j * angle)[None, :]).ravel()
+        z = self(zeta)
+        ring = self(np.exp(1j * np.pi * np.arange(8192) / 4096))
+        polygon, middle = ring[::2], ring[1::2]
+        sag = float(np.abs(middle - 0.5 * (polygon + np.roll(polygon, -1))).max())
+        return cKDTree(np.column_stack([z.real, z.imag])), zeta, polygon, sag
+
+    def inverse(self, z):
+        """The exterior point ``zeta``, ``|zeta| >= 1``, with ``f(zeta) = z`` (vectorised).
+
+        Newton's method from the nearest point of a polar grid (then from the next nearest
+        ones, where it fails), damped so that ``|f - z|`` decreases and kept in ``|zeta| >=
+        1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| + |z - a0|)``. A point inside the
+        body (it has no exterior preimage) raises ``ValueError`` naming ``z``; a point on the
+        boundary gives ``|zeta| = 1``.
+        """
+        z = _points("z", z)
+        flat = z.ravel()
+        tree, seeds, polygon, sag = self._seeds
+        deep = _inside_polygon(flat, polygon)
+        deep[deep] = _distance_to_polygon(flat[deep], polygon) > 2.0 * sag + 1e-12 * abs(self.c)
+        if np.any(deep):
+            self._refuse(flat, np.flatnonzero(deep)[0], None)
+        scale = abs(self.c) + np.abs(flat - self.a0)
+        zeta = (flat - self.a0) / self.c
+        near = np.flatnonzero(np.abs(zeta) < _FAR)
+        order = tree.query(np.column_stack([flat[near].real, flat[near].imag]), k=6)[1]
+        todo = np.ones(flat.size, dtype=bool)
+        residual = np.full(flat.size, np.inf + 0j)
+        for attempt in range(order.shape[1]):
+            start = zeta.copy()
+            start[near] = seeds[order[:, attempt]]
+            trial, error = self._newton(start[todo], flat[todo])
+            better = np.abs(error) < np.abs(residual[todo])
+            where = np.flatnonzero(todo)[better]
+            zeta[where], residual[where] = trial[better], error[better]
+            todo = np.abs(residual) > _INVERSE_TOL * scale
+            if not np.any(todo):
+                return zeta.reshape(z.shape)[()]
+        self._refuse(flat, np.flatnonzero(todo)[0], residual)
+
+    @staticmethod
+    def _refuse(flat, k, residual):
+        how = "" if residual is None else f" (|f(zeta) - z| = {abs(residual[k]):.1e} at best)"
+        raise ValueError(
+            f"z must be outside the body: z = {flat[k]} (index {k}) has no exterior preimage{how}"
+        )
+
+    def _newton(self, zeta, z):
+        """Damped Newton for ``f(zeta) = z`` from ``zeta``, kept in ``|zeta| >= 1``; returns
+        the iterate and its residual ``f(zeta) - z``."""
+        scale = abs(self.c) + np.abs(z - self.a0)
+        zeta = np.where(np.abs(zeta) < 1.0, zeta / np.abs(zeta), zeta)
+        residual = self(zeta) - z
+        for _ in range(60):
+            todo = np.abs(residual) > _INVERSE_TOL * scale
+            if not np.any(todo):
+                break
+            step = np.zeros_like(zeta)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step[todo] = residual[todo] / self.derivative(zeta[todo], 1)
+            step[~np.isfinite(step)] = 0.0
+            moved = False
+            for _ in range(20):  # halve the step where it does not reduce |f - z|
+                live = np.flatnonzero(step)
+                if not live.size:
+                    break
+                trial = zeta[live] - step[live]
+                trial = np.where(np.abs(trial) < 1.0, trial / np.abs(trial), trial)
+                new = self(trial) - z[live]
+                better = np.abs(new) < np.abs(residual[live])
+                zeta[live[better]], residual[live[better]] = trial[better], new[better]
+                step[live[better]] = 0.0
+                step[live[~better]] *= 0.5
+                moved = moved or bool(np.any(better))
+            if not moved:
+                break
+        return zeta, residual
+
+    # ---- point vortices ---------------------------------------------------------------------
+    def green(self, z, z0):
+        """The exterior's Green's function ``G(z, z0) = log|(zeta - zeta0)/(zeta conj(zeta0)
+        - 1)| / (2 pi)`` with ``zeta = f^-1(z)``: zero on the body, symmetric, ``G ~ log|z -
+        z0|/(2 pi)`` at ``z0`` (``Laplacian G = delta``), bounded at infinity. The stream
+        function of a vortex of strength ``Gamma`` at ``z0`` (counter-clockwise positive) with
+        its image at ``1/conj(zeta0)``, the body a streamline ``psi = 0``, is ``-Gamma G``."""
+        zeta, zeta0 = self.inverse(z), self.inverse(z0)
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(zeta - zeta0) / np.abs(zeta * np.conj(zeta0) - 1.0)) / TWO_PI
+
+    def routh(self, zeta):
+        """Routh's correction, per unit strength, of the velocity of a vortex at ``f(zeta)``:
+        ``-f''(zeta) / (4 pi i f'(zeta)^2)``.
+
+        Convention: ``u - i v`` of a vortex of strength ``Gamma`` (counter-clockwise positive)
+        at ``z0 = f(zeta0)`` is ``dW/dzeta / f'(zeta0) + Gamma * routh(zeta0)``, where ``W`` is
+        the complex potential in the ``zeta`` plane without the vortex's own
+        ``Gamma log(zeta - zeta0)/(2 pi i)`` (images, other vortices, the body's motion).
+        """
+        d1, d2 = self.derivative(zeta, 1), self.derivative(zeta, 2)
+        return -d2 / (4j * math.pi * d1 * d1)
+
+    def vortex_velocity(self, z0, strength: float = 1.0, circulation: float = 0.0):
+        """``u + i v`` of a point vortex at ``z0`` (vectorised) beside the body at rest, with
+        ``circulation`` around the body (a contour around the body, not the vortex): the image
+        ``-strength`` at ``1/conj(zeta0)``, ``circulation + strength`` at ``zeta = 0``, and
+        :meth:`routh`."""
+        zeta = self.inverse(z0)
+        image = 1.0 / np.conj(zeta)
+        dw = (-strength / (zeta - image) + (circulation + strength) / zeta) / (TWO_PI * 1j)
+        return np.conj(dw / self.derivative(zeta, 1) + strength * self.routh(zeta))
+
+    # ---- Kirchhoff potentials and added inertia ----------------------------------------------
+    @cached_property
+    def _kirchhoff(self) -> np.ndarray:
+        """Rows ``e`` (modes omega, v1, v2) of ``w = sum_{n>=1} e[n] zeta^-n``."""
+        a = self.laurent()
+        c, tail = a[0], a[2:]
+        m = a.size
+        e = np.zeros((3, m), dtype=complex)
+        # v1: psi = Y = Im f; on |zeta| = 1, Im(c zeta) = Im(-conj(c)/zeta)
+        e[1, 1 : m - 1] = tail
+        e[1, 1] -= np.conj(c)
+        # v2: psi = -X = Im(-i f)
+        e[2] = -1j * e[1]
+        e[2, 1] = -1j * (tail[0] + np.conj(c))
+        # omega: psi = -|f|^2/2, |f|^2 = sum_n F_n zeta^n on |zeta| = 1 with
+        # F_-n = sum_j a_(j+n) conj(a_j) (a_j multiplies zeta^(1-j)); w = -i sum F_-n zeta^-n
+        size = 1 << (2 * m - 1).bit_length()
+        spectrum = np.fft.fft(a, size)
+        e[0, 1:] = -1j * np.fft.ifft(spectrum * np.conj(spectrum))[1:m]
+        return e
+
+    def kirchhoff(self, zeta, derivative: bool = False) -> np.ndarray:
+        """The complex potentials ``w_omega, w_1, w_2`` (last axis) of the body's unit
+        rotation and translations (Kirchhoff; the body a streamline of the relative flow, no
+        circulation, ``w -> 0`` at infinity), at exterior points ``zeta``; or ``dw/dzeta``."""
+        zeta = _points("zeta", zeta)
+        e = self._kirchhoff
+        n = np.arange(e.shape[1])
+        flat = zeta.ravel()
+        out = np.empty((flat.size, 3), dtype=complex)
+        chunk = max(1, (1 << 20) // n.size)  # points at a time: at most 2^20 powers
+        for start in range(0, flat.size, chunk):
+            z = flat[start : start + chunk, None]
+            w = z**-n
+            out[start : start + chunk] = (-n * w / z if derivative else w) @ e.T
+        return out.reshape(*zeta.shape, 3)
+
+    def added_inertia(self, rho: float = 1.0) -> np.ndarray:
+        """The 3x3 added-inertia tensor (order omega, v1, v2) in the shape frame:
+        ``-rho oint phi_i dpsi_j = pi rho sum_n n Re(e_i[n] conj(e_j[n]))``."""
+        e = self._kirchhoff
+        n = np.arange(e.shape[1])
+        return math.pi * rho * ((e * n) @ np.conj(e).T).real
+
+
+class ConformalMap(ExteriorMap):
     """The map ``f(zeta) = c zeta + a0 + sum_{k>=1} a_k zeta^-k`` given by its Laurent
     coefficients ``coefficients = (c, a0, a_1, a_2, ...)``, ``c != 0``.
 
     ``|c|`` is the body's logarithmic capacity, ``a0`` its conformal centre.
     """
 
-    def __init__(self, coefficients) -> None:
+    def __init__(self, coefficients, error: float = 0.0) -> None:
         a = np.asarray(coefficients, dtype=complex).ravel()
         if a.size < 2 or not np.all(np.isfinite(a)):
             raise ValueError(
@@ -27,32 +268,38 @@ class ConformalMap:
         if a[0] == 0:
             raise ValueError("coefficients: the leading coefficient c must be nonzero")
         self.coefficients = a
+        self.error = float(error)
         self._powers = 1 - np.arange(a.size)
+
+    def __repr__(self) -> str:
+        return f"ConformalMap({self.coefficients.size} coefficients, error={self.error:.1e})"
 
     @property
     def c(self) -> complex:
-        """The leading coefficient: ``f(zeta) ~ c zeta`` at infinity."""
         return complex(self.coefficients[0])
 
     @property
     def a0(self) -> complex:
-        """The conformal centre ``a0``."""
         return complex(self.coefficients[1])
 
-    def __call__(self, zeta):
-        """``f(zeta)``."""
-        return self.derivative(zeta, 0)
+    def laurent(self) -> np.ndarray:
+        return self.coefficients.copy()
 
     def derivative(self, zeta, order: int = 1):
-        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself)."""
+        """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself), by
+        Horner's rule in ``1/zeta``."""
         zeta = np.asarray(zeta, dtype=complex)
+        if not (isinstance(order, int) and order >= 0):
+            raise ValueError(f"order must be an integer >= 0, got {order!r}")
         factor = np.ones(self.coefficients.size)
         for j in range(order):
             factor = factor * (self._powers - j)
+        b = self.coefficients * factor  # b_j multiplies zeta^(1 - j - order)
+        w = 1.0 / zeta
         out = np.zeros(zeta.shape, dtype=complex)
-        for a, f, p in zip(self.coefficients, factor, self._powers, strict=True):
-            if f != 0.0:
-                out = out + a * f * zeta ** (p - order)
+        for coef in b[:0:-1]:
+            out = out * w + coef
+        out = (out + b[0] * zeta) * w**order
         return out[()] if out.ndim == 0 else out
 
     @classmethod
@@ -65,3 +312,575 @@ class ConformalMap:
         """The ellipse of semi-axes ``A`` (along x) and ``B``:
         ``f = (A + B)/2 zeta + centre + (A - B)/2 / zeta``."""
         return cls([(A + B) / 2, centre, (A - B) / 2])
+
+    @classmethod
+    def from_shape(cls, shape: Shape, tol: float = 1e-10) -> ExteriorMap:
+        """The exterior map of any shape, to the boundary mismatch ``tol`` (relative to
+        ``shape.size``) where the method reaches it; ``error`` says what was reached.
+
+        Ellipse: the closed form. Joukowski and Karman-Trefftz foils: their own map
+        (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
+        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
+        Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
+        method, cut where the dropped tail sums to ``tol/2``.
+        """
+        if not isinstance(shape, Shape):
+            raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
+        if not (isinstance(tol, float | int) and 1e-15 <= tol < 1.0):
+            raise ValueError(f"tol must be a number in [1e-15, 1), got {tol!r}")
+        if isinstance(shape, Ellipse):
+            out = cls.ellipse(shape.A, shape.B)
+        elif isinstance(shape, KarmanTrefftzFoil):
+            out = KarmanTrefftzMap(shape)
+        elif isinstance(shape, Polygon):
+            out = SchwarzChristoffelMap(shape.vertices, tol)
+        elif shape.trailing_edge is not None:
+            out = TrailingEdgeMap(shape, tol)
+        elif shape.periodic:
+            (arc,) = shape.arcs
+            out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
+        else:
+            raise ValueError(f"from_shape: no method yet for {type(shape).__name__}")
+        out.error = _mismatch(out, shape)
+        return out
+
+
+def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
+    """``(c, a0, a_1, ...)`` from ``f`` at ``N`` equispaced points ``exp(2 pi i j/N)`` of the
+    unit circle (``a_k`` multiplies ``zeta^-k``; up to ``k = N/2 - 1``)."""
+    spectrum = np.fft.fft(values) / values.size
+    half = values.size // 2
+    return np.concatenate([spectrum[1:2], spectrum[:1], spectrum[:half:-1]])
+
+
+class KarmanTrefftzMap(ExteriorMap):
+    """The closed-form map of a :class:`hydrosleigh.shapes.KarmanTrefftzFoil` (or
+    :class:`~hydrosleigh.shapes.JoukowskiFoil`): the foil's Karman-Trefftz map of
+    ``zeta' = R zeta + centre``, the unit circle onto its circle ``|zeta' - centre| = R``.
+
+    Not a finite Laurent series; :meth:`laurent` samples it on the unit circle (geometric
+    decay for a Joukowski foil, ``k^-(1 + n)`` at a wedge of exponent ``n = 2 - tau/pi``).
+
+    Attributes
+    ----------
+    trailing_edge
+        The trailing edge's preimage ``zeta_te`` on the unit circle.
+    """
+
+    def __init__(self, foil: KarmanTrefftzFoil) -> None:
+        if not isinstance(foil, KarmanTrefftzFoil):
+            raise TypeError(f"foil must be a KarmanTrefftzFoil, got {type(foil).__name__}")
+        self.foil = foil
+        self.radius = abs(foil.scale - foil.centre)
+        self.trailing_edge = complex((foil.scale - foil.centre) / self.radius)
+
+    def __repr__(self) -> str:
+        return f"KarmanTrefftzMap({self.foil!r}, error={self.error:.1e})"
+
+    @property
+    def c(self) -> complex:
+        # z ~ n^2 lambda^2 ... : at infinity (z - n l)/(z + n l) ~ 1 - 2 n l/z and the same for
+        # zeta', so z ~ zeta' = R zeta + centre to leading order
+        return complex(self.radius)
+
+    @cached_property
+    def a0(self) -> complex:
+        # z = zeta' + O(1/zeta') for every n (the map is odd in its expansion at infinity)
+        return complex(self.foil.centre)
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        z, dz, d2z, _ = self.foil._map(self.radius * zeta + self.foil.centre)
+        out = (z, self.radius * dz, self.radius**2 * d2z)[order]
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        return self._laurent
+
+    @cached_property
+    def _laurent(self) -> np.ndarray:
+        n = 1 << (10 if self.foil.trailing_edge_angle == 0.0 else 16)
+        a = _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
+        keep = np.flatnonzero(np.abs(a) > 1e-17 * abs(a[0]))
+        return a[: keep[-1] + 1]
+
+
+def _exterior_part(values: np.ndarray) -> np.ndarray:
+    """Boundary values of the function analytic in ``|zeta| > 1`` (bounded at infinity)
+    whose real part on the circle is the real ``values``: ``u_0 + 2 sum_{k<0} u_k zeta^k``."""
+    u = np.fft.fft(values)
+    half = values.size // 2
+    u[1 : half + 1] = 0.0
+    u[half + 1 :] *= 2.0
+    return np.fft.ifft(u)
+
+
+def _wegmann(curve, size: float, tol: float) -> np.ndarray:
+    """Laurent coefficients of the exterior map of a smooth periodic shape by Wegmann's
+    method (Wegmann 1978; Henrici, *Applied and Computational Complex Analysis* III, 16.9).
+
+    Unknown: the boundary correspondence ``S(t)`` (the arc parameter of the point
+    ``f(e^{it})``). Each Newton step solves the linearised condition that ``f = zeta Phi``,
+    ``Phi`` analytic outside the circle with ``Phi(inf) = c > 0``, takes the values
+    ``gamma(S) + gamma'(S) U`` (``U`` real) on it: a Riemann-Hilbert problem
+    ``Im(B Phi) = b``, ``B = conj(gamma'(S)) e^{it}`` of index 0, solved by FFT. The
+    number of points doubles until the Laurent tail is below ``tol``.
+
+    ``curve(s) -> (gamma, gamma')`` is the boundary, counter-clockwise, periodic in ``s``
+    with period 1 and smooth; ``size`` its length scale.
+    """
+    centre = complex(np.mean(curve((np.arange(256) + 0.5) / 256)[0]))
+    boundary = curve
+
+    def curve(s, t):
+        """``gamma(S)``, ``gamma'(S)`` (scaled) and the defect: the largest positive frequency
+        of ``gamma(S) e^{-it}``, the part not analytic outside the circle (0 at the map)."""
+        z, dz = boundary(np.mod(s, 1.0))
+        eta = (z - centre) / size
+        u = np.fft.fft(eta * np.exp(-1j * t)) / t.size
+        return eta, dz / size, float(np.abs(u[1 : t.size // 2]).max())
+
+    n = 256
+    s = (np.arange(n) + 0.5) / n
+    while True:
+        t = TWO_PI * np.arange(n) / n
+        eta, deta, merit = curve(s, t)
+        for _ in range(40):
+            B = np.conj(deta) * np.exp(1j * t)
+            beta = np.unwrap(np.angle(B))
+            if abs(beta[-1] - beta[0]) > math.pi:
+                raise ValueError("from_shape: Wegmann's iteration lost the boundary")
+            big_beta = _exterior_part(beta)
+            r = (np.conj(deta) * eta).imag * np.exp(-big_beta.imag) / np.abs(B)
+            psi = 1j * _exterior_part(r)
+            b0, p = np.mean(beta), np.mean(psi)
+            # Phi(inf) = e^{-i beta_0}(C + p) real fixes the real constant C
+            constant = (np.exp(-1j * b0) * p).imag / math.sin(b0)
+            f = np.exp(1j * t) * np.exp(-1j * big_beta) * (psi + constant)
+            step = (np.conj(deta) * (f - eta)).real / np.abs(deta) ** 2
+            # damped: S stays increasing and the defect decreases, else the grid is too coarse
+            for alpha in 0.5 ** np.arange(4):
+                trial = s + alpha * step
+                if np.all(np.diff(trial, append=trial[0] + 1.0) > 0.0):
+                    new = curve(trial, t)
+                    if new[2] < merit:
+                        break
+            else:
+                break
+            s, progress = trial, merit / new[2]
+            eta, deta, merit = new
+            if progress < 2.0:
+                break
+        a = _laurent_from_samples(eta)
+        if (np.abs(a[-n // 8 :]).sum() < 0.1 * tol and merit < 0.1 * tol) or n >= 1 << 17:
+            break
+        # the correspondence at twice the points: S - t/2pi is periodic and smooth
+        periodic = np.fft.fft(s - t / TWO_PI)
+        t_fine = TWO_PI * np.arange(2 * n) / (2 * n)
+        fine = np.zeros(2 * n, dtype=complex)
+        fine[: n // 2] = periodic[: n // 2]
+        fine[-n // 2 :] = periodic[-n // 2 :]
+        n *= 2
+        s = 2.0 * np.fft.ifft(fine).real + t_fine / TWO_PI
+    # the shortest series whose dropped tail sums to below tol
+    tail = np.cumsum(np.abs(a[::-1]))[::-1]
+    small = np.flatnonzero(tail < 0.5 * tol)
+    keep = max(2, int(small[0]) if small.size else a.size)
+    # turned so that c > 0 (the iteration fixes the rotation only to second order)
+    a = a[:keep] * size * np.exp(-1j * np.angle(a[0]) * (1 - np.arange(keep)))
+    a[1] += centre
+    return a
+
+
+def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
+    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid)
+    to the shape's boundary, relative to ``shape.size``: Newton on the arc parameter from the
+    nearest point of a dense table of the boundary, and from the 8 nearest where they lie on
+    two parts of the boundary or near an arc's end (near a cusp or a corner the nearest may
+    be on the other side)."""
+    t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
+    z = fmap(np.exp(1j * t))
+    table, where = [], []
+    for k, arc in enumerate(shape.arcs):
+        s = np.linspace(0.0, 1.0, 4097)
+        table.append(arc.evaluate(s)[0])
+        where.append(np.column_stack([np.full(s.size, k), s]))
+    table, where = np.concatenate(table), np.concatenate(where)
+    _, nearest = cKDTree(np.column_stack([table.real, table.imag])).query(
+        np.column_stack([z.real, z.imag]), k=8)  # fmt: skip
+    distance = _distance(shape, z, where[nearest[:, 0]])
+    # where the 8 nearest lie on two parts of the boundary (a thin part) or near the end of
+    # an arc (a corner, a cusp), from all 8
+    rows = where[nearest]
+    first = rows[:, :1, 1]
+    far = np.any((rows[:, :, 0] != rows[:, :1, 0]) | (np.abs(rows[:, :, 1] - first) > 0.004)
+                 | (first < 0.004) | (first > 0.996), axis=1)  # fmt: skip
+    if np.any(far):
+        again = _distance(shape, np.repeat(z[far], 8), rows[far].reshape(-1, 2), 30)
+        distance[far] = np.minimum(distance[far], again.reshape(-1, 8).min(axis=1))
+    return float(distance.max() / shape.size)
+
+
+def _distance(shape: Shape, z: np.ndarray, start: np.ndarray, steps: int = 8) -> np.ndarray:
+    """Distance from ``z`` to the boundary by Newton on ``|gamma(s) - z|^2`` from the rows
+    ``(arc, s)`` of ``start``, ``steps`` steps, each kept only where it gets closer (at a
+    corner, where ``gamma' = 0``, Newton converges only linearly)."""
+    distance = np.empty(z.size)
+    for k, arc in enumerate(shape.arcs):
+        mine = np.flatnonzero(start[:, 0] == k)
+        s, w = start[mine, 1], z[mine]
+        g, dg, d2g = arc.evaluate(s)
+        for _ in range(steps):
+            d = g - w
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = (np.conj(dg) * d).real / np.abs(np.abs(dg) ** 2 + (np.conj(d2g) * d).real)
+            trial = np.clip(s - np.nan_to_num(step, posinf=0.0, neginf=0.0), 0.0, 1.0)
+            new = arc.evaluate(trial)
+            closer = np.abs(new[0] - w) < np.abs(d)
+            s = np.where(closer, trial, s)
+            g, dg, d2g = (np.where(closer, x, y) for x, y in zip(new, (g, dg, d2g), strict=True))
+        distance[mine] = np.abs(g - w)
+    return distance
+
+
+# ---- Schwarz-Christoffel ----------------------------------------------------------------------
+_ORDER = 24  # Gauss nodes a panel
+
+
+def _legendre() -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(_ORDER)
+
+
+def _jacobi(mu: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Jacobi nodes and weights on ``[-1, 1]`` for the weight ``(1 + x)^mu``."""
+    from scipy.special import roots_jacobi
+
+    return roots_jacobi(_ORDER, 0.0, mu)
+
+
+def _graded(h: np.ndarray, first: np.ndarray, mu: np.ndarray):
+    """Quadrature of integrals ``int_0^h F(u) du`` with ``F ~ u^mu`` at ``u = 0`` and no other
+    singularity closer to ``u`` than ``u`` itself (nor than ``2 first`` for ``u < first``):
+    Gauss-Jacobi on ``[0, first]``, then Gauss-Legendre panels doubling in length. Returns
+    ``(owner, u, w)``: ``sum w F(u)`` over the nodes of ``owner == k`` is integral ``k``."""
+    owners, nodes, weights = [], [], []
+    for m in np.unique(mu):
+        sel = np.flatnonzero(mu == m)
+        x, wj = _jacobi(float(m))
+        f = first[sel, None]
+        u = 0.5 * (x + 1.0) * f
+        owners.append(np.repeat(sel, x.size))
+        nodes.append(u.ravel())
+        weights.append((wj * (0.5 * f) ** (1.0 + m) / u**m).ravel())
+    count = np.maximum(np.ceil(np.log2(h / first) - 1e-9), 0).astype(int)
+    owner = np.repeat(np.arange(h.size), count)
+    j = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    lo = first[owner] * 2.0**j
+    hi = np.minimum(2.0 * lo, h[owner])
+    x, wl = _legendre()
+    owners.append(np.repeat(owner, x.size))
+    nodes.append((0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * x).ravel())
+    weights.append((0.5 * (hi - lo)[:, None] * wl).ravel())
+    return np.concatenate(owners), np.concatenate(nodes), np.concatenate(weights)
+
+
+def _sums(owner: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """``sum values[owner == k]`` for ``k < size`` (complex)."""
+    return np.bincount(owner, values.real, size) + 1j * np.bincount(owner, values.imag, size)
+
+
+class SchwarzChristoffelMap(ExteriorMap):
+    """The Schwarz-Christoffel map of the exterior of a polygon,
+
+    .. math:: f'(\\zeta) = C \\prod_k (1 - \\zeta_k/\\zeta)^{\\mu_k},\\qquad
+              \\mu_k = 1 - \\theta_k
+
+    with ``theta_k pi`` the interior angle at vertex ``k`` and prevertices ``zeta_k`` on the
+    unit circle (Driscoll and Trefethen, *Schwarz-Christoffel Mapping*, section 4.5). The
+    parameter problem (``sum mu_k zeta_k = 0``, so that ``f`` has no logarithm, and the
+    ratios of the side lengths) is solved by ``scipy.optimize.root``; the integrals along
+    the circle and outwards from the nearest prevertex by compound Gauss-Jacobi quadrature.
+    For ``|zeta| >= 2``, ``f`` is the Laurent series from ``log f'`` (its coefficients by
+    the recurrence of the exponential of a power series).
+
+    Parameters
+    ----------
+    vertices
+        The polygon's vertices, counter-clockwise (as :class:`hydrosleigh.shapes.Polygon`
+        holds them).
+    """
+
+    def __init__(self, vertices, tol: float = 1e-10) -> None:
+        from scipy.optimize import root
+
+        z = np.asarray(vertices, dtype=complex)
+        n = z.size
+        turn = np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))
+        self.vertices, self.mu = z, turn / math.pi
+        sides = np.abs(np.roll(z, -1) - z)
+        want = np.log(sides[1 : n - 2] / sides[0])
+
+        def residual(y):
+            t = self._angles(y)
+            zeta = np.exp(1j * t)
+            s = np.sum(self.mu * zeta)
+            side = np.abs(self._sides(t))
+            return np.concatenate([[s.real, s.imag], np.log(side[1 : n - 2] / side[0]) - want])
+
+        sol = root(residual, np.zeros(n - 1), method="hybr", options={"xtol": 1e-15})
+        self.angles = self._angles(sol.x)
+        self.prevertices = np.exp(1j * self.angles)
+        self.parameter_residual = float(np.abs(residual(sol.x)).max())
+        if not self.parameter_residual < max(tol, 1e-8):
+            raise ValueError(
+                f"vertices: the Schwarz-Christoffel parameter problem did not converge "
+                f"(residual {self.parameter_residual:.1e}; crowded prevertices?)"
+            )
+        self._c = complex((z[1] - z[0]) / self._sides(self.angles)[0])
+
+    def __repr__(self) -> str:
+        return f"SchwarzChristoffelMap({self.vertices.size} vertices, error={self.error:.1e})"
+
+    @staticmethod
+    def _angles(y: np.ndarray) -> np.ndarray:
+        """Prevertex angles from ``n - 1`` free numbers: the gaps are ``2 pi softmax``."""
+        g = np.exp(np.append(y, 0.0) - np.max(np.append(y, 0.0)))
+        return np.concatenate([[0.0], np.cumsum(TWO_PI * g / g.sum())[:-1]])
+
+    def _integrand(self, zeta, angles, start=None, factor=None) -> np.ndarray:
+        """``f'(zeta) / C``; with the prevertex ``start`` of each point and ``factor = 1 -
+        zeta_start/zeta`` given without cancellation (next to the prevertex)."""
+        with np.errstate(divide="ignore"):
+            logs = np.log(1.0 - np.exp(1j * angles)[None, :] / zeta[:, None])
+        if start is not None:
+            logs[np.arange(zeta.size), start] = np.log(factor)
+        return np.exp(logs @ self.mu)
+
+    def _arcs(self, start, length, direction, angles) -> np.ndarray:
+        """``int f'/C dzeta`` along the circle from the prevertex ``start`` (indices) over
+        the angles ``length > 0`` in ``direction`` (+-1): graded at the prevertex."""
+        gaps = np.diff(angles, append=angles[0] + TWO_PI)
+        near = np.minimum(gaps, np.roll(gaps, 1))[start]
+        first = np.minimum(length, 0.5 * near)
+        owner, u, w = _graded(length, first, self.mu[start])
+        step = direction[owner] * u
+        zeta = np.exp(1j * (angles[start][owner] + step))
+        factor = 2j * np.sin(0.5 * step) * np.exp(-0.5j * step)  # 1 - e^{-i step}
+        g = self._integrand(zeta, angles, start[owner], factor) * 1j * zeta * direction[owner] * w
+        return _sums(owner, g, length.size)
+
+    def _sides(self, angles: np.ndarray) -> np.ndarray:
+        """``int f'/C`` over every side, from ``zeta_k`` to ``zeta_{k+1}``: half from each
+        end."""
+        n = angles.size
+        half = 0.5 * np.diff(angles, append=angles[0] + TWO_PI)
+        k = np.arange(n)
+        out = self._arcs(np.concatenate([k, (k + 1) % n]), np.tile(half, 2),
+                         np.repeat([1.0, -1.0], n), angles)  # fmt: skip
+        return out[:n] - out[n:]
+
+    @property
+    def c(self) -> complex:
+        return self._c
+
+    def _series(self, m: int) -> np.ndarray:
+        """``b_0 .. b_(m-1)`` of ``f'/C = sum_m b_m zeta^-m``: ``log f'/C = -sum_m p_m
+        zeta^-m / m``, ``p_m = sum_k mu_k zeta_k^m``, and ``m b_m = -sum_j p_j b_(m-j)``."""
+        p = (self.mu[None, :] * self.prevertices[None, :] ** np.arange(m)[:, None]).sum(1)
+        backwards = np.zeros(m, dtype=complex)  # b_j at m - 1 - j: the sums read it forwards
+        backwards[-1] = 1.0
+        for j in range(1, m):
+            backwards[m - 1 - j] = -np.dot(p[1 : j + 1], backwards[m - j :]) / j
+        return backwards[::-1].copy()
+
+    @cached_property
+    def a0(self) -> complex:
+        probe = np.array([2.0 * np.exp(0.5j * (self.angles[0] + self.angles[1]))])
+        return complex(self._near(probe)[0] - self._far(probe, 0.0)[0])
+
+    @cached_property
+    def _head(self) -> np.ndarray:
+        return self._series(81)
+
+    def _far(self, zeta: np.ndarray, a0: complex) -> np.ndarray:
+        """The Laurent series, for ``|zeta| >= 2`` (80 terms)."""
+        b = self._head
+        k = np.arange(1, 80)
+        a = -self._c * b[2:] / k  # a_k zeta^-k from b_(k+1) zeta^-(k+1)
+        w = 1.0 / zeta
+        out = np.zeros(zeta.shape, dtype=complex)
+        for coef in a[::-1]:
+            out = (out + coef) * w
+        return self._c * zeta + a0 + out
+
+    def _near(self, zeta: np.ndarray) -> np.ndarray:
+        """``f`` from the nearest prevertex ``zeta_k``: where ``zeta`` is closer in angle than
+        in radius to it, along the straight segment; else along the circle to ``arg zeta``,
+        then radially out (no singularity nearer than the path's length)."""
+        angles = self.angles
+        phi = np.angle(zeta)
+        delta = np.angle(np.exp(1j * (phi[:, None] - angles[None, :])))
+        k = np.argmin(np.abs(delta), axis=1)
+        d = delta[np.arange(zeta.size), k]
+        radial = np.abs(zeta) - 1.0
+        out = self.vertices[k].astype(complex)
+        gaps = np.diff(angles, append=angles[0] + TWO_PI)
+        near = 2.0 * np.sin(0.5 * np.minimum(gaps, np.roll(gaps, 1)))[k]  # to the next one
+        line = np.abs(d) < radial
+        if np.any(line):
+            start = self.prevertices[k[line]]
+            span = zeta[line] - start
+            first = np.minimum(1.0, 0.5 * near[line] / np.abs(span))
+            owner, u, w = _graded(np.ones(span.size), first, self.mu[k[line]])
+            zeta_u = start[owner] + u * span[owner]
+            g = self._integrand(zeta_u, angles, k[line][owner], u * span[owner] / zeta_u)
+            g = g * span[owner] * w
+            out[line] += self._c * _sums(owner, g, span.size)
+        arc = ~line & (d != 0.0)
+        if np.any(arc):
+            out[arc] += self._c * self._arcs(k[arc], np.abs(d[arc]), np.sign(d[arc]), angles)
+        leg = ~line & (radial > 0.0)
+        if np.any(leg):
+            length = radial[leg]
+            first = np.minimum(length, np.abs(2.0 * np.sin(0.5 * d[leg])))
+            owner, u, w = _graded(length, first, np.zeros(length.size))
+            direction = np.exp(1j * phi[leg])
+            g = self._integrand((1.0 + u) * direction[owner], angles) * direction[owner] * w
+            out[leg] += self._c * _sums(owner, g, length.size)
+        return out
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        flat = zeta.ravel()
+        if order == 0:
+            out = np.empty(flat.shape, dtype=complex)
+            far = np.abs(flat) >= 2.0
+            out[far] = self._far(flat[far], self.a0)
+            out[~far] = self._near(flat[~far])
+        else:
+            out = self._c * self._integrand(flat, self.angles)
+            if order == 2:
+                pre = self.prevertices[None, :]
+                out = out * ((self.mu * pre) / (flat[:, None] * (flat[:, None] - pre))).sum(1)
+        out = out.reshape(zeta.shape)
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        """The first 4096 Laurent coefficients (they decay like ``k^-(2 + min mu)``)."""
+        b = self._series(4096)
+        k = np.arange(1, b.size - 1)
+        return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
+
+
+# ---- a foil's trailing edge opened by a Karman-Trefftz factor -------------------------------
+class TrailingEdgeMap(ExteriorMap):
+    """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
+
+    ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
+    Karman-Trefftz factor at the edge, ``z_in`` a point inside near the leading edge, the
+    branch cut the segment between them), opens the wedge of interior angle ``tau`` into a
+    smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
+    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
+    1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
+    curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
+    reached.
+    """
+
+    def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
+        te = shape.trailing_edge
+        self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
+        rim = shape.outline(1024)
+        lead = rim[np.argmax(np.abs(rim - self.edge))]
+        inner = lead + 0.01 * (self.edge - lead)
+        segment = inner + np.linspace(0.0, 1.0, 257)[:-1] * (self.edge - inner)
+        if not np.all(shape.contains(segment)):
+            raise ValueError(f"shape: the chord of {type(shape).__name__} leaves the body: no "
+                             "branch cut for the trailing edge's factor")  # fmt: skip
+        self.inner = complex(inner)
+        arcs = shape.arcs
+        k = len(arcs)
+        half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+
+        def opened(sigma):
+            sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
+            piece = np.minimum((sigma * k).astype(int), k - 1)
+            # 1e-12 off the arcs' ends: at the edge itself P' is a limit 0/0
+            x = np.clip(sigma * k - piece, 1e-12, 1.0 - 1e-12)
+            Z, dZ = np.empty(sigma.shape, complex), np.empty(sigma.shape, complex)
+            for j, arc in enumerate(arcs):
+                mine = piece == j
+                xs = x[mine]
+                s, ds = xs, np.ones(xs.size)
+                if j == 0:
+                    s, ds = xs**half, half * xs ** (half - 1.0)
+                if j == k - 1:
+                    s, ds = 1.0 - (1.0 - xs) ** half, half * (1.0 - xs) ** (half - 1.0)
+                z, dz, _ = arc.evaluate(s)
+                # z - z_te without cancellation next to the edge
+                if j == 0:
+                    offset = arc.relative(s, False)
+                elif j == k - 1:
+                    offset = arc.relative(1.0 - s, True)
+                else:
+                    offset = z - self.edge
+                Z[mine], dZ[mine] = self._opened(z, offset, dz * ds * k)
+            return Z, dZ
+
+        self.inner_map = ConformalMap(_wegmann(opened, 1.0, tol))
+
+    def _opened(self, z, offset, dz):
+        """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
+        u = offset / (z - self.inner)
+        v = u ** (1.0 / self.exponent)
+        du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
+        dv = v / (self.exponent * u) * du
+        return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
+
+    def __repr__(self) -> str:
+        return f"TrailingEdgeMap({self.shape!r}, error={self.error:.1e})"
+
+    @property
+    def c(self) -> complex:
+        # z = z_in - D Z/n + D (n - 1)/(2 n) + O(1/Z), D = z_te - z_in
+        return -(self.edge - self.inner) * self.inner_map.c / self.exponent
+
+    @property
+    def a0(self) -> complex:
+        d, n = self.edge - self.inner, self.exponent
+        return self.inner - d * self.inner_map.a0 / n + d * (n - 1.0) / (2.0 * n)
+
+    def derivative(self, zeta, order: int = 1):
+        zeta = np.asarray(zeta, dtype=complex)
+        if order not in (0, 1, 2):
+            raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
+        F = self.inner_map
+        Z = F.derivative(zeta, 0)
+        n, d = self.exponent, self.edge - self.inner
+        v = 1.0 + 1.0 / Z
+        u = v**n
+        if order == 0:
+            out = self.inner + d / (1.0 - u)
+        else:
+            z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u_v, u_vv = n * v ** (n - 1.0), n * (n - 1.0) * v ** (n - 2.0)
+            v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
+            z_Z = z_u * u_v * v_Z
+            Z1 = F.derivative(zeta, 1)
+            out = z_Z * Z1
+            if order == 2:
+                z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
+                out = z_ZZ * Z1**2 + z_Z * F.derivative(zeta, 2)
+        return out[()] if out.ndim == 0 else out
+
+    def laurent(self) -> np.ndarray:
+        return self._laurent
+
+    @cached_property
+    def _laurent(self) -> np.ndarray:
+        n = 1 << 16
+        return _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
