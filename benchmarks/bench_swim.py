@@ -7,12 +7,12 @@ swim``). Cases, on the reference sleigh with a rotor ``J_r = 0.3`` and drag
 ``cycle``  one limit cycle and its Floquet multipliers (:func:`limit_cycle`, rtol 1e-12):
            median of 7 calls, its periodicity (one period of ``simulate`` from the cycle)
 ``gaits``  a sweep of amplitude x frequency (10 x 10; 4 x 4 with --quick) by
-           :func:`gait_sweep` against the plain way: ``solve_ivp`` (DOP853, rtol 1e-10) on the
-           forced equations written out here, 40 periods from rest and the means over the
-           41st. Prints the time per gait of both, their ratio, and the largest difference
-           of the mean ``int v1 dt / T`` (over the largest of it: it changes sign) and the
-           relative one of the mean power, with the plain way's convergence bound
-           ``|lambda|^40``.
+           :func:`gait_sweep` (rtol 1e-12) against the plain way: ``solve_ivp`` (DOP853,
+           rtol 1e-10 and 1e-12) on the forced equations written out here, 40 periods from
+           rest and the means over the 41st. Prints the time per gait of both, their
+           ratios, and the largest difference (from the plain way at rtol 1e-12) of the mean
+           ``int v1 dt / T`` (over the largest of it: it changes sign) and the relative one of
+           the mean power, with the plain way's convergence bound ``|lambda|^40``.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def cycle_case() -> None:
           f"transport {cycle.cost_of_transport:.6g}")  # fmt: skip
 
 
-def plain(a: float, f: float) -> tuple[float, float]:
+def plain(a: float, f: float, rtol: float) -> tuple[float, float]:
     """Mean ``v1`` and power over period 41 from rest, by ``solve_ivp`` on the equations."""
     J, M, L1, L2, Z, ra = SLEIGH.reduced_args
     D, jr, cw, cv = J * M - L2 * L2, GAIT.rotor_inertia, DRAG.c_omega, DRAG.c_v
@@ -67,8 +67,8 @@ def plain(a: float, f: float) -> tuple[float, float]:
         return [dw, dv, v1, jr * (dw + acc) * rate]
 
     T = 1.0 / f
-    sol = solve_ivp(rhs, (0, (PERIODS + 1) * T), [0, 0, 0, 0], method="DOP853", rtol=1e-10,
-                    atol=1e-12, t_eval=[PERIODS * T, (PERIODS + 1) * T])  # fmt: skip
+    sol = solve_ivp(rhs, (0, (PERIODS + 1) * T), [0, 0, 0, 0], method="DOP853", rtol=rtol,
+                    atol=rtol / 100, t_eval=[PERIODS * T, (PERIODS + 1) * T])  # fmt: skip
     return (sol.y[2, 1] - sol.y[2, 0]) / T, (sol.y[3, 1] - sol.y[3, 0]) / T
 
 
@@ -77,14 +77,18 @@ def gaits_case(n: int) -> None:
     t0 = time.perf_counter()
     sweep = gait_sweep(SLEIGH, GAIT, DRAG, amplitude=amps, frequency=freqs)
     ours = (time.perf_counter() - t0) / n**2
-    t0 = time.perf_counter()
-    base = np.array([[plain(a, f) for a in amps] for f in freqs])
-    theirs = (time.perf_counter() - t0) / n**2
+    theirs = {}
+    for rtol in (1e-10, 1e-12):
+        t0 = time.perf_counter()
+        base = np.array([[plain(a, f, rtol) for a in amps] for f in freqs])
+        theirs[rtol] = (time.perf_counter() - t0) / n**2
     dv = np.max(np.abs(sweep["mean_v1"] - base[..., 0])) / np.max(np.abs(base[..., 0]))
     dp = np.max(np.abs(sweep["mean_power"] - base[..., 1]) / np.abs(base[..., 1]))
     bound = np.max(sweep["multiplier"]) ** PERIODS
-    print(f"gait sweep {n} x {n}: shooting {ours * 1e3:.0f} ms a gait, plain solve_ivp "
-          f"({PERIODS} periods + 1) {theirs * 1e3:.0f} ms a gait: ratio {theirs / ours:.2f}")
+    print(f"gait sweep {n} x {n}: shooting (rtol 1e-12) {ours * 1e3:.0f} ms a gait; plain "
+          f"solve_ivp ({PERIODS} periods + 1) at rtol 1e-10 {theirs[1e-10] * 1e3:.0f} ms "
+          f"(ratio {theirs[1e-10] / ours:.2f}), at rtol 1e-12 {theirs[1e-12] * 1e3:.0f} ms "
+          f"(ratio {theirs[1e-12] / ours:.2f})")
     print(f"  largest difference: mean v1 {dv:.2g} of its largest, mean power {dp:.2g} "
           f"relative; plain's "
           f"convergence bound max|lambda|^{PERIODS} = {bound:.2g}")
