@@ -37,29 +37,26 @@ _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
-_THIN = 0.8  # corners sharper than this (radians) are graded in the mesh, not compressed
-
-
 @dataclass(frozen=True)
 class Corner:
     """Where arc ``before`` ends and arc ``after`` starts; ``angle`` is the interior angle.
-    ``levels`` of dyadic panels resolve it: compressed by RCIP, or for a thin wedge (whose
-    sides are too close for the compression's two panels) in the mesh itself."""
+    ``levels`` of dyadic panels resolve it: compressed by RCIP where the arcs are smooth
+    functions of their parameter up to the corner (``z - z_corner ~ s^q`` with ``q`` an
+    integer: polygons, NACA edges, the Joukowski cusp), else in the mesh itself (a
+    Karman-Trefftz edge, ``q = 2 - tau/pi``: no polynomial in ``s`` holds the arc there, and
+    the compression's interpolation between levels fails)."""
 
     before: int
     after: int
     angle: float
     levels: int
     vanishing: float = 1.0  # z - z_corner ~ s^vanishing on the arcs
-
-    @property
-    def compressed(self) -> bool:
-        return self.angle >= _THIN
+    compressed: bool = True
 
     @property
     def warped(self) -> bool:
-        """Where ``z - z_corner ~ s^q`` with ``q > 1`` (``z'`` vanishes: a NACA or
-        Karman-Trefftz trailing edge, a Joukowski cusp) the arc continued through the corner
+        """Where ``z - z_corner ~ s^q`` with ``q > 1`` at a graded corner (``z'`` vanishes: a
+        Karman-Trefftz trailing edge) the arc continued through the corner
         folds back onto the sides, a pole next to the panels that their Gauss rule cannot
         integrate: there the panels are uniform in ``x^q`` (``x`` the parameter's distance
         from the corner), in which the arc is straight to first order."""
@@ -81,18 +78,22 @@ def _direction(shape: Shape, k: int, at_end: bool) -> complex:
     return complex(p[1] - p[0])
 
 
-def _vanishing(shape: Shape, k: int, at_end: bool) -> float:
+def _vanishing(shape: Shape, k: int, at_end: bool) -> tuple[float, bool]:
     """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of arc ``k`` (1 unless
-    ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge)."""
+    ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge), and whether it is an
+    integer: from ``|z|`` at ``x`` and ``2 x`` off the end, which for an arc analytic at the
+    end gives ``q`` to ``O(x)`` (``x = 1e-7`` with the arc's offsets, ``1e-4`` without)."""
     arc = shape.arcs[k]
-    x = np.array([1e-4, 2e-4])
     if arc.relative is not None:
+        x, slack = np.array([1e-7, 2e-7]), 1e-5
         d = np.abs(arc.relative(x, at_end))
     else:
+        x, slack = np.array([1e-4, 2e-4]), 1e-3
         s = np.concatenate([[1.0], 1.0 - x]) if at_end else np.concatenate([[0.0], x])
         p = arc.evaluate(s)[0]
         d = np.abs(p[1:] - p[0])
-    return float(np.clip(np.log2(d[1] / d[0]), 1.0, 4.0))
+    q = float(np.log2(d[1] / d[0]))
+    return float(np.clip(q, 1.0, 4.0)), abs(q - round(q)) < slack
 
 
 def _levels(angle: float) -> int:
@@ -122,22 +123,24 @@ def corners(shape: Shape) -> list[Corner]:
         te = shape.trailing_edge
         if te is None:
             return []
-        q = min(_vanishing(shape, 0, False), _vanishing(shape, 0, True))
-        return [_corner(0, 0, te.angle, q)]
+        return [_corner(0, 0, te.angle, _vanishing(shape, 0, False), _vanishing(shape, 0, True))]
     for k in range(arcs):
         before = (k - 1) % arcs
         t_in = _direction(shape, before, True)
         t_out = _direction(shape, k, False)
         turn = float(np.angle(t_out / t_in))
         angle = math.pi - turn
-        q = min(_vanishing(shape, before, True), _vanishing(shape, k, False))
-        out.append(_corner(before, k, angle, q))
+        out.append(_corner(before, k, angle, _vanishing(shape, before, True),
+                           _vanishing(shape, k, False)))  # fmt: skip
     return out
 
 
-def _corner(before: int, after: int, angle: float, q: float) -> Corner:
-    levels = _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)  # warped: in z
-    return Corner(before, after, angle, max(2, levels), q)
+def _corner(before: int, after: int, angle: float, a: tuple, b: tuple) -> Corner:
+    q, compressed = min(a[0], b[0]), a[1] and b[1]
+    # levels in s where z' vanishes (q > 1.5) as many as in z: fewer (dyadic in s is 2^q in z)
+    # left the NACA and Joukowski foils unconverged (measured)
+    levels = _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)
+    return Corner(before, after, angle, max(2, levels), q, compressed)
 
 
 def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
@@ -234,18 +237,14 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                 if (c.before if at_end else c.after) != k:
                     continue
                 end = 1.0 - ends[-2] if at_end else ends[1]
-                levels = 1 if c.compressed else c.levels + 1
                 q = c.vanishing if c.warped else 1.0
-                steps = end * 2.0 ** (-np.arange(1, levels + 1) / q)
-                ends = np.union1d(ends, 1.0 - steps if at_end else steps)
-                grown = np.ones(ends.size - 1)
-                if at_end:
-                    grown[: warp.size - 1] = warp[:-1]
-                    grown[warp.size - 1 :] = q
-                else:
-                    grown[-(warp.size - 1) :] = warp[1:]
-                    grown[: levels + 1] = q
-                warp = grown
+                # compressed: the block's two panels of the same length; else the levels
+                steps = end * 2.0 ** (-np.arange(1, 2 if c.compressed else c.levels + 2) / q)
+                grown = np.union1d(ends, 1.0 - steps if at_end else steps)
+                mid = 0.5 * (grown[1:] + grown[:-1])
+                warp = warp[np.searchsorted(ends, mid) - 1]  # split panels keep their power
+                warp[(mid > 1.0 - end) if at_end else (mid < end)] = q
+                ends = grown
         arcs.append(np.full(ends.size - 1, k))
         a.append(ends[:-1])
         b.append(ends[1:])
