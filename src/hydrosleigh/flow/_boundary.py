@@ -259,11 +259,6 @@ def memory(nodes: int) -> int:
     return 40 * nodes * nodes
 
 
-def _subset(p: Panels, keep: np.ndarray) -> Panels:
-    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale, p.depth,
-                  None if p.power is None else p.power[keep])
-
-
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
     """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
     products: BLAS on the contiguous matrix, no copy of its real part)."""
@@ -357,18 +352,32 @@ class BoundarySolver:
         return np.concatenate(parts)[self._fine_order].reshape(-1, hat.shape[1])
 
     @cached_property
+    def _sections(self) -> list[np.ndarray]:
+        """Indices in the graded mesh of its panels from the plain coarse panels, then of
+        each block's (in the block's order)."""
+        self.fine  # noqa: B018  (sets the order)
+        where = np.argsort(self._fine_order)
+        out, start = [where[: int(self._plain.sum())]], int(self._plain.sum())
+        for blk in self.blocks:
+            n = blk.fine[0].size
+            out.append(where[start : start + n])
+            start += n
+        return out
+
+    @cached_property
     def _corner_parts(self):
-        """Per block: its graded panels, their Cauchy matrix on themselves and the one of the
-        coarse panels outside the block on them."""
+        """Per block: its graded panels, their Cauchy matrix on themselves, the coarse
+        panels outside the block, their Cauchy matrix on the graded ones and the mask of
+        their nodes."""
         p = self.panels
         out = []
-        for blk in self.blocks:
-            own = Panels(p.shape, *blk.fine, p.order, p.centre, p.scale)
+        for blk, sec in zip(self.blocks, self._sections[1:], strict=True):
+            own = self.fine.take(sec)
             outside = np.ones(p.count, bool)
             outside[blk.nodes[:: p.order] // p.order] = False
             rest = np.repeat(outside, p.order)
-            out.append((own, fine_cauchy(blk, own), cauchy_matrix(_subset(p, outside), own.z),
-                        rest))  # fmt: skip
+            sub = p.take(outside)
+            out.append((own, fine_cauchy(blk, own), sub, cauchy_matrix(sub, own.z), rest))
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
@@ -378,18 +387,11 @@ class BoundarySolver:
         mu = self.density(tilde, hat)
         phi = np.empty(mu.shape)
         plain_nodes = np.nonzero(np.repeat(self._plain, p.order))[0]
-        # fine nodes of the plain coarse panels, in the fine order
-        where = np.argsort(self._fine_order)
-        count = int(self._plain.sum())
-        sections = [where[:count]]
-        start = count
-        for blk in self.blocks:
-            n = blk.fine[0].size
-            sections.append(where[start : start + n])
-            start += n
+        sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
-        for sec, (_, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
+        for sec, (_, m_own, _, m_out, rest) in zip(sections[1:], self._corner_parts,
+                                                    strict=True):  # fmt: skip
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
             phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
         phi += f.weight[:, None] * f.derivative(mu)
@@ -414,22 +416,15 @@ class BoundarySolver:
             dw[sl] = -(dc @ hat) / TWO_PI
             winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
-            self.fine  # noqa: B018  (sets the order)
-            inverse = np.argsort(self._fine_order)
-            count = int(self._plain.sum())
-            start = count
-            for blk, (own, _, _, rest) in zip(self.blocks, self._corner_parts, strict=True):
-                n = blk.fine[0].size
-                sec = inverse[start : start + n]
-                start += n
+            near_rows, near_cols = p.near_pairs(targets)
+            for blk, sec, (own, _, sub, _, rest) in zip(self.blocks, self._sections[1:],
+                                                        self._corner_parts, strict=True):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
-                near_rows, near_cols = p.near_pairs(targets)
                 close = np.unique(near_rows[np.isin(near_cols, inner)])
                 if close.size == 0:
                     continue
                 fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
                 a, da = cauchy_matrix(own, targets[close], derivative=True)
-                sub = _subset(p, ~np.isin(np.arange(p.count), blk.nodes[:: p.order] // p.order))
                 b, db = cauchy_matrix(sub, targets[close], derivative=True)
                 w[close] = -(a @ mu_fine[fine_rows] + b @ hat[rest]) / TWO_PI
                 dw[close] = -(da @ mu_fine[fine_rows] + db @ hat[rest]) / TWO_PI

@@ -67,6 +67,25 @@ class Panels:
     depth: int = 0  # levels the corners get beyond their own (a refined mesh)
     power: np.ndarray | None = None  # per panel: nodes uniform in x^power (x from its arc end)
 
+    def take(self, keep: np.ndarray) -> Panels:
+        """The panels ``keep`` (a mask or indices), their nodes and the near-panel data
+        already computed sliced from these, not evaluated again."""
+        idx = np.arange(self.count)[keep]
+        out = Panels(self.shape, self.arc[idx], self.a[idx], self.b[idx], self.order,
+                     self.centre, self.scale, self.depth,
+                     None if self.power is None else self.power[idx])  # fmt: skip
+        nodes = (idx[:, None] * self.order + np.arange(self.order)).ravel()
+        shift, offset, dz, d2z, weight, ends = self._nodes
+        out.__dict__["_nodes"] = (shift[idx], offset[idx], dz[nodes], d2z[nodes],
+                                  weight[nodes], ends[idx])  # fmt: skip
+        out.__dict__["s"] = self.s[nodes]
+        if "local" in self.__dict__:
+            out.__dict__["local"] = tuple(v[idx] for v in self.local)
+        for name in ("_vandermonde_inverse", "_shape_coefficients"):
+            if name in self.__dict__:
+                out.__dict__[name] = self.__dict__[name][idx]
+        return out
+
     @property
     def count(self) -> int:
         return int(self.arc.size)
@@ -227,18 +246,9 @@ class Panels:
         maybe = np.nonzero(np.abs(tau0.real) < 1.0)[0]
         if maybe.size == 0:
             return out
-        c = self._shape_coefficients[panel[maybe]].T  # (degree, pairs)
-        d = legendre.legder(c)
-        goal = tau0.real[maybe]
-        u = goal.copy()
-        for _ in range(30):
-            step = (legendre.legval(u, c, tensor=False).real - goal) / legendre.legval(
-                u, d, tensor=False
-            ).real
-            u = np.clip(u - step, -1.0, 1.0)
-            if np.all(np.abs(step) < 1e-15):
-                break
-        bulge = legendre.legval(u, c, tensor=False).imag
+        from hydrosleigh.flow._kernels import bulge as curve
+
+        bulge = curve(self._shape_coefficients[panel[maybe]], tau0.real[maybe])
         y = tau0.imag[maybe]
         on = np.abs(y - bulge) <= 1e-11 * (1.0 + np.abs(bulge))
         up = bulge > 0.0
@@ -257,25 +267,11 @@ class Panels:
         m, h, _ = self.local
         base = -self.anchor[panel] if anchor is None else anchor - self.anchor[panel]
         tau0 = (base + (target - m[panel])) / h[panel]
-        n = self.order
-        r = np.empty((tau0.size, n), complex)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r[:, 0] = np.log(1.0 - tau0) - np.log(-1.0 - tau0)
-            r[:, 0] += TWO_PI * 1j * self._lens(panel, tau0)
-            r[:, 1] = tau0 * r[:, 0] + 2.0
-            for k in range(1, n - 1):
-                r[:, k + 1] = ((2 * k + 1) * tau0 * r[:, k] - k * r[:, k - 1]) / (k + 1)
-        vinv = self._vandermonde_inverse[panel]
-        w = np.einsum("pkj,pk->pj", vinv, r)
-        if not derivative:
-            return w
-        q = np.empty_like(r)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q[:, 0] = -1.0 / (1.0 - tau0) + 1.0 / (-1.0 - tau0)
-            q[:, 1] = r[:, 0] + tau0 * q[:, 0]
-            for k in range(1, n - 1):
-                q[:, k + 1] = ((2 * k + 1) * (r[:, k] + tau0 * q[:, k]) - k * q[:, k - 1]) / (k + 1)
-        return w, np.einsum("pkj,pk->pj", vinv, q) / h[panel][:, None]
+        from hydrosleigh.flow._kernels import near
+
+        w, dw = near(tau0, self._lens(panel, tau0), self._vandermonde_inverse, panel, h,
+                     derivative)  # fmt: skip
+        return (w, dw) if derivative else w
 
     def near_pairs(self, targets: np.ndarray, own: np.ndarray | None = None):
         """``(target, panel)`` pairs with the target within ``NEAR`` half chords of the panel's
