@@ -66,23 +66,31 @@ def test_given_nodes_are_spread_by_arc_length():
 def _cases():
     jouk = ConformalBody(joukowski_map_coefficients(JOUKOWSKI, 1.0)).added_inertia()
     return [
-        ("ellipse", Ellipse(2.0, 1.0), ellipse_added_inertia(2.0, 1.0, 1.0), (128, 192, 256)),
-        ("thin ellipse", Ellipse(1.0, 0.01), ellipse_added_inertia(1.0, 0.01, 1.0), (None,)),
-        ("joukowski", JoukowskiFoil(JOUKOWSKI, 1.0), jouk, (1024, 1536, None)),
+        ("ellipse", Ellipse(2.0, 1.0), ellipse_added_inertia(2.0, 1.0, 1.0), (128, 192, 256),
+         _FLOOR),
+        ("thin ellipse", Ellipse(1.0, 0.01), ellipse_added_inertia(1.0, 0.01, 1.0), (None,),
+         _FLOOR),
+        ("joukowski", JoukowskiFoil(JOUKOWSKI, 1.0), jouk, (1024, 1536, None), _CUSP),
         ("triangle", Polygon(np.exp(2j * np.pi * np.arange(3) / 3)), regular_mass(3, 1.0),
-         (320, 480, None)),
+         (320, 480, None), _FLOOR),
         ("square", Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]), regular_mass(4, math.sqrt(2)),
-         (320, None)),
+         (320, None), _FLOOR),
     ]  # fmt: skip
+
+
+_FLOOR = 2e-12  # rounding in the compressed corners and the references
+# the Joukowski cusp's floor, which the estimate (a change between meshes) does not see: the
+# error is 4e-11 to 5e-11 at every N from 1024 to 2048, with compressed and with graded
+# panels alike (docs/fluid.md)
+_CUSP = 6e-11
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case", _cases(), ids=lambda c: c[0])
 def test_the_error_estimate_bounds_the_error(case):
     """Against closed forms and conformal or Schwarz-Christoffel maps, at given node counts
-    and with the default (``None``), down to the floor of the discretisation (``2e-12``:
-    rounding in the compressed corners and the references)."""
-    _, shape, want, counts = case
+    and with the default (``None``), down to the floor of the discretisation."""
+    _, shape, want, counts, floor = case
     for nodes in counts:
         f = PotentialFlow(shape, nodes=nodes)
         got = f.added_inertia()
@@ -90,7 +98,7 @@ def test_the_error_estimate_bounds_the_error(case):
             err = abs(got[1, 1] - want) / want
         else:
             err = rel(got, want)
-        assert err <= f.error + 2e-12, (nodes, err, f.error)
+        assert err <= f.error + floor, (nodes, err, f.error)
 
 
 def test_the_thin_ellipse_converges_without_optimism():

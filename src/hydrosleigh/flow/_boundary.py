@@ -32,6 +32,10 @@ ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
 _MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
+# targets within this many half chords of a block's inner panels see its graded panels: the
+# weighted density there integrates a kernel only as well as degree 15 interpolates it
+# (a pole at 4 half chords: 2e-15)
+_BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
@@ -240,6 +244,14 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                 q = c.vanishing if c.warped else 1.0
                 # compressed: the block's two panels of the same length; else the levels
                 steps = end * 2.0 ** (-np.arange(1, 2 if c.compressed else c.levels + 2) / q)
+                if c.compressed and c.vanishing > 1.5:
+                    # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
+                    # end, so that none is far longer than its distance from the corner
+                    # (there the density's polynomial in z, for the near-panel weights,
+                    # would fail: 2e-8 on a NACA edge)
+                    after = 1.0 - ends[-3] if at_end else ends[2]
+                    grow = end * 2.0 ** (np.arange(1, 8) / c.vanishing)
+                    steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
                 grown = np.union1d(ends, 1.0 - steps if at_end else steps)
                 mid = 0.5 * (grown[1:] + grown[:-1])
                 warp = warp[np.searchsorted(ends, mid) - 1]  # split panels keep their power
@@ -416,11 +428,13 @@ class BoundarySolver:
             dw[sl] = -(dc @ hat) / TWO_PI
             winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
-            near_rows, near_cols = p.near_pairs(targets)
+            mid, half, _ = p.local
             for blk, sec, (own, _, sub, _, rest) in zip(self.blocks, self._sections[1:],
                                                         self._corner_parts, strict=True):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
-                close = np.unique(near_rows[np.isin(near_cols, inner)])
+                centre = p.anchor[inner] + mid[inner]
+                reach = _BLOCK_NEAR * np.abs(half[inner])
+                close = np.nonzero((np.abs(targets[:, None] - centre) < reach).any(axis=1))[0]
                 if close.size == 0:
                     continue
                 fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
