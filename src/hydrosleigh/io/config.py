@@ -422,7 +422,7 @@ def _body_sleigh(doc: dict, initial: State, base: Path | None):
     name, schema = _body_schema(doc)
     table = _table(doc, "body", schema)
     fin, fluid = _table(doc, "fin"), _table(doc, "fluid")
-    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-7)}
+    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-10)}
     shape, flow = _shape_and_flow(name, table, base, fluid["kappa"] == "kutta", solver)
     mass = {k: table[k] for k in ("density", "mass", "inertia", "centre_of_mass") if k in table}
     body = _build("body", Body.from_mass, shape, **mass, **fin)

@@ -156,7 +156,7 @@ class Sleigh:
         kappa: float = 0.0,
         flow: PotentialFlow | None = None,
         nodes: int | None = None,
-        tol: float = 1e-7,
+        tol: float = 1e-10,
     ) -> Sleigh:
         """A body with a fin in a fluid of density ``rho`` with circulation ``kappa``.
 
