@@ -68,7 +68,7 @@ def convergence() -> None:
          [192, 256, 320, 480]),
         ("Joukowski foil, tensor vs conformal map", JoukowskiFoil(zc, lam),
          lambda f: rel(f.added_inertia(), _joukowski_reference(zc, lam)),
-         [832, 1024, 1280, 1536, 2048]),
+         [320, 512, 768, 1024, 1536]),
         ("Karman-Trefftz 17 deg, Kutta circulation vs map", KarmanTrefftzFoil(zc, lam, 0.3),
          lambda f: abs(f.kutta_circulation((0, 0, 1)) - kutta) / abs(kutta),
          [768, 1024, 1536, 2048]),

@@ -13,7 +13,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import mesh
+from hydrosleigh.flow._boundary import corners, mesh
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -218,3 +218,28 @@ def test_a_spline_of_more_knots_than_the_budget_holds_crosses_them():
     assert mesh(shape, 0j, 1.0, refine=1).size > f.nodes
     assert f.error < 1e-10
     assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-9
+
+
+# ---- the solver's paths ----------------------------------------------------------------------
+def test_corners_are_compressed_where_the_arcs_are_analytic_up_to_them():
+    """NACA edges and the Joukowski cusp (``z - z_te ~ s^2``) and thin polygon wedges are
+    compressed; a Karman-Trefftz edge (``s^(2 - tau/pi)``) keeps its graded panels."""
+    assert all(c.compressed for c in corners(Naca4("0012")))
+    assert [c.compressed for c in corners(JoukowskiFoil(JOUKOWSKI, 1.0))] == [True]
+    assert all(c.compressed for c in corners(Polygon([(0, 0), (3, -0.2), (3, 0.4)])))
+    (kt,) = corners(KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3))
+    assert not kt.compressed and kt.warped
+    assert PotentialFlow(Naca4("2412")).nodes < 1000  # 1408 with its edge graded
+
+
+def test_gmres_and_lu_give_the_same_solution(monkeypatch):
+    """Beyond ``_DIRECT`` unknowns the system is solved by GMRES to a residual of 1e-14."""
+    import hydrosleigh.flow._boundary as boundary
+
+    shape = Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])
+    direct = PotentialFlow(shape, nodes=576)
+    monkeypatch.setattr(boundary, "_DIRECT", 0)
+    iterative = PotentialFlow(shape, nodes=576)
+    assert isinstance(iterative._res.solver._operator, np.ndarray)  # GMRES converged: no LU
+    assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-13
+    assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-13

@@ -18,9 +18,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.polynomial import legendre
 from scipy.linalg import lu_factor, lu_solve
+from scipy.sparse.linalg import gmres
 
-from hydrosleigh.flow._panels import Panels, cauchy_matrix
+from hydrosleigh.flow._panels import Panels, _projection, cauchy_matrix
 from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
@@ -32,6 +34,10 @@ ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
 _MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
+# beyond this many unknowns GMRES (a second-kind equation: tens of iterations of O(N^2)) is
+# faster than LU (O(N^3)), to a relative residual of _GMRES
+_DIRECT = 1536
+_GMRES = 1e-14
 # targets within this many half chords of a block's inner panels see its graded panels: the
 # weighted density there integrates a kernel only as well as degree 15 interpolates it
 # (a pole at 4 half chords: 2e-15)
@@ -67,10 +73,9 @@ class Corner:
         return not self.compressed and self.vanishing > 1.5
 
 
-def _direction(shape: Shape, k: int, at_end: bool) -> complex:
+def _direction(arc, at_end: bool) -> complex:
     """The tangent (direction of travel) at an end of arc ``k``; a chord where ``z'`` is zero
     or infinite there."""
-    arc = shape.arcs[k]
     d = complex(arc.evaluate(np.array([1.0 if at_end else 0.0]))[1][0])
     if d != 0.0 and np.isfinite(d):
         return d
@@ -82,12 +87,11 @@ def _direction(shape: Shape, k: int, at_end: bool) -> complex:
     return complex(p[1] - p[0])
 
 
-def _vanishing(shape: Shape, k: int, at_end: bool) -> tuple[float, bool]:
-    """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of arc ``k`` (1 unless
+def _vanishing(arc, at_end: bool) -> tuple[float, bool]:
+    """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of an arc (1 unless
     ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge), and whether it is an
     integer: from ``|z|`` at ``x`` and ``2 x`` off the end, which for an arc analytic at the
     end gives ``q`` to ``O(x)`` (``x = 1e-7`` with the arc's offsets, ``1e-4`` without)."""
-    arc = shape.arcs[k]
     if arc.relative is not None:
         x, slack = np.array([1e-7, 2e-7]), 1e-5
         d = np.abs(arc.relative(x, at_end))
@@ -121,21 +125,21 @@ def _levels(angle: float) -> int:
 
 def corners(shape: Shape) -> list[Corner]:
     """The corners of the boundary (a cusp of a periodic arc counts as one)."""
-    arcs = len(shape.arcs)
+    arcs = shape.arcs  # built once: a property that makes them
     out = []
     if shape.periodic:
         te = shape.trailing_edge
         if te is None:
             return []
-        return [_corner(0, 0, te.angle, _vanishing(shape, 0, False), _vanishing(shape, 0, True))]
-    for k in range(arcs):
-        before = (k - 1) % arcs
-        t_in = _direction(shape, before, True)
-        t_out = _direction(shape, k, False)
+        return [_corner(0, 0, te.angle, _vanishing(arcs[0], False), _vanishing(arcs[0], True))]
+    for k in range(len(arcs)):
+        before = (k - 1) % len(arcs)
+        t_in = _direction(arcs[before], True)
+        t_out = _direction(arcs[k], False)
         turn = float(np.angle(t_out / t_in))
         angle = math.pi - turn
-        out.append(_corner(before, k, angle, _vanishing(shape, before, True),
-                           _vanishing(shape, k, False)))  # fmt: skip
+        out.append(_corner(before, k, angle, _vanishing(arcs[before], True),
+                           _vanishing(arcs[k], False)))  # fmt: skip
     return out
 
 
@@ -147,13 +151,13 @@ def _corner(before: int, after: int, angle: float, a: tuple, b: tuple) -> Corner
     return Corner(before, after, angle, max(2, levels), q, compressed)
 
 
-def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
+def _split(arc, ends: np.ndarray) -> np.ndarray:
     """Split panels of one arc until none turns by more than ``_TURN``."""
     x = np.cos(math.pi * (np.arange(9) + 0.5) / 9)  # inside: z' may vanish at an end
     for _ in range(40):
         a, b = ends[:-1], ends[1:]
         s = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * x[None, :]
-        dz = shape.arcs[arc].evaluate(s)[1]
+        dz = arc.evaluate(s)[1]
         turn = np.abs(np.angle(dz / dz[:, :1])).max(axis=1)
         bad = turn > _TURN
         if not bad.any():
@@ -206,24 +210,25 @@ def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
     arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
     out = []
-    for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True)):
+    for arc, share in zip(shape.arcs, shares, strict=True):
         ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
-        out.append(_split(shape, k, ends))
+        out.append(_split(arc, ends))
     return out
 
 
 def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     """Split the longest panels (by chord) until there are ``total``."""
     base = [e.copy() for e in base]
-    chords = [np.abs(np.diff(arc.evaluate(e)[0])) for arc, e in zip(shape.arcs, base, strict=True)]
+    arcs = shape.arcs
+    chords = [np.abs(np.diff(arc.evaluate(e)[0])) for arc, e in zip(arcs, base, strict=True)]
     while sum(e.size - 1 for e in base) < total:
         k = int(np.argmax([c.max() for c in chords]))
         j = int(np.argmax(chords[k]))
         mid = 0.5 * (base[k][j] + base[k][j + 1])
         base[k] = np.insert(base[k], j + 1, mid)
-        z = shape.arcs[k].evaluate(base[k][j : j + 3])[0]
+        z = arcs[k].evaluate(base[k][j : j + 3])[0]
         chords[k] = np.concatenate([chords[k][:j], np.abs(np.diff(z)), chords[k][j + 1 :]])
     return base
 
@@ -304,8 +309,9 @@ class BoundarySolver:
         return out
 
     @cached_property
-    def _lu(self):
-        """LU factors of the transposed system (Fortran order as LAPACK wants it: no copy)."""
+    def _operator(self):
+        """The system: up to ``_DIRECT`` unknowns LU factors of its transpose (Fortran order
+        as LAPACK wants it: no copy), beyond it the matrix itself for GMRES."""
         p = self.panels
         a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
         a[np.diag_indices_from(a)] = -2.0 * self_weights(p)
@@ -315,12 +321,25 @@ class BoundarySolver:
         for blk in self.blocks:
             a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
         a[np.diag_indices_from(a)] += 1.0
+        if a.shape[0] > _DIRECT:
+            return a
         return lu_factor(a.T, overwrite_a=True, check_finite=False)
 
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
         and the weighted density (the density itself away from the corners)."""
-        tilde = lu_solve(self._lu, 2.0 * psi, trans=1, check_finite=False)
+        op = self._operator
+        if isinstance(op, np.ndarray):
+            tilde = np.empty(psi.shape)
+            for k in range(psi.shape[1]):
+                tilde[:, k], info = gmres(op, 2.0 * psi[:, k], rtol=_GMRES, atol=0.0,
+                                          restart=200, maxiter=20)  # fmt: skip
+                if info:  # not converged: the direct solve after all
+                    self.__dict__["_operator"] = lu_factor(op.T, overwrite_a=True,
+                                                           check_finite=False)  # fmt: skip
+                    return self.solve(psi)
+        else:
+            tilde = lu_solve(op, 2.0 * psi, trans=1, check_finite=False)
         hat = tilde.copy()
         for blk in self.blocks:
             hat[blk.nodes] = blk.R @ tilde[blk.nodes]
@@ -379,17 +398,30 @@ class BoundarySolver:
     @cached_property
     def _corner_parts(self):
         """Per block: its graded panels, their Cauchy matrix on themselves, the coarse
-        panels outside the block, their Cauchy matrix on the graded ones and the mask of
-        their nodes."""
+        panels outside the block, the mask of their nodes and the interpolation from the
+        block's coarse nodes to its graded ones (``P`` of the compression)."""
         p = self.panels
         out = []
         for blk, sec in zip(self.blocks, self._sections[1:], strict=True):
             own = self.fine.take(sec)
+            coarse = blk.nodes[:: p.order] // p.order
             outside = np.ones(p.count, bool)
-            outside[blk.nodes[:: p.order] // p.order] = False
+            outside[coarse] = False
             rest = np.repeat(outside, p.order)
-            sub = p.take(outside)
-            out.append((own, fine_cauchy(blk, own), sub, cauchy_matrix(sub, own.z), rest))
+            # each graded panel lies in one of the four coarse panels: Legendre interpolation
+            # in that panel's parameter
+            mid = 0.5 * (own.a + own.b)
+            host = np.argmax((own.arc[:, None] == p.arc[coarse]) & (p.a[coarse] <= mid[:, None])
+                             & (mid[:, None] <= p.b[coarse]), axis=1)  # fmt: skip
+            a, b = p.a[coarse][host], p.b[coarse][host]
+            u = (2.0 * own.s.reshape(own.count, p.order) - (a + b)[:, None]) / (b - a)[:, None]
+            values = legendre.legvander(u, p.order - 1) @ _projection(p.order)
+            interp = np.zeros((own.size, blk.nodes.size))
+            for k in range(4):
+                mine = np.repeat(host == k, p.order)
+                interp[mine, k * p.order : (k + 1) * p.order] = values[host == k].reshape(
+                    -1, p.order)
+            out.append((own, fine_cauchy(blk, own), p.take(outside), rest, interp))
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
@@ -402,10 +434,15 @@ class BoundarySolver:
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
-        for sec, (_, m_own, _, m_out, rest) in zip(sections[1:], self._corner_parts,
-                                                    strict=True):  # fmt: skip
+        for blk, sec, (_, m_own, _, rest, interp) in zip(self.blocks, sections[1:],
+                                                         self._corner_parts, strict=True):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
-            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
+            # the coarse panels outside the block: their sums and row sums at the block's
+            # coarse nodes, interpolated to its graded ones as the compression does
+            out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
+                [hat[rest], np.ones(rest.sum())]))  # fmt: skip
+            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + out[:, :-1].real - (
+                out[:, -1].real[:, None] * mu[rows])  # fmt: skip
         phi += f.weight[:, None] * f.derivative(mu)
         phi *= -1.0 / TWO_PI
         constant = -(p.arclength @ hat)
@@ -429,7 +466,7 @@ class BoundarySolver:
             winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
             mid, half, _ = p.local
-            for blk, sec, (own, _, sub, _, rest) in zip(self.blocks, self._sections[1:],
+            for blk, sec, (own, _, sub, rest, _) in zip(self.blocks, self._sections[1:],
                                                         self._corner_parts, strict=True):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
                 centre = p.anchor[inner] + mid[inner]

@@ -338,3 +338,4 @@ def cauchy_matrix(panels: Panels, targets: np.ndarray, own: np.ndarray | None = 
             w = panels.near_weights(cols, t, False, anchor)
         m[rows[:, None], idx] = w
     return (m, dm) if derivative else m
+
