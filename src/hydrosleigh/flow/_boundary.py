@@ -34,9 +34,11 @@ ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
 _MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
-# beyond this many unknowns GMRES (a second-kind equation: tens of iterations of O(N^2)) is
-# faster than LU (O(N^3)), to a relative residual of _GMRES
-_DIRECT = 1536
+# beyond this many unknowns GMRES (a second-kind equation: tens of iterations of O(N^2)), to a
+# relative residual of _GMRES, instead of LU (O(N^3)); measured: the same time at 3120 (the
+# 65-gon), 3.6 against 13 s at 5000 (the outline), twice LU's at 1760 (a graded edge's levels
+# take more iterations)
+_DIRECT = 3072
 _GMRES = 1e-14
 # targets within this many half chords of a block's inner panels see its graded panels: the
 # weighted density there integrates a kernel only as well as degree 15 interpolates it
