@@ -4,9 +4,10 @@ the solver of the ``main`` branch, in the same run.
 Run ``python benchmarks/bench_flow.py [--quick] [--base main]``. For every shape the default
 ``PotentialFlow(shape)`` (panels, RCIP, ``tol=1e-10``) is timed and its error measured
 against an independent reference where one exists (closed form, conformal map,
-Schwarz-Christoffel map); then the solver of ``--base`` (checked out by ``git archive`` into
-a temporary folder and run in a subprocess, so that both are today's code and machine) is
-timed with its defaults and with ``tol=1e-10, max_nodes=4096``. A last section times a
+Schwarz-Christoffel map; for the Joukowski and Karman-Trefftz foils also the Kutta
+circulation against its closed form); then the solver of ``--base`` (checked out by ``git
+archive`` into a temporary folder and run in a subprocess, so that both are today's code and
+machine) is timed with its defaults and with ``tol=1e-10, max_nodes=4096``. A last section times a
 series of NACA four-digit sections (the work of a sweep over the shape).
 
 Timings are medians over repeats (``time.perf_counter``); set ``OPENBLAS_NUM_THREADS=1`` on a
@@ -101,6 +102,21 @@ def references() -> dict:
     }
 
 
+def kutta_references() -> dict:
+    """The Kutta circulation of a foil given by a map ``z ~ R eta`` at infinity, its trailing
+    edge at ``eta_te = (lam - zc)/R``: ``4 pi Im(V R/eta_te)`` for the velocity ``V``
+    (Milne-Thomson, *Theoretical Aerodynamics*, 5.31), per shape: ``(xi, kappa)``."""
+
+    def kappa(velocity, zc, lam=1.0):
+        r = abs(lam - zc)
+        return 4 * math.pi * (velocity * r / ((lam - zc) / r)).imag
+
+    return {
+        "Karman-Trefftz 17 deg": ((0.0, 0.0, 1.0), kappa(1j, -0.08 + 0.1j)),
+        "Joukowski": ((0.0, 1.0, 0.0), kappa(1.0, -0.1 + 0.12j)),
+    }
+
+
 def old_solver(base: str, names: list[str]) -> dict:
     """Times of the solver of the ``base`` revision, in a subprocess."""
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", base, "src"],
@@ -128,9 +144,10 @@ def main() -> None:
     exec(_IMPORTS, namespace)
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}")
     t0 = time.perf_counter()
-    refs = references()
+    refs, kuttas = references(), kutta_references()
     print("\n== default solve, PotentialFlow(shape): this branch")
-    print(f"   {'shape':24s} {'time':>9s} {'nodes':>6s} {'estimate':>9s} {'error':>9s}")
+    print(f"   {'shape':24s} {'time':>9s} {'nodes':>6s} {'estimate':>9s} {'error':>9s} "
+          f"{'Kutta':>9s}")
     mine = {}
     for name, text in SHAPES.items():
         shape = eval(text, namespace)
@@ -146,6 +163,9 @@ def main() -> None:
             value = (np.abs(got - want).max() / np.abs(want).max() if kind == "tensor"
                      else abs(got[1, 1] - want) / want)  # fmt: skip
             err = f"{value:9.1e}"
+        if name in kuttas:
+            xi, want = kuttas[name]
+            err = f"{err:>9s} {abs(f.kutta_circulation(xi) - want) / abs(want):9.1e}"
         mine[name] = t
         print(f"   {name:24s} {t * 1e3:7.1f}ms {f.nodes:6d} {f.error:9.1e} {err}")
     print(f"\n== the solver of {opts.base}, same shapes, same run")
