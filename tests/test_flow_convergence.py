@@ -13,7 +13,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import mesh
+from hydrosleigh.flow._boundary import corners, mesh
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -66,23 +66,31 @@ def test_given_nodes_are_spread_by_arc_length():
 def _cases():
     jouk = ConformalBody(joukowski_map_coefficients(JOUKOWSKI, 1.0)).added_inertia()
     return [
-        ("ellipse", Ellipse(2.0, 1.0), ellipse_added_inertia(2.0, 1.0, 1.0), (128, 192, 256)),
-        ("thin ellipse", Ellipse(1.0, 0.01), ellipse_added_inertia(1.0, 0.01, 1.0), (None,)),
-        ("joukowski", JoukowskiFoil(JOUKOWSKI, 1.0), jouk, (1024, 1536, None)),
+        ("ellipse", Ellipse(2.0, 1.0), ellipse_added_inertia(2.0, 1.0, 1.0), (128, 192, 256),
+         _FLOOR),
+        ("thin ellipse", Ellipse(1.0, 0.01), ellipse_added_inertia(1.0, 0.01, 1.0), (None,),
+         _FLOOR),
+        ("joukowski", JoukowskiFoil(JOUKOWSKI, 1.0), jouk, (1024, 1536, None), _CUSP),
         ("triangle", Polygon(np.exp(2j * np.pi * np.arange(3) / 3)), regular_mass(3, 1.0),
-         (320, 480, None)),
+         (320, 480, None), _FLOOR),
         ("square", Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]), regular_mass(4, math.sqrt(2)),
-         (320, None)),
+         (320, None), _FLOOR),
     ]  # fmt: skip
+
+
+_FLOOR = 2e-12  # rounding in the compressed corners and the references
+# the Joukowski cusp's floor, which the estimate (a change between meshes) does not see: the
+# error is 4e-11 to 5e-11 at every N from 1024 to 2048, with compressed and with graded
+# panels alike (docs/fluid.md)
+_CUSP = 6e-11
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case", _cases(), ids=lambda c: c[0])
 def test_the_error_estimate_bounds_the_error(case):
     """Against closed forms and conformal or Schwarz-Christoffel maps, at given node counts
-    and with the default (``None``), down to the floor of the discretisation (``2e-12``:
-    rounding in the compressed corners and the references)."""
-    _, shape, want, counts = case
+    and with the default (``None``), down to the floor of the discretisation."""
+    _, shape, want, counts, floor = case
     for nodes in counts:
         f = PotentialFlow(shape, nodes=nodes)
         got = f.added_inertia()
@@ -90,7 +98,7 @@ def test_the_error_estimate_bounds_the_error(case):
             err = abs(got[1, 1] - want) / want
         else:
             err = rel(got, want)
-        assert err <= f.error + 2e-12, (nodes, err, f.error)
+        assert err <= f.error + floor, (nodes, err, f.error)
 
 
 def test_the_thin_ellipse_converges_without_optimism():
@@ -210,3 +218,28 @@ def test_a_spline_of_more_knots_than_the_budget_holds_crosses_them():
     assert mesh(shape, 0j, 1.0, refine=1).size > f.nodes
     assert f.error < 1e-10
     assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-9
+
+
+# ---- the solver's paths ----------------------------------------------------------------------
+def test_corners_are_compressed_where_the_arcs_are_analytic_up_to_them():
+    """NACA edges and the Joukowski cusp (``z - z_te ~ s^2``) and thin polygon wedges are
+    compressed; a Karman-Trefftz edge (``s^(2 - tau/pi)``) keeps its graded panels."""
+    assert all(c.compressed for c in corners(Naca4("0012")))
+    assert [c.compressed for c in corners(JoukowskiFoil(JOUKOWSKI, 1.0))] == [True]
+    assert all(c.compressed for c in corners(Polygon([(0, 0), (3, -0.2), (3, 0.4)])))
+    (kt,) = corners(KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3))
+    assert not kt.compressed and kt.warped
+    assert PotentialFlow(Naca4("2412")).nodes < 1000  # 1408 with its edge graded
+
+
+def test_gmres_and_lu_give_the_same_solution(monkeypatch):
+    """Beyond ``_DIRECT`` unknowns the system is solved by GMRES to a residual of 1e-14."""
+    import hydrosleigh.flow._boundary as boundary
+
+    shape = Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])
+    direct = PotentialFlow(shape, nodes=576)
+    monkeypatch.setattr(boundary, "_DIRECT", 0)
+    iterative = PotentialFlow(shape, nodes=576)
+    assert isinstance(iterative._res.solver._operator, np.ndarray)  # GMRES converged: no LU
+    assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-13
+    assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-13

@@ -18,9 +18,11 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.polynomial import legendre
 from scipy.linalg import lu_factor, lu_solve
+from scipy.sparse.linalg import gmres
 
-from hydrosleigh.flow._panels import Panels, cauchy_matrix
+from hydrosleigh.flow._panels import Panels, _projection, cauchy_matrix
 from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
@@ -32,44 +34,50 @@ ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
 _MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
 _CHUNK = 2048
+# beyond this many unknowns GMRES (a second-kind equation: tens of iterations of O(N^2)), to a
+# relative residual of _GMRES, instead of LU (O(N^3)); measured: the same time at 3120 (the
+# 65-gon), 3.6 against 13 s at 5000 (the outline), twice LU's at 1760 (a graded edge's levels
+# take more iterations)
+_DIRECT = 3072
+_GMRES = 1e-14
+# targets within this many half chords of a block's inner panels see its graded panels: the
+# weighted density there integrates a kernel only as well as degree 15 interpolates it
+# (a pole at 4 half chords: 2e-15)
+_BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
-_THIN = 0.8  # corners sharper than this (radians) are graded in the mesh, not compressed
-
-
 @dataclass(frozen=True)
 class Corner:
     """Where arc ``before`` ends and arc ``after`` starts; ``angle`` is the interior angle.
-    ``levels`` of dyadic panels resolve it: compressed by RCIP, or for a thin wedge (whose
-    sides are too close for the compression's two panels) in the mesh itself."""
+    ``levels`` of dyadic panels resolve it: compressed by RCIP where the arcs are smooth
+    functions of their parameter up to the corner (``z - z_corner ~ s^q`` with ``q`` an
+    integer: polygons, NACA edges, the Joukowski cusp), else in the mesh itself (a
+    Karman-Trefftz edge, ``q = 2 - tau/pi``: no polynomial in ``s`` holds the arc there, and
+    the compression's interpolation between levels fails)."""
 
     before: int
     after: int
     angle: float
     levels: int
     vanishing: float = 1.0  # z - z_corner ~ s^vanishing on the arcs
-
-    @property
-    def compressed(self) -> bool:
-        return self.angle >= _THIN
+    compressed: bool = True
 
     @property
     def warped(self) -> bool:
-        """Where ``z - z_corner ~ s^q`` with ``q > 1`` (``z'`` vanishes: a NACA or
-        Karman-Trefftz trailing edge, a Joukowski cusp) the arc continued through the corner
+        """Where ``z - z_corner ~ s^q`` with ``q > 1`` at a graded corner (``z'`` vanishes: a
+        Karman-Trefftz trailing edge) the arc continued through the corner
         folds back onto the sides, a pole next to the panels that their Gauss rule cannot
         integrate: there the panels are uniform in ``x^q`` (``x`` the parameter's distance
         from the corner), in which the arc is straight to first order."""
         return not self.compressed and self.vanishing > 1.5
 
 
-def _direction(shape: Shape, k: int, at_end: bool) -> complex:
+def _direction(arc, at_end: bool) -> complex:
     """The tangent (direction of travel) at an end of arc ``k``; a chord where ``z'`` is zero
     or infinite there."""
-    arc = shape.arcs[k]
     d = complex(arc.evaluate(np.array([1.0 if at_end else 0.0]))[1][0])
     if d != 0.0 and np.isfinite(d):
         return d
@@ -81,18 +89,21 @@ def _direction(shape: Shape, k: int, at_end: bool) -> complex:
     return complex(p[1] - p[0])
 
 
-def _vanishing(shape: Shape, k: int, at_end: bool) -> float:
-    """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of arc ``k`` (1 unless
-    ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge)."""
-    arc = shape.arcs[k]
-    x = np.array([1e-4, 2e-4])
+def _vanishing(arc, at_end: bool) -> tuple[float, bool]:
+    """The order ``q`` of ``|z(s) - z(end)| ~ |s - end|^q`` at an end of an arc (1 unless
+    ``z'`` vanishes there, 2 at a NACA or Joukowski trailing edge), and whether it is an
+    integer: from ``|z|`` at ``x`` and ``2 x`` off the end, which for an arc analytic at the
+    end gives ``q`` to ``O(x)`` (``x = 1e-7`` with the arc's offsets, ``1e-4`` without)."""
     if arc.relative is not None:
+        x, slack = np.array([1e-7, 2e-7]), 1e-5
         d = np.abs(arc.relative(x, at_end))
     else:
+        x, slack = np.array([1e-4, 2e-4]), 1e-3
         s = np.concatenate([[1.0], 1.0 - x]) if at_end else np.concatenate([[0.0], x])
         p = arc.evaluate(s)[0]
         d = np.abs(p[1:] - p[0])
-    return float(np.clip(np.log2(d[1] / d[0]), 1.0, 4.0))
+    q = float(np.log2(d[1] / d[0]))
+    return float(np.clip(q, 1.0, 4.0)), abs(q - round(q)) < slack
 
 
 def _levels(angle: float) -> int:
@@ -116,37 +127,39 @@ def _levels(angle: float) -> int:
 
 def corners(shape: Shape) -> list[Corner]:
     """The corners of the boundary (a cusp of a periodic arc counts as one)."""
-    arcs = len(shape.arcs)
+    arcs = shape.arcs  # built once: a property that makes them
     out = []
     if shape.periodic:
         te = shape.trailing_edge
         if te is None:
             return []
-        q = min(_vanishing(shape, 0, False), _vanishing(shape, 0, True))
-        return [_corner(0, 0, te.angle, q)]
-    for k in range(arcs):
-        before = (k - 1) % arcs
-        t_in = _direction(shape, before, True)
-        t_out = _direction(shape, k, False)
+        return [_corner(0, 0, te.angle, _vanishing(arcs[0], False), _vanishing(arcs[0], True))]
+    for k in range(len(arcs)):
+        before = (k - 1) % len(arcs)
+        t_in = _direction(arcs[before], True)
+        t_out = _direction(arcs[k], False)
         turn = float(np.angle(t_out / t_in))
         angle = math.pi - turn
-        q = min(_vanishing(shape, before, True), _vanishing(shape, k, False))
-        out.append(_corner(before, k, angle, q))
+        out.append(_corner(before, k, angle, _vanishing(arcs[before], True),
+                           _vanishing(arcs[k], False)))  # fmt: skip
     return out
 
 
-def _corner(before: int, after: int, angle: float, q: float) -> Corner:
-    levels = _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)  # warped: in z
-    return Corner(before, after, angle, max(2, levels), q)
+def _corner(before: int, after: int, angle: float, a: tuple, b: tuple) -> Corner:
+    q, compressed = min(a[0], b[0]), a[1] and b[1]
+    # levels in s where z' vanishes (q > 1.5) as many as in z: fewer (dyadic in s is 2^q in z)
+    # left the NACA and Joukowski foils unconverged (measured)
+    levels = _levels(angle) if q > 1.5 else math.ceil(_levels(angle) / q)
+    return Corner(before, after, angle, max(2, levels), q, compressed)
 
 
-def _split(shape: Shape, arc: int, ends: np.ndarray) -> np.ndarray:
+def _split(arc, ends: np.ndarray) -> np.ndarray:
     """Split panels of one arc until none turns by more than ``_TURN``."""
     x = np.cos(math.pi * (np.arange(9) + 0.5) / 9)  # inside: z' may vanish at an end
     for _ in range(40):
         a, b = ends[:-1], ends[1:]
         s = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * x[None, :]
-        dz = shape.arcs[arc].evaluate(s)[1]
+        dz = arc.evaluate(s)[1]
         turn = np.abs(np.angle(dz / dz[:, :1])).max(axis=1)
         bad = turn > _TURN
         if not bad.any():
@@ -199,24 +212,25 @@ def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
     arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
     out = []
-    for k, (arc, share) in enumerate(zip(shape.arcs, shares, strict=True)):
+    for arc, share in zip(shape.arcs, shares, strict=True):
         ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
-        out.append(_split(shape, k, ends))
+        out.append(_split(arc, ends))
     return out
 
 
 def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     """Split the longest panels (by chord) until there are ``total``."""
     base = [e.copy() for e in base]
-    chords = [np.abs(np.diff(arc.evaluate(e)[0])) for arc, e in zip(shape.arcs, base, strict=True)]
+    arcs = shape.arcs
+    chords = [np.abs(np.diff(arc.evaluate(e)[0])) for arc, e in zip(arcs, base, strict=True)]
     while sum(e.size - 1 for e in base) < total:
         k = int(np.argmax([c.max() for c in chords]))
         j = int(np.argmax(chords[k]))
         mid = 0.5 * (base[k][j] + base[k][j + 1])
         base[k] = np.insert(base[k], j + 1, mid)
-        z = shape.arcs[k].evaluate(base[k][j : j + 3])[0]
+        z = arcs[k].evaluate(base[k][j : j + 3])[0]
         chords[k] = np.concatenate([chords[k][:j], np.abs(np.diff(z)), chords[k][j + 1 :]])
     return base
 
@@ -234,18 +248,22 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                 if (c.before if at_end else c.after) != k:
                     continue
                 end = 1.0 - ends[-2] if at_end else ends[1]
-                levels = 1 if c.compressed else c.levels + 1
                 q = c.vanishing if c.warped else 1.0
-                steps = end * 2.0 ** (-np.arange(1, levels + 1) / q)
-                ends = np.union1d(ends, 1.0 - steps if at_end else steps)
-                grown = np.ones(ends.size - 1)
-                if at_end:
-                    grown[: warp.size - 1] = warp[:-1]
-                    grown[warp.size - 1 :] = q
-                else:
-                    grown[-(warp.size - 1) :] = warp[1:]
-                    grown[: levels + 1] = q
-                warp = grown
+                # compressed: the block's two panels of the same length; else the levels
+                steps = end * 2.0 ** (-np.arange(1, 2 if c.compressed else c.levels + 2) / q)
+                if c.compressed and c.vanishing > 1.5:
+                    # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
+                    # end, so that none is far longer than its distance from the corner
+                    # (there the density's polynomial in z, for the near-panel weights,
+                    # would fail: 2e-8 on a NACA edge)
+                    after = 1.0 - ends[-3] if at_end else ends[2]
+                    grow = end * 2.0 ** (np.arange(1, 8) / c.vanishing)
+                    steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
+                grown = np.union1d(ends, 1.0 - steps if at_end else steps)
+                mid = 0.5 * (grown[1:] + grown[:-1])
+                warp = warp[np.searchsorted(ends, mid) - 1]  # split panels keep their power
+                warp[(mid > 1.0 - end) if at_end else (mid < end)] = q
+                ends = grown
         arcs.append(np.full(ends.size - 1, k))
         a.append(ends[:-1])
         b.append(ends[1:])
@@ -258,11 +276,6 @@ def memory(nodes: int) -> int:
     """Bytes the solver holds for ``nodes`` coarse boundary nodes (the complex Cauchy matrix,
     the system and its factors)."""
     return 40 * nodes * nodes
-
-
-def _subset(p: Panels, keep: np.ndarray) -> Panels:
-    return Panels(p.shape, p.arc[keep], p.a[keep], p.b[keep], p.order, p.centre, p.scale, p.depth,
-                  None if p.power is None else p.power[keep])
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
@@ -298,8 +311,9 @@ class BoundarySolver:
         return out
 
     @cached_property
-    def _lu(self):
-        """LU factors of the transposed system (Fortran order as LAPACK wants it: no copy)."""
+    def _operator(self):
+        """The system: up to ``_DIRECT`` unknowns LU factors of its transpose (Fortran order
+        as LAPACK wants it: no copy), beyond it the matrix itself for GMRES."""
         p = self.panels
         a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
         a[np.diag_indices_from(a)] = -2.0 * self_weights(p)
@@ -309,12 +323,25 @@ class BoundarySolver:
         for blk in self.blocks:
             a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
         a[np.diag_indices_from(a)] += 1.0
+        if a.shape[0] > _DIRECT:
+            return a
         return lu_factor(a.T, overwrite_a=True, check_finite=False)
 
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
         and the weighted density (the density itself away from the corners)."""
-        tilde = lu_solve(self._lu, 2.0 * psi, trans=1, check_finite=False)
+        op = self._operator
+        if isinstance(op, np.ndarray):
+            tilde = np.empty(psi.shape)
+            for k in range(psi.shape[1]):
+                tilde[:, k], info = gmres(op, 2.0 * psi[:, k], rtol=_GMRES, atol=0.0,
+                                          restart=200, maxiter=20)  # fmt: skip
+                if info:  # not converged: the direct solve after all
+                    self.__dict__["_operator"] = lu_factor(op.T, overwrite_a=True,
+                                                           check_finite=False)  # fmt: skip
+                    return self.solve(psi)
+        else:
+            tilde = lu_solve(op, 2.0 * psi, trans=1, check_finite=False)
         hat = tilde.copy()
         for blk in self.blocks:
             hat[blk.nodes] = blk.R @ tilde[blk.nodes]
@@ -358,18 +385,45 @@ class BoundarySolver:
         return np.concatenate(parts)[self._fine_order].reshape(-1, hat.shape[1])
 
     @cached_property
+    def _sections(self) -> list[np.ndarray]:
+        """Indices in the graded mesh of its panels from the plain coarse panels, then of
+        each block's (in the block's order)."""
+        self.fine  # noqa: B018  (sets the order)
+        where = np.argsort(self._fine_order)
+        out, start = [where[: int(self._plain.sum())]], int(self._plain.sum())
+        for blk in self.blocks:
+            n = blk.fine[0].size
+            out.append(where[start : start + n])
+            start += n
+        return out
+
+    @cached_property
     def _corner_parts(self):
-        """Per block: its graded panels, their Cauchy matrix on themselves and the one of the
-        coarse panels outside the block on them."""
+        """Per block: its graded panels, their Cauchy matrix on themselves, the coarse
+        panels outside the block, the mask of their nodes and the interpolation from the
+        block's coarse nodes to its graded ones (``P`` of the compression)."""
         p = self.panels
         out = []
-        for blk in self.blocks:
-            own = Panels(p.shape, *blk.fine, p.order, p.centre, p.scale)
+        for blk, sec in zip(self.blocks, self._sections[1:], strict=True):
+            own = self.fine.take(sec)
+            coarse = blk.nodes[:: p.order] // p.order
             outside = np.ones(p.count, bool)
-            outside[blk.nodes[:: p.order] // p.order] = False
+            outside[coarse] = False
             rest = np.repeat(outside, p.order)
-            out.append((own, fine_cauchy(blk, own), cauchy_matrix(_subset(p, outside), own.z),
-                        rest))  # fmt: skip
+            # each graded panel lies in one of the four coarse panels: Legendre interpolation
+            # in that panel's parameter
+            mid = 0.5 * (own.a + own.b)
+            host = np.argmax((own.arc[:, None] == p.arc[coarse]) & (p.a[coarse] <= mid[:, None])
+                             & (mid[:, None] <= p.b[coarse]), axis=1)  # fmt: skip
+            a, b = p.a[coarse][host], p.b[coarse][host]
+            u = (2.0 * own.s.reshape(own.count, p.order) - (a + b)[:, None]) / (b - a)[:, None]
+            values = legendre.legvander(u, p.order - 1) @ _projection(p.order)
+            interp = np.zeros((own.size, blk.nodes.size))
+            for k in range(4):
+                mine = np.repeat(host == k, p.order)
+                interp[mine, k * p.order : (k + 1) * p.order] = values[host == k].reshape(
+                    -1, p.order)
+            out.append((own, fine_cauchy(blk, own), p.take(outside), rest, interp))
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
@@ -379,20 +433,18 @@ class BoundarySolver:
         mu = self.density(tilde, hat)
         phi = np.empty(mu.shape)
         plain_nodes = np.nonzero(np.repeat(self._plain, p.order))[0]
-        # fine nodes of the plain coarse panels, in the fine order
-        where = np.argsort(self._fine_order)
-        count = int(self._plain.sum())
-        sections = [where[:count]]
-        start = count
-        for blk in self.blocks:
-            n = blk.fine[0].size
-            sections.append(where[start : start + n])
-            start += n
+        sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
-        for sec, (_, m_own, m_out, rest) in zip(sections[1:], self._corner_parts, strict=True):
+        for blk, sec, (_, m_own, _, rest, interp) in zip(self.blocks, sections[1:],
+                                                         self._corner_parts, strict=True):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
-            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + _phi(m_out, hat[rest], mu[rows])
+            # the coarse panels outside the block: their sums and row sums at the block's
+            # coarse nodes, interpolated to its graded ones as the compression does
+            out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
+                [hat[rest], np.ones(rest.sum())]))  # fmt: skip
+            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + out[:, :-1].real - (
+                out[:, -1].real[:, None] * mu[rows])  # fmt: skip
         phi += f.weight[:, None] * f.derivative(mu)
         phi *= -1.0 / TWO_PI
         constant = -(p.arclength @ hat)
@@ -415,22 +467,17 @@ class BoundarySolver:
             dw[sl] = -(dc @ hat) / TWO_PI
             winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
-            self.fine  # noqa: B018  (sets the order)
-            inverse = np.argsort(self._fine_order)
-            count = int(self._plain.sum())
-            start = count
-            for blk, (own, _, _, rest) in zip(self.blocks, self._corner_parts, strict=True):
-                n = blk.fine[0].size
-                sec = inverse[start : start + n]
-                start += n
+            mid, half, _ = p.local
+            for blk, sec, (own, _, sub, rest, _) in zip(self.blocks, self._sections[1:],
+                                                        self._corner_parts, strict=True):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
-                near_rows, near_cols = p.near_pairs(targets)
-                close = np.unique(near_rows[np.isin(near_cols, inner)])
+                centre = p.anchor[inner] + mid[inner]
+                reach = _BLOCK_NEAR * np.abs(half[inner])
+                close = np.nonzero((np.abs(targets[:, None] - centre) < reach).any(axis=1))[0]
                 if close.size == 0:
                     continue
                 fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
                 a, da = cauchy_matrix(own, targets[close], derivative=True)
-                sub = _subset(p, ~np.isin(np.arange(p.count), blk.nodes[:: p.order] // p.order))
                 b, db = cauchy_matrix(sub, targets[close], derivative=True)
                 w[close] = -(a @ mu_fine[fine_rows] + b @ hat[rest]) / TWO_PI
                 dw[close] = -(da @ mu_fine[fine_rows] + db @ hat[rest]) / TWO_PI
