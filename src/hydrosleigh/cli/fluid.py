@@ -43,7 +43,7 @@ def added_mass_record(cfg, solve: bool = False) -> dict[str, Any]:
     from hydrosleigh.se2 import change_of_frame
 
     body, s = cfg.body, cfg.sleigh
-    flow = cfg.flow if cfg.flow is not None or not solve else PotentialFlow(body.shape, tol=1e-7)
+    flow = cfg.flow if cfg.flow is not None or not solve else PotentialFlow(body.shape)
     added, centre = fluid_coefficients(body.shape, flow=flow)
     alpha, beta = (
         (s.alpha, s.beta)

@@ -116,7 +116,7 @@ class Body:
         return change_of_frame(own, self.contact, self.angle)
 
 
-def fluid_coefficients(shape: Shape, *, nodes: int | None = None, tol: float = 1e-7, flow=None):
+def fluid_coefficients(shape: Shape, *, nodes: int | None = None, tol: float = 1e-10, flow=None):
     """The added-inertia tensor for ``rho = 1`` and the centre of circulation, shape frame.
 
     An :class:`~hydrosleigh.shapes.Ellipse` uses the closed form (E:Added_Inertia_Ellipse,
