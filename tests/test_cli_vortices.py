@@ -115,3 +115,25 @@ def test_the_system_is_the_configuration_s(tmp_path):
                                  "--system", "constrained"])  # fmt: skip
     assert result.exit_code == 2 and "runs the chaplygin-lamb system" in result.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_animate_draws_the_vortices(tmp_path):
+    """``animate`` on a config with [[vortex]] entries: a GIF whose last frame has the
+    vortices' colours (counter-clockwise red, clockwise blue) where the body's run alone has
+    none of the clockwise blue."""
+    from PIL import Image
+
+    from hydrosleigh.plotting import vortex_style
+
+    path = tmp_path / "c.toml"
+    path.write_text(CONFIG.replace("t_final = 10.0", "t_final = 2.0"))
+    result = runner.invoke(app, ["animate", str(path), "--out", str(tmp_path / "a.gif"),
+                                 "--frames", "3"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    with Image.open(tmp_path / "a.gif") as gif:
+        assert gif.n_frames == 3
+        gif.seek(2)
+        pixels = np.asarray(gif.convert("RGB"), dtype=float).reshape(-1, 3)
+    for colour in vortex_style([1.3, -0.8])[0]:
+        near = np.abs(pixels - 255 * np.asarray(colour[:3])).max(axis=1) < 12
+        assert np.count_nonzero(near) > 5

@@ -44,3 +44,29 @@ def test_plot_vortices_refuses_what_it_cannot_draw(run):
                      system="constrained")  # fmt: skip
     with pytest.raises(ValueError, match="no vortices"):
         plot_vortices(plain, v)
+
+
+def test_the_animation_draws_each_vortex_and_its_path(run, tmp_path):
+    from matplotlib.animation import PillowWriter
+
+    from hydrosleigh.plotting.animation import trajectory_animation
+
+    tr, v = run
+    anim = trajectory_animation(tr, BODY.outline(), frames=4, vortices=v)
+    ax = anim._fig.axes[0]
+    anim._func(3)
+    points = [a for a in ax.lines if a.get_gid() == "vortex"]
+    trails = [a for a in ax.lines if a.get_gid() == "vortex-path"]
+    assert len(points) == len(trails) == v.count
+    for k, point in enumerate(points):  # the last frame: each vortex where the run ends
+        np.testing.assert_allclose(point.get_xdata(), tr.extra["vortex_x"][k, -1:], atol=1e-12)
+        np.testing.assert_allclose(point.get_ydata(), tr.extra["vortex_y"][k, -1:], atol=1e-12)
+        assert trails[k].get_xdata().size > 10
+    red, blue = (np.array(p.get_color()[:3]) for p in points)
+    assert red[0] > red[2] and blue[2] > blue[0]  # counter-clockwise red, clockwise blue
+    assert points[0].get_markersize() > points[1].get_markersize()
+    x0, x1 = ax.get_xlim()
+    assert x0 < tr.extra["vortex_x"].min() and x1 > tr.extra["vortex_x"].max()
+    anim.save(tmp_path / "a.gif", writer=PillowWriter(fps=4))
+    with pytest.raises(ValueError, match="2 paths"):
+        trajectory_animation(tr, None, 2, PointVortices.around(BODY, [[3.0, 1.0]], [1.0]))

@@ -103,7 +103,8 @@ def animate(
         int, typer.Option(min=2, help="Work budget: the most frames an animation may have.")
     ] = MAX_FRAMES,
 ) -> None:
-    """The body moving on the plane with its path, as a GIF (Pillow) or an MP4 (ffmpeg)."""
+    """The body moving on the plane with its path (and the [[vortex]] entries' vortices with
+    theirs), as a GIF (Pillow) or an MP4 (ffmpeg)."""
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
     from hydrosleigh.integrate import WorkBudgetError
@@ -130,7 +131,7 @@ def animate(
             with output_file(out, overwrite=overwrite) as tmp:
                 trajectory = cfg.simulate()
                 outline = None if cfg.body is None else cfg.body.outline()
-                anim = trajectory_animation(trajectory, outline, frames=frames)
+                anim = trajectory_animation(trajectory, outline, frames, cfg.vortices)
                 writer = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
                 with progress_bar(progress, "frames") as bar:
                     anim.save(tmp, writer=writer, progress_callback=None if bar is None else (

@@ -6,6 +6,8 @@ from hydrosleigh.plotting.trajectory import (
     plot_velocities,
     plot_vortices,
     trajectory_figure,
+    vortex_style,
 )
 
-__all__ = ["outline_indices", "plot_path", "plot_velocities", "plot_vortices", "trajectory_figure"]
+__all__ = ["outline_indices", "plot_path", "plot_velocities", "plot_vortices", "trajectory_figure",
+           "vortex_style"]

@@ -21,11 +21,13 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DRAWABLE",
+    "check_drawable",
     "outline_indices",
     "plot_path",
     "plot_velocities",
     "plot_vortices",
     "trajectory_figure",
+    "vortex_style",
 ]
 
 
@@ -115,27 +117,43 @@ def plot_vortices(trajectory: Trajectory, vortices: PointVortices,
     in the colour of its strength (``coolwarm``: counter-clockwise red, clockwise blue), its
     width and its end marker sized by ``|strength|``; the start is a hollow circle. Every
     artist has ``gid="vortex"``."""
-    from matplotlib import colormaps
-    from matplotlib.colors import Normalize
+    check_drawable(trajectory, vortices)
+    x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
+    gam = np.asarray(vortices.strengths, dtype=float)
+    ax = axes_or_current(ax)
+    colour, width, marker = vortex_style(gam)
+    for k in range(gam.size):
+        ax.plot(x[k], y[k], color=colour[k], lw=width[k], alpha=0.8, gid="vortex")
+        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=marker[k], gid="vortex")
+        ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=marker[k], gid="vortex")
+    return ax
 
+
+def check_drawable(trajectory: Trajectory, vortices: PointVortices) -> None:
+    """A ``ValueError`` unless ``trajectory`` carries the finite, drawable paths of
+    ``vortices``."""
     if "vortex_x" not in trajectory.extra:
         raise ValueError("the trajectory has no vortices: simulate(..., vortices=...)")
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
-    gam = np.asarray(vortices.strengths, dtype=float)
-    if gam.size != x.shape[0]:
-        raise ValueError(f"vortices has {gam.size} strengths for {x.shape[0]} paths")
+    count = np.asarray(vortices.strengths).size
+    if count != x.shape[0]:
+        raise ValueError(f"vortices has {count} strengths for {x.shape[0]} paths")
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))) or max(
         np.abs(x).max(initial=0.0), np.abs(y).max(initial=0.0)) > DRAWABLE:  # fmt: skip
         raise ValueError(f"cannot draw the vortices: a path goes beyond {DRAWABLE:g}")
-    ax = axes_or_current(ax)
+
+
+def vortex_style(strengths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(colours, line widths, marker sizes)`` of vortices of these ``strengths``: the colour
+    of the strength in ``coolwarm`` (counter-clockwise red, clockwise blue, symmetric about
+    zero), width and marker growing with ``|strength|``."""
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize
+
+    gam = np.asarray(strengths, dtype=float)
     top = float(np.abs(gam).max(initial=0.0)) or 1.0
-    colour = colormaps["coolwarm"](Normalize(-top, top)(gam))
-    for k in range(gam.size):
-        size = abs(gam[k]) / top
-        ax.plot(x[k], y[k], color=colour[k], lw=0.5 + 1.5 * size, alpha=0.8, gid="vortex")
-        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=3 + 5 * size, gid="vortex")
-        ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=3 + 5 * size, gid="vortex")
-    return ax
+    size = np.abs(gam) / top
+    return colormaps["coolwarm"](Normalize(-top, top)(gam)), 0.5 + 1.5 * size, 3.0 + 5.0 * size
 
 
 def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
