@@ -118,14 +118,17 @@ class PointVortices:
         """``N``."""
         return int(self.strengths.size)
 
-    def circle_plane(self, pose) -> np.ndarray:
-        """The vortices' ``zeta`` for the body at ``pose = (theta, x, y)``; a ``ValueError``
-        names a vortex inside the body, on its boundary or within ``min_distance`` of it."""
+    def circle_plane(self, pose, seeds=None) -> np.ndarray:
+        """The vortices' ``zeta`` for the body at ``pose = (theta, x, y)`` (Newton's method,
+        from ``seeds`` where given: nearby ``zeta``, for vortices close to a sharp edge); a
+        ``ValueError`` names a vortex inside the body, on its boundary or within
+        ``min_distance`` of it."""
         theta, x, y = (float(v) for v in pose)
         zeta = np.empty(self.count, complex)
+        seeds = [None] * self.count if seeds is None else list(seeds)
         for k, (px, py) in enumerate(self.positions.tolist()):
             body_frame = cmath.exp(-1j * theta) * complex(px - x, py - y)
-            zeta[k] = _inverse(self.boundary, body_frame)
+            zeta[k] = _inverse(self.boundary, body_frame, seeds[k])
             where = "inside the body or on its boundary"
             if np.isfinite(zeta[k]):
                 gap = (abs(zeta[k]) - 1.0) * abs(self.boundary.derivative(zeta[k]))
@@ -173,21 +176,27 @@ class PointVortices:
         return out | {"fin_force": rows[4]}
 
 
-def _inverse(boundary: ConformalMap, z: complex) -> complex:
-    """``zeta`` with ``|zeta| > 1`` and ``F(zeta) = z`` by Newton's method from the root of
-    the first three terms; NaN when there is none (``z`` inside the body or on it)."""
+def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) -> complex:
+    """``zeta`` with ``|zeta| > 1`` and ``F(zeta) = z`` by Newton's method, its steps halved
+    while they would leave ``|zeta| > 1``, from ``seed`` and then from the root of the first
+    three terms; NaN when there is none (``z`` inside the body or on it)."""
     a = boundary.coefficients
     a1 = a[2] if a.size > 2 else 0.0
     roots = np.roots([a[0], a[1] - z, a1]) if a1 != 0 else np.array([(z - a[1]) / a[0]])
-    zeta = complex(roots[np.argmax(np.abs(roots))])
     scale = abs(z) + abs(a[0])
-    for _ in range(100):
-        if not abs(zeta) > 1.0 + 1e-15:
-            return complex(math.nan, math.nan)
-        step = (boundary(zeta) - z) / boundary.derivative(zeta)
-        zeta -= step
-        if abs(step) * abs(a[0]) <= 1e-15 * scale:
-            break
-    else:
-        return complex(math.nan, math.nan)
-    return zeta if abs(zeta) > 1.0 else complex(math.nan, math.nan)
+    first = complex(roots[np.argmax(np.abs(roots))])
+    for zeta in ([] if seed is None else [complex(seed)]) + [first]:
+        for _ in range(200):
+            if not abs(zeta) > 1.0 + 1e-15:
+                break
+            step = (boundary(zeta) - z) / boundary.derivative(zeta)
+            for _ in range(60):
+                if abs(zeta - step) > 1.0 + 1e-15:
+                    break
+                step *= 0.5
+            zeta -= step
+            if abs(step) * abs(a[0]) <= 1e-15 * scale:
+                if abs(zeta) > 1.0:
+                    return zeta
+                break
+    return complex(math.nan, math.nan)

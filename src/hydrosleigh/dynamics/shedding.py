@@ -1,0 +1,174 @@
+"""Vortex shedding from a sharp trailing edge: discrete vortices released at a fixed interval,
+each of the strength that makes the flow at the edge finite (the Kutta condition), the body's
+circulation changed by minus that strength (the total circulation conserved), the body's
+impulses changed so that the total impulse is conserved (with the fin, up to the fin's
+impulsive lateral force). A run is a sequence of :func:`~hydrosleigh.simulate` segments with
+one more vortex each. The model and the measurements are in ``docs/vortices.md``.
+"""
+
+from __future__ import annotations
+
+import cmath
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.vortices import PointVortices
+
+__all__ = ["Shedding", "edge_preimage", "edge_velocity", "shed"]
+
+
+@dataclass(frozen=True)
+class Shedding:
+    """The result of :func:`shed`: ``segments`` (one :class:`~hydrosleigh.integrate.Trajectory`
+    per interval, with ``1, 2, ...`` more vortices than the start), the released
+    ``strengths``, the body's circulation ``kappa`` after each release, and
+    ``kutta_residual``: ``|W'(sigma_te)|`` after each release relative to the rigid motion's
+    ``|c| |v1 + i v2| + |c|^2 |omega|``."""
+
+    segments: list
+    strengths: np.ndarray
+    kappa: np.ndarray
+    kutta_residual: np.ndarray
+    vortices: PointVortices
+
+
+def edge_preimage(vortices: PointVortices, samples: int = 1 << 14) -> complex:
+    """``sigma_te``, ``|sigma_te| = 1``: the point of the circle where the map's ``|F'|`` is
+    least (the trailing edge's preimage, where ``F' = 0``), refined by golden section."""
+    phi = 2.0 * math.pi * np.arange(samples) / samples
+    k = int(np.argmin(np.abs(vortices.boundary.derivative(np.exp(1j * phi)))))
+    lo, hi = phi[k] - 2.0 * math.pi / samples, phi[k] + 2.0 * math.pi / samples
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def size(p: float) -> float:
+        return float(abs(vortices.boundary.derivative(cmath.exp(1j * p))))
+
+    for _ in range(60):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        lo, hi = (lo, b) if size(a) < size(b) else (a, hi)
+    return cmath.exp(0.5j * (lo + hi))
+
+
+def edge_velocity(sigma: complex, xi, kappa: float, vortices: PointVortices,
+                  zeta: np.ndarray, strengths=None) -> complex:  # fmt: skip
+    """``W'(sigma)``: the derivative in the circle plane of the body frame's complex
+    potential of the body's motion ``xi = (omega, v1, v2)``, its circulation ``kappa`` and
+    vortices at ``zeta`` of ``strengths`` (default ``vortices.strengths``) around the map of
+    ``vortices`` (``docs/vortices.md``, The flow)."""
+    b = np.asarray(vortices.boundary.coefficients)
+    h = np.asarray(vortices._h)
+    omega, vel = float(xi[0]), complex(xi[1], xi[2])
+    n = np.arange(b.size)
+    f1 = np.sum(b * (1 - n) * sigma ** (-n.astype(float)))
+    m = np.arange(1, h.size + 1)
+    s1 = np.sum(-m * h * sigma ** (-(m + 1.0)))
+    gam = np.asarray(vortices.strengths if strengths is None else strengths, dtype=float)
+    total = kappa + gam.sum()
+    pairs = np.sum(gam * (1.0 / (sigma - zeta) - 1.0 / (sigma - 1.0 / np.conj(zeta))))
+    return complex(vel * np.conj(b[0]) / sigma**2 + np.conj(vel) * (f1 - b[0])
+                   - 1j * omega * s1 + (total / sigma + pairs) / (2j * math.pi))  # fmt: skip
+
+
+def _impulse_parts(vortices: PointVortices, zeta: complex, rho: float) -> tuple[float, complex]:
+    """``(k, p)`` per unit strength that a vortex at ``zeta`` born from the body's own
+    circulation adds to the fluid's impulses (its ``k_k, p_k`` less the change of ``k_kappa,
+    p_kappa``)."""
+    b = np.asarray(vortices.boundary.coefficients)
+    c, a0 = b[0], b[1]
+    z = complex(vortices.boundary(zeta))
+    s = complex(np.sum(np.asarray(vortices._h) * zeta ** (-np.arange(1.0, vortices._h.size + 1))))
+    k = -0.5 * rho * (abs(z) ** 2 - 2.0 * s.real) + 0.5 * rho * float(np.sum(np.abs(b) ** 2))
+    p = -1j * rho * (a0 + c * (zeta - 1.0 / np.conj(zeta))) + 1j * rho * a0
+    return k, p
+
+
+def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
+         system: str = "constrained", offset: float = 0.1, samples: int = 11,
+         **options) -> Shedding:  # fmt: skip
+    """Simulate with a vortex released from the trailing edge every ``interval``.
+
+    Parameters
+    ----------
+    sleigh, state, t_span
+        As for :func:`~hydrosleigh.simulate`; the sleigh's ``kappa`` is the body's circulation
+        at the start.
+    vortices
+        The free vortices at the start (:meth:`PointVortices.around`, possibly none); its map
+        must have a sharp edge (``F'`` vanishing on the circle).
+    interval
+        Time between releases (the first at ``t_span[0] + interval``).
+    system
+        ``"constrained"`` (the fin) or ``"chaplygin-lamb"`` (the free body).
+    offset
+        Where a vortex is born: at ``sigma_te (1 + offset)`` in the circle plane.
+    samples
+        Samples per segment (``t_eval``).
+    options
+        Passed to :func:`~hydrosleigh.simulate` (``rtol``, ``atol``, ...).
+    """
+    from hydrosleigh import State, simulate
+
+    if not isinstance(vortices, PointVortices):
+        raise TypeError(f"vortices must be PointVortices, got {type(vortices).__name__}")
+    interval = check.positive("interval", interval)
+    offset = check.positive("offset", offset)
+    t0, t1 = (check.real("t_span", t) for t in t_span)
+    sigma = edge_preimage(vortices)
+    scale = abs(vortices.boundary.coefficients[0])
+    if abs(vortices.boundary.derivative(sigma)) > 1e-3 * scale:
+        raise ValueError("vortices: shedding needs a body with a sharp trailing edge "
+                         "(JoukowskiFoil, KarmanTrefftzFoil, Naca4); this map's |F'| is at "
+                         f"least {abs(vortices.boundary.derivative(sigma)):.3g} on the circle")
+    fin = system == "constrained"
+    Iinv = np.linalg.inv(sleigh.tensor)
+    born = sigma * (1.0 + offset)
+    unit_k, unit_p = _impulse_parts(vortices, born, sleigh.rho)
+    unit = np.array([-unit_k, -unit_p.real, -unit_p.imag])  # d mu / d Gamma
+    if fin:
+        unit[2] -= (Iinv[2] @ unit) / Iinv[2, 2]  # the fin's impulse keeps v2 = 0
+    segments, strengths, kappas, residuals = [], [], [], []
+    t, zeta = t0, vortices.circle_plane(state.pose)
+    while t < t1 - 1e-12 * max(1.0, abs(t1)):
+        stop = min(t + interval, t1)
+        tr = simulate(sleigh, state, (t, stop), system=system, vortices=vortices,
+                      t_eval=np.linspace(t, stop, samples), **options)  # fmt: skip
+        segments.append(tr)
+        if tr.t[-1] < stop or stop >= t1:
+            break
+        pose = (float(tr.theta[-1]), float(tr.x[-1]), float(tr.y[-1]))
+        xi = np.array([tr.omega[-1], tr.v1[-1], tr.v2[-1]])
+        mu = sleigh.tensor @ xi
+        now = np.column_stack([tr.extra["vortex_x"][:, -1], tr.extra["vortex_y"][:, -1]])
+        vortices = dataclasses.replace(vortices, positions=now)
+        zeta = vortices.circle_plane(pose, seeds=zeta)
+        kappa = float(sleigh.kappa)
+        f0, f1 = (1j * sigma * edge_velocity(
+            sigma, Iinv @ (mu + g * unit), kappa - g, vortices, np.r_[zeta, born],
+            np.r_[vortices.strengths, g]) for g in (0.0, 1.0))  # fmt: skip  # real on the circle
+        gamma = -f0.real / (f1.real - f0.real)
+        mu = mu + gamma * unit
+        xi = Iinv @ mu
+        kappa -= gamma
+        turn = cmath.exp(1j * pose[0])
+        at = complex(pose[1], pose[2]) + turn * complex(vortices.boundary(born))
+        vortices = PointVortices(vortices.boundary,
+                                 np.r_[vortices.positions, [[at.real, at.imag]]],
+                                 np.r_[vortices.strengths, gamma], vortices.min_distance)
+        zeta = np.r_[zeta, born]
+        after = edge_velocity(sigma, xi, kappa, vortices, zeta)
+        alpha_beta = complex(sleigh.alpha, sleigh.beta) + gamma * complex(
+            vortices.boundary.coefficients[1])  # alpha + i beta = -kappa a0
+        sleigh = dataclasses.replace(sleigh, kappa=kappa, alpha=alpha_beta.real,
+                                     beta=alpha_beta.imag)  # fmt: skip
+        state = State(xi[0], xi[1], *pose, v2=0.0 if fin else xi[2])
+        strengths.append(gamma)
+        kappas.append(kappa)
+        size = abs(scale * complex(xi[1], xi[2])) + scale**2 * abs(xi[0])
+        residuals.append(abs(after) / size)
+        t = stop
+    return Shedding(segments, np.array(strengths), np.array(kappas), np.array(residuals),
+                    vortices)  # fmt: skip
