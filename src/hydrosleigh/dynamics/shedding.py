@@ -27,12 +27,14 @@ class Shedding:
     per interval, with ``1, 2, ...`` more vortices than the start), the released
     ``strengths``, the body's circulation ``kappa`` after each release, and
     ``kutta_residual``: ``|W'(sigma_te)|`` after each release relative to the rigid motion's
-    ``|c| |v1 + i v2| + |c|^2 |omega|``."""
+    ``|c| |v1 + i v2| + |c|^2 |omega|``, ``kutta_before`` the same just before it (what one
+    interval lets grow), and the final ``vortices``."""
 
     segments: list
     strengths: np.ndarray
     kappa: np.ndarray
     kutta_residual: np.ndarray
+    kutta_before: np.ndarray
     vortices: PointVortices
 
 
@@ -130,7 +132,7 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
     unit = np.array([-unit_k, -unit_p.real, -unit_p.imag])  # d mu / d Gamma
     if fin:
         unit[2] -= (Iinv[2] @ unit) / Iinv[2, 2]  # the fin's impulse keeps v2 = 0
-    segments, strengths, kappas, residuals = [], [], [], []
+    segments, strengths, kappas, residuals, before = [], [], [], [], []
     t, zeta = t0, vortices.circle_plane(state.pose)
     while t < t1 - 1e-12 * max(1.0, abs(t1)):
         stop = min(t + interval, t1)
@@ -146,6 +148,8 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
         vortices = dataclasses.replace(vortices, positions=now)
         zeta = vortices.circle_plane(pose, seeds=zeta)
         kappa = float(sleigh.kappa)
+        size = abs(scale * complex(xi[1], xi[2])) + scale**2 * abs(xi[0])
+        before.append(abs(edge_velocity(sigma, xi, kappa, vortices, zeta)) / size)
         f0, f1 = (1j * sigma * edge_velocity(
             sigma, Iinv @ (mu + g * unit), kappa - g, vortices, np.r_[zeta, born],
             np.r_[vortices.strengths, g]) for g in (0.0, 1.0))  # fmt: skip  # real on the circle
@@ -167,8 +171,7 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
         state = State(xi[0], xi[1], *pose, v2=0.0 if fin else xi[2])
         strengths.append(gamma)
         kappas.append(kappa)
-        size = abs(scale * complex(xi[1], xi[2])) + scale**2 * abs(xi[0])
         residuals.append(abs(after) / size)
         t = stop
     return Shedding(segments, np.array(strengths), np.array(kappas), np.array(residuals),
-                    vortices)  # fmt: skip
+                    np.array(before), vortices)  # fmt: skip
