@@ -137,3 +137,25 @@ def test_animate_draws_the_vortices(tmp_path):
     for colour in vortex_style([1.3, -0.8])[0]:
         near = np.abs(pixels - 255 * np.asarray(colour[:3])).max(axis=1) < 12
         assert np.count_nonzero(near) > 5
+
+
+def test_simulate_draws_streamlines_on_request(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text(CONFIG.replace("t_final = 10.0", "t_final = 2.0"))
+    plain = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "a")])
+    lines = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "b"),
+                                "--streamlines", "2"])  # fmt: skip
+    assert plain.exit_code == 0 and lines.exit_code == 0, lines.output
+    from PIL import Image
+
+    def pixels(folder):
+        with Image.open(tmp_path / folder / "trajectory.png") as png:
+            return np.asarray(png.convert("RGB"), dtype=int)
+
+    assert pixels("a").shape != pixels("b").shape or np.any(pixels("a") != pixels("b"))
+    no_vortex = CONFIG.split("[[vortex]]")[0]
+    path.write_text(no_vortex)
+    refused = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "c"),
+                                  "--streamlines", "2"])  # fmt: skip
+    assert refused.exit_code == 2 and "--streamlines needs [[vortex]]" in refused.stderr
+    assert not (tmp_path / "c").exists()

@@ -9,7 +9,7 @@ from hydrosleigh import Sleigh, simulate
 from hydrosleigh.dynamics import PointVortices
 from hydrosleigh.model import Body
 from hydrosleigh.plotting import plot_vortices, trajectory_figure
-from hydrosleigh.shapes import Ellipse
+from hydrosleigh.shapes import Ellipse, JoukowskiFoil
 
 BODY = Body.from_mass(Ellipse(1.5, 0.8), density=1.0, contact=(0.3, 0.1), angle=0.2)
 
@@ -70,3 +70,23 @@ def test_the_animation_draws_each_vortex_and_its_path(run, tmp_path):
     anim.save(tmp_path / "a.gif", writer=PillowWriter(fps=4))
     with pytest.raises(ValueError, match="2 paths"):
         trajectory_animation(tr, None, 2, PointVortices.around(BODY, [[3.0, 1.0]], [1.0]))
+
+
+@pytest.mark.parametrize("shape", [Ellipse(1.5, 0.8), JoukowskiFoil(complex(-0.1, 0.05))])
+def test_the_boundary_is_a_streamline_of_the_relative_flow(shape):
+    body = Body.from_mass(shape, density=1.0, contact=(0.3, 0.1), angle=0.2)
+    v = PointVortices.around(body, [[3.0, 1.0], [-2.0, 2.5]], [1.3, -0.8])
+    zv = v.circle_plane((0.0, 0.0, 0.0))
+    circle = np.exp(1j * np.linspace(0.0, 2.0 * np.pi, 400))
+    on = v.stream_function(circle, (0.3, 0.8, 0.2), 0.7, zv)
+    off = v.stream_function(1.5 * circle, (0.3, 0.8, 0.2), 0.7, zv)
+    assert np.ptp(on) < 1e-12 and np.ptp(off) > 0.1
+
+
+def test_the_figure_draws_streamlines_at_the_chosen_times(run):
+    tr, v = run
+    fig = trajectory_figure(tr, BODY, v, streamlines=[0.0, 2.5, 5.0])
+    sets = [c for c in fig.axes[0].collections if c.get_gid() == "streamlines"]
+    assert len(sets) == 3 and all(len(c.get_paths()) > 0 for c in sets)
+    assert not [c for c in trajectory_figure(tr, BODY, v).axes[0].collections
+                if c.get_gid() == "streamlines"]  # fmt: skip

@@ -99,6 +99,15 @@ def simulate(
         Method, typer.Option(help="A scipy solve_ivp method, or 'exact' (the closed form).")
     ] = Method.DOP853,
     netcdf: Annotated[bool, typer.Option("--netcdf", help="Also write trajectory.nc.")] = False,
+    streamlines: Annotated[
+        int,
+        typer.Option(
+            min=0,
+            max=10,
+            help="Draw the flow's streamlines around the body at this many instants in "
+            "trajectory.png (needs [[vortex]] entries).",
+        ),
+    ] = 0,
     max_steps: Annotated[
         int, typer.Option(min=1, help="Work budget: the most solver steps a run may take.")
     ] = DEFAULT_MAX_STEPS,
@@ -119,6 +128,8 @@ def simulate(
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)
+        if streamlines and cfg.vortices is None:
+            raise ValueError("--streamlines needs [[vortex]] entries in the configuration")
         with output_folder(out, overwrite=overwrite, replaceable=OUTPUT_FILES) as folder:
             with progress_bar(progress) as report:
                 trajectory = cfg.simulate(
@@ -130,7 +141,9 @@ def simulate(
                 write_csv(folder / "vortices.csv", vortex_columns(trajectory))
             from hydrosleigh.plotting import trajectory_figure
 
-            figure = trajectory_figure(trajectory, cfg.body, cfg.vortices)
+            t0, t1 = float(trajectory.t[0]), float(trajectory.t[-1])
+            instants = [t0 + (t1 - t0) * k / max(streamlines - 1, 1) for k in range(streamlines)]
+            figure = trajectory_figure(trajectory, cfg.body, cfg.vortices, instants)
             write_png(folder / "trajectory.png", figure)
             if netcdf:
                 write_netcdf(folder / "trajectory.nc", trajectory.to_xarray())

@@ -138,6 +138,24 @@ class PointVortices:
                 raise ValueError(f"positions: vortex {k} at {[px, py]} is {where}")
         return zeta
 
+    def stream_function(self, zeta, xi, kappa: float, vortex_zeta) -> np.ndarray:
+        """The stream function of the flow seen from the body, at circle-plane points
+        ``zeta``: ``Im W - Im(conj(V) F) + omega |F|^2 / 2`` for the body's velocity ``xi =
+        (omega, v1, v2)``, circulation ``kappa`` and these vortices at ``vortex_zeta``
+        (``W`` of "The flow" in ``docs/vortices.md``); constant on the boundary."""
+        zeta = np.asarray(zeta, dtype=complex)
+        b, h = self.boundary.coefficients, self._h
+        omega, vel = float(xi[0]), complex(xi[1], xi[2])
+        f = self.boundary(zeta)
+        s = sum(h[m - 1] * zeta ** (-float(m)) for m in range(1, h.size + 1))
+        w = -vel * np.conj(b[0]) / zeta + np.conj(vel) * (f - b[0] * zeta - b[1]) - 1j * omega * s
+        psi = w.imag - (np.conj(vel) * f).imag + 0.5 * omega * np.abs(f) ** 2
+        psi -= kappa * np.log(np.abs(zeta)) / (2.0 * math.pi)
+        for g, zk in zip(self.strengths, np.asarray(vortex_zeta, dtype=complex), strict=True):
+            psi -= g * (np.log(np.abs(zeta - zk)) - np.log(np.abs(zeta - 1.0 / np.conj(zk)))
+                        + np.log(np.abs(zeta))) / (2.0 * math.pi)  # fmt: skip
+        return psi
+
     def arguments(self, sleigh, fin: bool) -> tuple:
         """The compiled terms' parameters ``(Iinv, rho, kappa, alpha, beta, gam, b, h, fin)``."""
         Iinv, rho, kappa, alpha, beta = sleigh.full_args

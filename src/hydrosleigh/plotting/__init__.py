@@ -3,11 +3,12 @@
 from hydrosleigh.plotting.trajectory import (
     outline_indices,
     plot_path,
+    plot_streamlines,
     plot_velocities,
     plot_vortices,
     trajectory_figure,
     vortex_style,
 )
 
-__all__ = ["outline_indices", "plot_path", "plot_velocities", "plot_vortices", "trajectory_figure",
-           "vortex_style"]
+__all__ = ["outline_indices", "plot_path", "plot_streamlines", "plot_velocities", "plot_vortices",
+           "trajectory_figure", "vortex_style"]

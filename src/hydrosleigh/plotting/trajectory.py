@@ -24,6 +24,7 @@ __all__ = [
     "check_drawable",
     "outline_indices",
     "plot_path",
+    "plot_streamlines",
     "plot_velocities",
     "plot_vortices",
     "trajectory_figure",
@@ -168,10 +169,40 @@ def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
     return ax
 
 
+def plot_streamlines(trajectory: Trajectory, vortices: PointVortices, times,
+                     ax: Axes | None = None, levels: int = 16) -> Axes:  # fmt: skip
+    """Streamlines of the flow seen from the body (:meth:`PointVortices.stream_function`)
+    around it at the samples of ``trajectory`` nearest to ``times``, in the space frame, out
+    to three times the body's size; each contour set has ``gid="streamlines"``."""
+    import dataclasses
+
+    check_drawable(trajectory, vortices)
+    ax = axes_or_current(ax)
+    kappa = float(trajectory.sleigh.kappa or 0.0)
+    radius, angle = np.meshgrid(1.0 + np.geomspace(1e-3, 2.0, 60), np.linspace(0, 2 * np.pi, 181))
+    zeta = radius * np.exp(1j * angle)
+    size = abs(vortices.boundary.coefficients[0])
+    for t in np.atleast_1d(check.times("times", times)):
+        k = int(np.argmin(np.abs(trajectory.t - t)))
+        pose = (trajectory.theta[k], trajectory.x[k], trajectory.y[k])
+        now = np.column_stack([trajectory.extra["vortex_x"][:, k],
+                               trajectory.extra["vortex_y"][:, k]])  # fmt: skip
+        at = dataclasses.replace(vortices, positions=now)
+        xi = (trajectory.omega[k], trajectory.v1[k], trajectory.v2[k])
+        psi = at.stream_function(zeta, xi, kappa, at.circle_plane(pose))
+        z = complex(pose[1], pose[2]) + np.exp(1j * pose[0]) * at.boundary(zeta)
+        near = np.abs(at.boundary(zeta) - at.boundary.coefficients[1]) < 3.0 * size
+        psi = np.where(near, psi, np.nan)
+        ax.contour(z.real, z.imag, psi, levels=levels, colors="0.5", linewidths=0.4,
+                   alpha=0.7).set_gid("streamlines")  # fmt: skip
+    return ax
+
+
 def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
-                      vortices: PointVortices | None = None) -> Figure:  # fmt: skip
+                      vortices: PointVortices | None = None, streamlines=()) -> Figure:  # fmt: skip
     """A figure with :func:`plot_path` (left, with :func:`plot_vortices` when ``vortices``
-    are given) and :func:`plot_velocities` (right).
+    are given, and :func:`plot_streamlines` at the times ``streamlines``) and
+    :func:`plot_velocities` (right).
 
     The figure is not registered with pyplot: save it with ``fig.savefig``.
     """
@@ -181,5 +212,7 @@ def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
     if vortices is not None:
         plot_vortices(trajectory, vortices, ax=path_ax)
         path_ax.set_title("paths of the contact point and the vortices")
+        if len(streamlines):
+            plot_streamlines(trajectory, vortices, streamlines, ax=path_ax)
     plot_velocities(trajectory, ax=velocity_ax)
     return fig
