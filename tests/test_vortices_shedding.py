@@ -59,3 +59,9 @@ def test_a_body_without_a_sharp_edge_is_refused():
         shed(Sleigh.from_body(body), State(0.0, 1.0), (0.0, 1.0), v, 0.2)
     with pytest.raises(ValueError, match="interval"):
         shed(Sleigh.from_body(FOIL), State(0.0, 1.0), (0.0, 1.0), v, 0.0)
+
+
+def test_unknown_system_is_refused(sleigh):
+    v = PointVortices.around(FOIL, np.empty((0, 2)), [])
+    with pytest.raises(ValueError, match="system must be"):
+        shed(sleigh, State(0.0, 1.0), (0.0, 1.0), v, 0.2, system="reduced")

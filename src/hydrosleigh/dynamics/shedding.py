@@ -116,6 +116,8 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
 
     if not isinstance(vortices, PointVortices):
         raise TypeError(f"vortices must be PointVortices, got {type(vortices).__name__}")
+    if system not in ("constrained", "chaplygin-lamb"):
+        raise ValueError(f"system must be 'constrained' or 'chaplygin-lamb', got {system!r}")
     interval = check.positive("interval", interval)
     offset = check.positive("offset", offset)
     t0, t1 = (check.real("t_span", t) for t in t_span)
