@@ -21,11 +21,14 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DRAWABLE",
+    "check_drawable",
     "outline_indices",
     "plot_path",
+    "plot_streamlines",
     "plot_velocities",
     "plot_vortices",
     "trajectory_figure",
+    "vortex_style",
 ]
 
 
@@ -115,27 +118,43 @@ def plot_vortices(trajectory: Trajectory, vortices: PointVortices,
     in the colour of its strength (``coolwarm``: counter-clockwise red, clockwise blue), its
     width and its end marker sized by ``|strength|``; the start is a hollow circle. Every
     artist has ``gid="vortex"``."""
-    from matplotlib import colormaps
-    from matplotlib.colors import Normalize
+    check_drawable(trajectory, vortices)
+    x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
+    gam = np.asarray(vortices.strengths, dtype=float)
+    ax = axes_or_current(ax)
+    colour, width, marker = vortex_style(gam)
+    for k in range(gam.size):
+        ax.plot(x[k], y[k], color=colour[k], lw=width[k], alpha=0.8, gid="vortex")
+        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=marker[k], gid="vortex")
+        ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=marker[k], gid="vortex")
+    return ax
 
+
+def check_drawable(trajectory: Trajectory, vortices: PointVortices) -> None:
+    """A ``ValueError`` unless ``trajectory`` carries the finite, drawable paths of
+    ``vortices``."""
     if "vortex_x" not in trajectory.extra:
         raise ValueError("the trajectory has no vortices: simulate(..., vortices=...)")
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
-    gam = np.asarray(vortices.strengths, dtype=float)
-    if gam.size != x.shape[0]:
-        raise ValueError(f"vortices has {gam.size} strengths for {x.shape[0]} paths")
+    count = np.asarray(vortices.strengths).size
+    if count != x.shape[0]:
+        raise ValueError(f"vortices has {count} strengths for {x.shape[0]} paths")
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))) or max(
         np.abs(x).max(initial=0.0), np.abs(y).max(initial=0.0)) > DRAWABLE:  # fmt: skip
         raise ValueError(f"cannot draw the vortices: a path goes beyond {DRAWABLE:g}")
-    ax = axes_or_current(ax)
+
+
+def vortex_style(strengths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(colours, line widths, marker sizes)`` of vortices of these ``strengths``: the colour
+    of the strength in ``coolwarm`` (counter-clockwise red, clockwise blue, symmetric about
+    zero), width and marker growing with ``|strength|``."""
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize
+
+    gam = np.asarray(strengths, dtype=float)
     top = float(np.abs(gam).max(initial=0.0)) or 1.0
-    colour = colormaps["coolwarm"](Normalize(-top, top)(gam))
-    for k in range(gam.size):
-        size = abs(gam[k]) / top
-        ax.plot(x[k], y[k], color=colour[k], lw=0.5 + 1.5 * size, alpha=0.8, gid="vortex")
-        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=3 + 5 * size, gid="vortex")
-        ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=3 + 5 * size, gid="vortex")
-    return ax
+    size = np.abs(gam) / top
+    return colormaps["coolwarm"](Normalize(-top, top)(gam)), 0.5 + 1.5 * size, 3.0 + 5.0 * size
 
 
 def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
@@ -150,10 +169,40 @@ def plot_velocities(trajectory: Trajectory, ax: Axes | None = None) -> Axes:
     return ax
 
 
+def plot_streamlines(trajectory: Trajectory, vortices: PointVortices, times,
+                     ax: Axes | None = None, levels: int = 16) -> Axes:  # fmt: skip
+    """Streamlines of the flow seen from the body (:meth:`PointVortices.stream_function`)
+    around it at the samples of ``trajectory`` nearest to ``times``, in the space frame, out
+    to three times the body's size; each contour set has ``gid="streamlines"``."""
+    import dataclasses
+
+    check_drawable(trajectory, vortices)
+    ax = axes_or_current(ax)
+    kappa = float(trajectory.sleigh.kappa or 0.0)
+    radius, angle = np.meshgrid(1.0 + np.geomspace(1e-3, 2.0, 60), np.linspace(0, 2 * np.pi, 181))
+    zeta = radius * np.exp(1j * angle)
+    size = abs(vortices.boundary.coefficients[0])
+    for t in np.atleast_1d(check.times("times", times)):
+        k = int(np.argmin(np.abs(trajectory.t - t)))
+        pose = (trajectory.theta[k], trajectory.x[k], trajectory.y[k])
+        now = np.column_stack([trajectory.extra["vortex_x"][:, k],
+                               trajectory.extra["vortex_y"][:, k]])  # fmt: skip
+        at = dataclasses.replace(vortices, positions=now)
+        xi = (trajectory.omega[k], trajectory.v1[k], trajectory.v2[k])
+        psi = at.stream_function(zeta, xi, kappa, at.circle_plane(pose))
+        z = complex(pose[1], pose[2]) + np.exp(1j * pose[0]) * at.boundary(zeta)
+        near = np.abs(at.boundary(zeta) - at.boundary.coefficients[1]) < 3.0 * size
+        psi = np.where(near, psi, np.nan)
+        ax.contour(z.real, z.imag, psi, levels=levels, colors="0.5", linewidths=0.4,
+                   alpha=0.7).set_gid("streamlines")  # fmt: skip
+    return ax
+
+
 def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
-                      vortices: PointVortices | None = None) -> Figure:  # fmt: skip
+                      vortices: PointVortices | None = None, streamlines=()) -> Figure:  # fmt: skip
     """A figure with :func:`plot_path` (left, with :func:`plot_vortices` when ``vortices``
-    are given) and :func:`plot_velocities` (right).
+    are given, and :func:`plot_streamlines` at the times ``streamlines``) and
+    :func:`plot_velocities` (right).
 
     The figure is not registered with pyplot: save it with ``fig.savefig``.
     """
@@ -163,5 +212,7 @@ def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
     if vortices is not None:
         plot_vortices(trajectory, vortices, ax=path_ax)
         path_ax.set_title("paths of the contact point and the vortices")
+        if len(streamlines):
+            plot_streamlines(trajectory, vortices, streamlines, ax=path_ax)
     plot_velocities(trajectory, ax=velocity_ax)
     return fig
