@@ -35,12 +35,17 @@ def state_of(sleigh, vortices, velocity, pose=(0.0, 0.0, 0.0)) -> np.ndarray:
     return np.concatenate([mu, pose, np.column_stack([zeta.real, zeta.imag]).ravel()])
 
 
+FOIL = Body.from_mass(JoukowskiFoil(complex(-0.1, 0.05)), density=1.0, contact=(0.2, 0.0),
+                     angle=0.1)  # fmt: skip
+
+
+@pytest.mark.parametrize("body", [ELLIPSE, FOIL], ids=["ellipse", "foil"])
 @pytest.mark.parametrize("system", ["constrained", "chaplygin-lamb"])
-def test_no_vortices_is_the_sleigh(system):
+def test_no_vortices_is_the_sleigh(system, body):
     """N = 0: the same trajectory as the library's equations, to 1e-11."""
-    s = Sleigh.from_body(ELLIPSE, kappa=0.7)
+    s = Sleigh.from_body(body, kappa=0.7)
     t = np.linspace(0.0, 30.0, 301)
-    none = PointVortices.around(ELLIPSE, np.empty((0, 2)), [])
+    none = PointVortices.around(body, np.empty((0, 2)), [])
     a = simulate(s, START[system], (0.0, 30.0), system=system, t_eval=t, **TIGHT)
     b = simulate(s, START[system], (0.0, 30.0), system=system, t_eval=t, vortices=none, **TIGHT)
     for name in ("omega", "v1", "v2", "theta", "x", "y"):
@@ -131,8 +136,7 @@ def test_the_ellipse_by_its_closed_form_and_by_the_general_map_moves_alike():
 def test_conservation_around_a_foil():
     """A Joukowski foil (its map a Laurent series of hundreds of terms) with an off-centre
     fin, circulation and a vortex, without the fin: energy and impulses conserved."""
-    body = Body.from_mass(JoukowskiFoil(complex(-0.1, 0.05)), density=1.0, contact=(0.2, 0.0),
-                          angle=0.1)  # fmt: skip
+    body = FOIL
     v = PointVortices.around(body, [[2.5, 1.0]], [1.0])
     assert v.boundary.coefficients.size > 100
     tr = simulate(Sleigh.from_body(body, kappa=0.3), State(0.2, 0.5, 0.0, 0.0, 0.0, v2=0.1),
