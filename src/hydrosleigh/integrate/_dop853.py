@@ -14,6 +14,14 @@ The system is told by the parameter tuple ``p`` of plain floats:
 * 22 floats ``(Iinv (9, row-major), I (9), rho, kappa, alpha, beta)``: the constrained system
   (E:Constrained_2D_circulation) on the impulses with the reconstruction, state
   ``(k, p1, p2, theta, x, y)``.
+* 11 floats ``(J, M, L1, L2, Z, rho_alpha, c_omega, c_v, c_omega2, c_v2, c_rotor)``: the
+  actuated reduced system (:func:`hydrosleigh.dynamics.actuation.actuated_rhs`, a periodic
+  rotor law of time) with the actuator's work, the dissipated energy, ``int v1 dt`` and the
+  variational equations of ``(omega, v1)``, state ``(omega, v1, theta, x, y, W, Q, int v1,
+  Phi (4, row-major))``. Each trajectory has its own law: the row ``q`` of
+  :data:`LAW_PARAMETERS` floats (:data:`LAW_CODES`).
+
+The passive systems have no law (``q`` of length 0).
 
 Every kernel is compiled once per system, so its loops have fixed lengths.
 
@@ -32,8 +40,14 @@ from numba.core import cgutils
 from numba.extending import intrinsic, overload
 from scipy.integrate._ivp import dop853_coefficients as _coef
 
-REDUCED_PARAMETERS, CONSTRAINED_PARAMETERS = 6, 22
-"""Lengths of the parameter tuples ``p`` of the two systems."""
+REDUCED_PARAMETERS, CONSTRAINED_PARAMETERS, ACTUATED_PARAMETERS = 6, 22, 11
+"""Lengths of the parameter tuples ``p`` of the systems."""
+ACTUATED_SIZE = 12
+"""Size of the actuated system's state (and rows)."""
+LAW_CODES = {"none": 0, "sine": 1, "square": 2}
+LAW_PARAMETERS = ("law", "rotor_inertia", "thrust", "amplitude", "omega", "skew", "sharpness")
+"""A trajectory's law ``q``: the code, ``J_r``, ``F``, the amplitude (``a / tanh k`` for the
+square law), ``2 pi f``, the sine's skew and the square's sharpness ``k``."""
 SUCCESS, STEP_UNDERFLOW, NON_FINITE, STEP_LIMIT = 0, 1, 2, 3
 """Status codes of one trajectory."""
 
@@ -55,7 +69,8 @@ def _sparse_rows(matrix: np.ndarray):
     return ptr, idx, np.concatenate([r[i] for r, i in zip(matrix, rows, strict=True)])
 
 
-_A_PTR, _A_IDX, _A_VAL = _sparse_rows(_coef.A)  # no C: the systems are autonomous
+_A_PTR, _A_IDX, _A_VAL = _sparse_rows(_coef.A)
+_C = _coef.C.copy()  # the stages' times t + C h (scipy's C, then C_EXTRA)
 _B_IDX = np.flatnonzero(_coef.B).astype(np.int64)
 _B_VAL = _coef.B[_B_IDX].copy()
 _E_IDX = np.flatnonzero(_coef.E5 != 0.0).astype(np.int64)  # E3 has the same nonzero pattern
@@ -97,7 +112,7 @@ def _sincos(typingctx, x):
     return signature, codegen
 
 
-def _reduced(p, y, out, r):
+def _reduced(p, q, t, y, out, r):
     """(E:Working_Hydro_Sleigh_Equations) with reconstruction, as ``dynamics.reduced_rhs``."""
     J, M, L1, L2, Z, rho_alpha = p
     omega, v1 = y[0], y[1]
@@ -110,7 +125,7 @@ def _reduced(p, y, out, r):
     out[r, 4] = v1 * sin
 
 
-def _constrained(p, y, out, r):
+def _constrained(p, q, t, y, out, r):
     """(E:Constrained_2D_circulation) on the impulses, as ``dynamics.constrained_rhs``."""
     rho, kappa, alpha, beta = p[18], p[19], p[20], p[21]
     k, p1, p2 = y[0], y[1], y[2]
@@ -130,8 +145,69 @@ def _constrained(p, y, out, r):
     out[r, 5] = v1 * s + v2 * c
 
 
+@_jit
+def _rotor(q, t):
+    """``(phi', phi'')`` of the law ``q`` at ``t``, as ``Actuation.time_law``."""
+    a, w = q[3], q[4]
+    if q[0] == 0.0:
+        return 0.0, 0.0
+    sin, cos = _sincos(w * t)
+    if q[0] == 2.0:  # square: a / tanh(k) tanh(k sin)
+        k = q[6]
+        u = k * sin
+        sech2 = 1.0 / math.cosh(u) ** 2
+        return a * k * w * cos * sech2, a * k * w * w * sech2 * (-sin - 2.0 * k * cos * cos
+                                                                  * math.tanh(u))  # fmt: skip
+    k = q[5]
+    if k == 0.0:
+        return a * w * cos, -a * w * w * sin
+    return (a * w * (cos - 4.0 * k * sin * cos),
+            -a * w * w * (sin + 4.0 * k * (1.0 - 2.0 * sin * sin)))  # fmt: skip
+
+
+def _actuated(p, q, t, y, out, r):
+    """``actuated_rhs`` for a periodic law of time, the work, ``int v1`` and ``Phi' = A Phi``
+    (``A``: ``actuated_jacobian``)."""
+    J, M, L1, L2, Z, rho_alpha, c_omega, c_v, c_omega2, c_v2, c_rotor = p
+    jr, thrust = q[1], q[2]
+    omega, v1 = y[0], y[1]
+    rate, acc = _rotor(q, t)
+    s = L1 * omega + Z * v1 + rho_alpha
+    c1 = c_omega + c_omega2 * abs(omega)
+    c2 = c_v + c_v2 * abs(v1)
+    torque, force = -c1 * omega, -c2 * v1
+    r1 = torque - jr * acc - v1 * s
+    r2 = force + thrust + omega * s
+    D = J * M - L2 * L2
+    d_omega = (M * r1 + L2 * r2) / D
+    d_v1 = (L2 * r1 + J * r2) / D
+    out[r, 0] = d_omega
+    out[r, 1] = d_v1
+    out[r, 2] = omega
+    sin, cos = _sincos(y[2])
+    out[r, 3] = v1 * cos
+    out[r, 4] = v1 * sin
+    out[r, 5] = (jr * (d_omega + acc) + c_rotor * rate) * rate + thrust * v1
+    out[r, 6] = c_rotor * rate * rate - (torque * omega + force * v1)
+    out[r, 7] = v1
+    a10, a11 = -v1 * L1 - (c1 + c_omega2 * abs(omega)), -s - v1 * Z
+    a20, a21 = s + omega * L1, omega * Z - (c2 + c_v2 * abs(v1))
+    m00, m01 = (M * a10 + L2 * a20) / D, (M * a11 + L2 * a21) / D
+    m10, m11 = (L2 * a10 + J * a20) / D, (L2 * a11 + J * a21) / D
+    for j in range(2):
+        out[r, 8 + j] = m00 * y[8 + j] + m01 * y[10 + j]
+        out[r, 10 + j] = m10 * y[8 + j] + m11 * y[10 + j]
+
+
 def _reduced_from_rows(p, row, y):
     y[:] = row
+
+
+def _actuated_from_rows(p, row, y):
+    """The row, no work yet, ``Phi = I``."""
+    y[:5] = row[:5]
+    y[5:] = 0.0
+    y[8] = y[11] = 1.0
 
 
 def _constrained_from_rows(p, row, y):
@@ -157,6 +233,7 @@ def _constrained_to_rows(p, y, row):
 _KERNELS = {  # parameter count: (state size, vector field, rows -> state, state -> rows)
     REDUCED_PARAMETERS: (5, _reduced, _reduced_from_rows, _reduced_to_rows),
     CONSTRAINED_PARAMETERS: (6, _constrained, _constrained_from_rows, _constrained_to_rows),
+    ACTUATED_PARAMETERS: (ACTUATED_SIZE, _actuated, _actuated_from_rows, _reduced_to_rows),
 }
 
 
@@ -171,8 +248,8 @@ def _size(p):
     """Size of the solver's state for the parameters ``p``."""
 
 
-def _rhs(p, y, out, r):
-    """The vector field at ``y``, written to ``out[r]``."""
+def _rhs(p, q, t, y, out, r):
+    """The vector field at ``(t, y)`` (law ``q``), written to ``out[r]``."""
 
 
 def _from_rows(p, row, y):
@@ -190,7 +267,7 @@ def _size_of(p):
 
 
 @overload(_rhs, inline="always", jit_options=_OPTIONS)
-def _rhs_of(p, y, out, r):
+def _rhs_of(p, q, t, y, out, r):
     return _kernel(p, 1)
 
 
@@ -223,21 +300,22 @@ def _all_finite(x):
 
 
 @_inline
-def _stage(p, K, s, y, h, tmp):
-    """``K[s] = f(y + h sum_j A[s, j] K[j])``, the sum over the tableau's nonzeros in order."""
+def _stage(p, q, t, K, s, y, h, tmp):
+    """``K[s] = f(t + C[s] h, y + h sum_j A[s, j] K[j])``, the sum over the tableau's nonzeros
+    in order."""
     n = y.size
     tmp[:] = 0.0
-    for q in range(_A_PTR[s], _A_PTR[s + 1]):
-        k, a = _A_IDX[q], _A_VAL[q]
+    for m in range(_A_PTR[s], _A_PTR[s + 1]):
+        k, a = _A_IDX[m], _A_VAL[m]
         for j in range(n):
             tmp[j] += K[k, j] * a
     for j in range(n):
         tmp[j] = y[j] + tmp[j] * h
-    _rhs(p, tmp, K, s)
+    _rhs(p, q, t + _C[s] * h, tmp, K, s)
 
 
 @_jit
-def _initial_step(p, t_bound, y0, K, rtol, atol, tmp):
+def _initial_step(p, q, t_bound, y0, K, rtol, atol, tmp):
     """``scipy.integrate._ivp.common.select_initial_step`` (forward, ``max_step = inf``).
 
     ``K[0]`` holds ``f(y0)``; ``K[1]`` is overwritten.
@@ -254,7 +332,7 @@ def _initial_step(p, t_bound, y0, K, rtol, atol, tmp):
         h0 = t_bound
     for j in range(n):
         tmp[j] = y0[j] + h0 * 1.0 * f0[j]
-    _rhs(p, tmp, K, 1)
+    _rhs(p, q, h0 * 1.0, tmp, K, 1)
     for j in range(n):
         tmp[j] = K[1, j] - f0[j]
     d2 = _rms(tmp, scale) / h0
@@ -296,10 +374,10 @@ def _error_norm(K, h, y, y_new, rtol, atol):
 
 
 @_jit
-def _dense(p, K, h, y_old, y, F, tmp):
+def _dense(p, q, t_old, K, h, y_old, y, F, tmp):
     """The coefficients ``F`` of scipy's ``Dop853DenseOutput`` on the step just taken."""
     for s in range(_STAGES + 1, _EXTENDED):
-        _stage(p, K, s, y_old, h, tmp)
+        _stage(p, q, t_old, K, s, y_old, h, tmp)
     for j in range(y.size):
         delta = y[j] - y_old[j]
         F[0, j] = delta
@@ -325,11 +403,12 @@ def _interpolate(F, t_old, h, y_old, t, out):
 
 
 @_jit
-def solve(p, row0, t_bound, rtol, atol, t_eval, max_steps, out):
+def solve(p, q, row0, t_bound, rtol, atol, t_eval, max_steps, out):
     """Integrate one trajectory on ``[0, t_bound]``; rows at ``t_eval`` or at the end.
 
-    ``p`` is the parameter tuple of one of the systems. ``out`` has shape
-    ``(len(t_eval), 5)``, or ``(1, 5)`` when ``t_eval`` is empty (the final state). After
+    ``p`` is the parameter tuple of one of the systems, ``q`` the trajectory's law. ``out``
+    has shape ``(len(t_eval), w)``, or ``(1, w)`` when ``t_eval`` is empty (the final state),
+    ``w`` 5 (12 for the actuated system). After
     ``max_steps`` accepted steps it gives up (scipy has no such limit: fast dynamics from
     huge states would run for ever).
     Returns ``(status, nfev, t)`` with ``t`` where it stopped.
@@ -339,12 +418,12 @@ def solve(p, row0, t_bound, rtol, atol, t_eval, max_steps, out):
     F = np.empty((_coef.INTERPOLATOR_POWER, n))
     y, y_new, tmp = np.empty(n), np.empty(n), np.empty(n)
     _from_rows(p, row0, y)
-    _rhs(p, y, K, 0)
+    _rhs(p, q, 0.0, y, K, 0)
     nfev = 1
     t = 0.0
     if not (_all_finite(y) and _all_finite(K[0])):
         return NON_FINITE, nfev, t
-    h_abs = _initial_step(p, t_bound, y, K, rtol, atol, tmp)
+    h_abs = _initial_step(p, q, t_bound, y, K, rtol, atol, tmp)
     nfev += 1
     n_eval = t_eval.size
     next_eval = 0
@@ -366,13 +445,13 @@ def solve(p, row0, t_bound, rtol, atol, t_eval, max_steps, out):
             h = t_new - t
             h_abs = abs(h)
             for s in range(1, _STAGES):
-                _stage(p, K, s, y, h, tmp)
+                _stage(p, q, t, K, s, y, h, tmp)
             for j in range(n):
                 acc = 0.0
-                for q in range(_B_IDX.size):
-                    acc += K[_B_IDX[q], j] * _B_VAL[q]
+                for m in range(_B_IDX.size):
+                    acc += K[_B_IDX[m], j] * _B_VAL[m]
                 y_new[j] = y[j] + h * acc
-            _rhs(p, y_new, K, _STAGES)
+            _rhs(p, q, t + h, y_new, K, _STAGES)
             nfev += _STAGES
             error_norm = _error_norm(K, h, y, y_new, rtol, atol)
             if error_norm < 1.0:
@@ -389,7 +468,7 @@ def solve(p, row0, t_bound, rtol, atol, t_eval, max_steps, out):
         if not (_all_finite(y_new) and _all_finite(K[_STAGES])):
             return NON_FINITE, nfev, t
         if next_eval < n_eval and t_eval[next_eval] <= t_new:
-            _dense(p, K, h, y, y_new, F, tmp)
+            _dense(p, q, t, K, h, y, y_new, F, tmp)
             nfev += _EXTENDED - _STAGES - 1
             while next_eval < n_eval and t_eval[next_eval] <= t_new:
                 _interpolate(F, t, h, y, t_eval[next_eval], tmp)
@@ -406,9 +485,11 @@ def solve(p, row0, t_bound, rtol, atol, t_eval, max_steps, out):
 
 
 @numba.njit(**_OPTIONS, parallel=True)
-def solve_many(p, rows0, t_bound, rtol, atol, t_eval, max_steps, out, status, nfev, t_stop):
-    """:func:`solve` for every row of ``rows0`` in parallel (``prange``)."""
+def solve_many(p, laws, rows0, t_bound, rtol, atol, t_eval, max_steps, out, status, nfev,
+               t_stop):  # fmt: skip
+    """:func:`solve` for every row of ``rows0`` (law ``laws[i]``, interval ``[0, t_bound[i]]``)
+    in parallel (``prange``)."""
     for i in numba.prange(rows0.shape[0]):
         status[i], nfev[i], t_stop[i] = solve(
-            p, rows0[i], t_bound, rtol, atol, t_eval, max_steps, out[i]
+            p, laws[i], rows0[i], t_bound[i], rtol, atol, t_eval, max_steps, out[i]
         )

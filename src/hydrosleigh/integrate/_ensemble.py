@@ -7,6 +7,7 @@ that the work memory stays bounded whatever the number of states.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -66,6 +67,8 @@ def ensemble(
     system: str = "reduced",
     max_steps: int = 10_000_000,
     max_values: int = MAX_VALUES,
+    actuation=None,
+    drag=None,
 ) -> np.ndarray:
     """Integrate many initial states of the sleigh over ``[0, t_final]``.
 
@@ -98,11 +101,18 @@ def ensemble(
     max_values
         The memory budget: the most numbers the result may hold (8 bytes each); a larger
         result is refused before any memory is taken.
+    actuation, drag
+        The actuated reduced system (``system="reduced"``), as in
+        ``simulate(actuation=..., drag=...)``: an :class:`~hydrosleigh.Actuation` with a law
+        ``"none"``, ``"sine"`` or ``"square"`` (no moving mass), or a sequence of them, one
+        per state; a :class:`~hydrosleigh.Drag`. Its steps are not quite scipy's (the state
+        holds the variational equations too), its results agree to the tolerance.
 
     Returns
     -------
     numpy.ndarray
-        ``(n, 5)`` final states, or ``(n, len(t_eval), 5)`` states at ``t_eval``.
+        ``(n, 5)`` final states, or ``(n, len(t_eval), 5)`` states at ``t_eval``; with
+        ``actuation``, 7 columns: the actuator's work and the dissipated energy follow.
 
     Raises
     ------
@@ -120,7 +130,7 @@ def ensemble(
     """
     run = _integrate(
         sleigh, y0, t_final, rtol=rtol, atol=atol, t_eval=t_eval, system=system,
-        max_steps=max_steps, max_values=max_values,
+        max_steps=max_steps, max_values=max_values, actuation=actuation, drag=drag,
     )  # fmt: skip
     failed = np.flatnonzero(run.status)
     if failed.size:
@@ -130,7 +140,7 @@ def ensemble(
             f"of y0, with {_FAILURES[int(run.status[first])]} at t={run.t_reached[first]}",
             run.states, run.status, run.t_reached,
         )  # fmt: skip
-    return run.states
+    return run.states if actuation is None else run.states[..., :7]
 
 
 class _Run(NamedTuple):
@@ -157,16 +167,27 @@ def check_result_size(states: int, times: int, max_values: int, hint: str) -> No
 
 
 def _integrate(
-    sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values=MAX_VALUES
+    sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values=MAX_VALUES,
+    actuation=None, drag=None, t_finals=None,
 ) -> _Run:
-    """Validate everything, then run the compiled kernel chunk by chunk."""
+    """Validate everything, then run the compiled kernel chunk by chunk; ``t_finals`` (one
+    per state, each <= ``t_final``) ends each trajectory at its own time. With
+    ``actuation``, the rows are the actuated system's 12 entries (:mod:`._dop853`)."""
     if not isinstance(sleigh, Sleigh):
         raise TypeError(f"sleigh must be a hydrosleigh.Sleigh, got {type(sleigh).__name__}")
     if not isinstance(system, str) or system not in ENSEMBLE_SYSTEMS:
         raise ValueError(f"system must be one of {ENSEMBLE_SYSTEMS}, got {system!r}")
-    params = _parameters(sleigh, system)
     states = _initial_states(y0)
+    n = states.shape[0]
+    if actuation is None and drag is None:
+        params, laws, width = _parameters(sleigh, system), np.empty((n, 0)), 5
+    else:
+        if system != "reduced":
+            raise ValueError(f"system must be 'reduced' with actuation or drag, got {system!r}")
+        params, laws = _actuated_parameters(sleigh, actuation, drag, n)
+        width = 12
     t_final = check.positive("t_final", t_final)
+    ends = np.full(n, t_final) if t_finals is None else t_finals
     rtol = check.positive("rtol", rtol)
     if not _RTOL_MIN <= rtol < 1.0:
         raise ValueError(f"rtol must lie in [{_RTOL_MIN:.3g}, 1) (100 eps, as scipy), got {rtol}")
@@ -182,8 +203,7 @@ def _integrate(
 
     from hydrosleigh.integrate import _dop853  # loads numba
 
-    n = states.shape[0]
-    out = np.empty((n, max(times.size, 1), 5))
+    out = np.empty((n, max(times.size, 1), width))
     status = np.empty(n, dtype=np.int64)
     nfev = np.empty(n, dtype=np.int64)
     t_reached = np.empty(n)
@@ -192,11 +212,11 @@ def _integrate(
         rows = np.ascontiguousarray(states[part, :5], dtype=float)
         with ONE_AT_A_TIME:
             _dop853.solve_many(
-                params, rows, t_final, rtol, atol, times, int(max_steps),
+                params, laws[part], rows, ends[part], rtol, atol, times, int(max_steps),
                 out[part], status[part], nfev[part], t_reached[part],
             )  # fmt: skip
     out[status != 0] = np.nan
-    return _Run(out if t_eval is not None else out.reshape(n, 5), status, nfev, t_reached)
+    return _Run(out if t_eval is not None else out.reshape(n, width), status, nfev, t_reached)
 
 
 def _parameters(sleigh: Sleigh, system: str) -> tuple[float, ...]:
@@ -206,6 +226,33 @@ def _parameters(sleigh: Sleigh, system: str) -> tuple[float, ...]:
     Iinv, rho, kappa, alpha, beta = sleigh.full_args
     values = [*Iinv.ravel(), *sleigh.tensor.ravel(), rho, kappa, alpha, beta]
     return tuple(float(v) for v in values)
+
+
+def _actuated_parameters(sleigh, actuation, drag, n: int):
+    """The actuated system's parameter tuple and the ``(n, 7)`` laws (one per state)."""
+    from hydrosleigh.dynamics.actuation import Actuation
+    from hydrosleigh.integrate._actuated import check_actuation
+    from hydrosleigh.integrate._dop853 import LAW_CODES
+
+    gaits = [actuation] * n if actuation is None or isinstance(actuation, Actuation) else (
+        list(actuation))  # fmt: skip
+    if len(gaits) != n:
+        raise ValueError(f"actuation must be one Actuation or one per state ({n}), got "
+                         f"{len(gaits)}")  # fmt: skip
+    laws = np.empty((n, 7))
+    for i, gait in enumerate(gaits):
+        gait, drag = check_actuation(sleigh, gait, drag)
+        if not isinstance(gait.law, str) or gait.law not in LAW_CODES or gait.moving_mass:
+            raise ValueError(f"actuation: the compiled solver takes the laws "
+                             f"{tuple(LAW_CODES)} without a moving mass, got law {gait.law!r}"
+                             f"{' with a moving mass' if gait.moving_mass else ''}")  # fmt: skip
+        a, w = gait.amplitude, 2.0 * math.pi * (gait.frequency or 0.0)
+        if gait.law == "square":
+            a = a / math.tanh(gait.sharpness)
+        laws[i] = (LAW_CODES[gait.law], gait.rotor_inertia, gait.thrust, a, w, gait.skew,
+                   gait.sharpness)  # fmt: skip
+    terms = (drag.c_omega, drag.c_v, drag.c_omega2, drag.c_v2, drag.c_rotor)
+    return tuple(float(v) for v in (*sleigh.reduced_args, *terms)), laws
 
 
 def _initial_states(y0) -> np.ndarray:
