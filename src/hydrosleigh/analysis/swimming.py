@@ -18,10 +18,12 @@ from hydrosleigh.integrate.trajectory import Trajectory
 from hydrosleigh.model.sleigh import Sleigh, as_sleigh
 
 __all__ = [
+    "SWEPT",
     "CycleNotFoundError",
     "LimitCycle",
     "energy_balance",
     "gait_at_power",
+    "gait_cycles",
     "gait_sweep",
     "limit_cycle",
     "pareto_front",
@@ -184,14 +186,19 @@ def limit_cycle(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, 
 
 
 def gait_sweep(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *,
-               amplitude=None, frequency=None, **options) -> dict[str, np.ndarray]:
+               amplitude=None, frequency=None, method: str = "auto",
+               **options) -> dict[str, np.ndarray]:  # fmt: skip
     """The limit cycles of the gaits ``amplitude x frequency`` (``actuation``'s other keys
-    as given), each from its neighbour's state (one period less to settle).
+    as given).
 
     Parameters
     ----------
     amplitude, frequency
         1-D arrays (default: ``actuation``'s value alone).
+    method
+        ``"compiled"``: every gait at once by :func:`gait_cycles` (laws ``sine`` and
+        ``square``, no moving mass); ``"scipy"``: :func:`limit_cycle` gait by gait, each from
+        its neighbour's state; ``"auto"``: the first where it applies.
     options
         Of :func:`limit_cycle` (``tol``, ``rtol``, ...).
 
@@ -200,29 +207,143 @@ def gait_sweep(sleigh: Sleigh, actuation: Actuation, drag: Drag | None = None, *
     dict
         ``amplitude``, ``frequency`` and arrays of shape ``(len(frequency), len(amplitude))``:
         ``mean_speed``, ``mean_v1``, ``mean_power``, ``cost_of_transport``,
-        ``mean_turning_rate`` and ``multiplier`` (the largest modulus).
+        ``mean_turning_rate``, ``heading_drift`` and ``multiplier`` (the largest modulus).
     """
     amps = np.atleast_1d(check.reals("amplitude", [actuation.amplitude] if amplitude is None
                                      else amplitude))  # fmt: skip
     freqs = np.atleast_1d(check.reals("frequency", [actuation.frequency] if frequency is None
                                       else frequency))  # fmt: skip
-    names = ("mean_speed", "mean_v1", "mean_power", "cost_of_transport", "mean_turning_rate",
-             "multiplier")
-    out = {name: np.empty((freqs.size, amps.size)) for name in names}
-    for i, f in enumerate(freqs):
-        guess = None
-        for j, a in enumerate(amps):
-            gait = dataclasses.replace(actuation, amplitude=float(a), frequency=float(f))
-            try:
-                settle = 2 if guess is None else 0
-                cycle = limit_cycle(sleigh, gait, drag, guess=guess, settle=settle, **options)
-            except CycleNotFoundError:  # the neighbour's state was too far: settle first
-                cycle = limit_cycle(sleigh, gait, drag, **options)
-            guess = cycle.state
-            for name in names[:-1]:
-                out[name][i, j] = getattr(cycle, name)
-            out["multiplier"][i, j] = np.max(np.abs(cycle.multipliers))
-    return {"amplitude": amps, "frequency": freqs, **out}
+    if method not in ("auto", "compiled", "scipy"):
+        raise ValueError(f"method must be 'auto', 'compiled' or 'scipy', got {method!r}")
+    if method == "auto":
+        method = "compiled" if _compiles(actuation) else "scipy"
+    gaits = [dataclasses.replace(actuation, amplitude=float(a), frequency=float(f))
+             for f in freqs for a in amps]  # fmt: skip
+    if method == "compiled":
+        cycles = gait_cycles(sleigh, gaits, drag, **options)
+        out = {name: cycles[name].reshape(freqs.size, amps.size) for name in SWEPT}
+        return {"amplitude": amps, "frequency": freqs, **out}
+    out = {name: np.empty(len(gaits)) for name in SWEPT}
+    guess = None
+    for i, gait in enumerate(gaits):
+        if i % amps.size == 0:
+            guess = None
+        try:
+            settle = 2 if guess is None else 0
+            cycle = limit_cycle(sleigh, gait, drag, guess=guess, settle=settle, **options)
+        except CycleNotFoundError:  # the neighbour's state was too far: settle first
+            cycle = limit_cycle(sleigh, gait, drag, **options)
+        guess = cycle.state
+        for name in SWEPT[:-1]:
+            out[name][i] = getattr(cycle, name)
+        out["multiplier"][i] = np.max(np.abs(cycle.multipliers))
+    return {"amplitude": amps, "frequency": freqs,
+            **{name: v.reshape(freqs.size, amps.size) for name, v in out.items()}}  # fmt: skip
+
+
+SWEPT = ("mean_speed", "mean_v1", "mean_power", "cost_of_transport", "mean_turning_rate",
+         "heading_drift", "multiplier")  # fmt: skip
+"""The means of a gait that :func:`gait_sweep` and :func:`gait_cycles` return."""
+
+
+def _compiles(actuation: Actuation) -> bool:
+    """Whether the compiled solver takes ``actuation``'s law."""
+    return actuation.law in ("sine", "square") and actuation.moving_mass is None
+
+
+def gait_cycles(sleigh: Sleigh, gaits, drag: Drag | None = None, *, settle: int = 2,
+                tol: float = 1e-10, max_iterations: int = 20, rtol: float = 1e-12,
+                atol: float = 1e-14) -> dict[str, np.ndarray]:  # fmt: skip
+    """The limit cycles of many gaits at once: :func:`limit_cycle`'s shooting (from rest,
+    ``settle`` periods, then Newton steps on the monodromy matrices) for all gaits together
+    on the compiled solver (:func:`~hydrosleigh.integrate.ensemble`, numba's threads).
+
+    Parameters
+    ----------
+    gaits
+        A sequence of :class:`~hydrosleigh.Actuation` with a ``sine`` or ``square`` law.
+    settle, tol, max_iterations, rtol, atol
+        As in :func:`limit_cycle`. A gait that does not converge in ``max_iterations`` steps
+        is searched again by :func:`limit_cycle`, which raises if it fails too.
+
+    Returns
+    -------
+    dict
+        Arrays of one entry per gait: :data:`SWEPT`, and ``state`` (``(n, 2)``).
+    """
+    from hydrosleigh.integrate._ensemble import _integrate
+
+    sleigh = as_sleigh(sleigh)
+    gaits = list(gaits)
+    for gait in gaits:
+        check_actuation(sleigh, gait, drag)
+        if not _compiles(gait):
+            raise ValueError(f"gaits: the compiled cycles take the periodic laws 'sine' and "
+                             f"'square' without a moving mass, got {gait.law!r}")  # fmt: skip
+    settle = check.count("settle", settle, minimum=0)
+    max_iterations = check.count("max_iterations", max_iterations)
+    tol = check.positive("tol", tol)
+    n = len(gaits)
+    periods = np.array([gait.period for gait in gaits])
+
+    def orbits(which, y, count=1):
+        rows = np.zeros((which.size, 5))
+        rows[:, :2] = y
+        return _integrate(sleigh, rows, count * float(periods[which].max()), rtol=rtol,
+                          atol=atol, t_eval=None, system="reduced", max_steps=10_000_000,
+                          actuation=[gaits[i] for i in which], drag=drag,
+                          t_finals=count * periods[which]).states  # fmt: skip
+
+    y = np.zeros((n, 2))
+    if settle:
+        y = orbits(np.arange(n), y, settle)[:, :2]
+    end = np.full((n, 12), np.nan)  # the last orbit of each converged gait
+    active = np.flatnonzero(np.isfinite(y).all(axis=1))
+    for iteration in range(max_iterations + 1):
+        if active.size == 0:
+            break
+        end[active] = orbits(active, y[active])
+        gap = end[active, :2] - y[active]
+        residual = np.max(np.abs(gap), axis=1)
+        done = residual <= tol * np.maximum(1.0, np.max(np.abs(y[active]), axis=1))
+        keep = ~done & np.isfinite(residual)
+        moving = active[keep]
+        jacobian = end[moving, 8:].reshape(-1, 2, 2) - np.eye(2)
+        end[active[~done]] = np.nan
+        if iteration == max_iterations:
+            break
+        y[moving] -= np.linalg.solve(jacobian, gap[keep][..., None])[..., 0]
+        active = moving
+    means = _means(end, periods)
+    for i in np.flatnonzero(~np.isfinite(end[:, 0])):  # not converged: scipy's search
+        cycle = limit_cycle(sleigh, gaits[i], drag, settle=settle, tol=tol,
+                            max_iterations=max_iterations, rtol=rtol, atol=atol)  # fmt: skip
+        for name in SWEPT[:-1]:
+            means[name][i] = getattr(cycle, name)
+        means["multiplier"][i] = np.max(np.abs(cycle.multipliers))
+        y[i] = cycle.state
+    return {**means, "state": y}
+
+
+def _means(end: np.ndarray, periods: np.ndarray) -> dict[str, np.ndarray]:
+    """:data:`SWEPT` of orbits ending at ``end`` (rows of the compiled actuated system)."""
+    theta, dx, dy, work, travelled = end[:, 2], end[:, 3], end[:, 4], end[:, 5], end[:, 7]
+    distance = np.hypot(dx, dy)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cost = np.where(distance > 0.0, work / distance, np.inf)
+    finite = np.isfinite(end[:, 8:]).all(axis=1)
+    multiplier = np.full(len(end), np.nan)
+    monodromy = end[finite, 8:].reshape(-1, 2, 2)
+    multiplier[finite] = np.max(np.abs(np.linalg.eigvals(monodromy)), axis=1)
+    return {
+        "mean_speed": distance / periods,
+        "mean_v1": travelled / periods,
+        "mean_power": work / periods,
+        "cost_of_transport": cost,
+        "mean_turning_rate": theta / periods,
+        "heading_drift": theta,
+        "multiplier": multiplier,
+    }
 
 
 def gait_at_power(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, power: float, *,
