@@ -7,17 +7,24 @@ swim``). Cases, on the reference sleigh with a rotor ``J_r = 0.3`` and drag
 ``cycle``  one limit cycle and its Floquet multipliers (:func:`limit_cycle`, rtol 1e-12):
            median of 7 calls, its periodicity (one period of ``simulate`` from the cycle)
 ``gaits``  a sweep of amplitude x frequency (10 x 10; 4 x 4 with --quick) by
-           :func:`gait_sweep` (rtol 1e-12) against the plain way: ``solve_ivp`` (DOP853,
+           :func:`gait_sweep` on scipy (rtol 1e-12) against the plain way: ``solve_ivp`` (DOP853,
            rtol 1e-10 and 1e-12) on the forced equations written out here, 40 periods from
            rest and the means over the 41st. Prints the time per gait of both, their
            ratios, and the largest difference (from the plain way at rtol 1e-12) of the mean
            ``int v1 dt / T`` (over the largest of it: it changes sign) and the relative one of
            the mean power, with the plain way's convergence bound ``|lambda|^40``.
+``sweep``  the sweep of 100 x 100 gaits (20 x 20 with --quick; amplitude 0.25 to 2,
+           frequency 0.25 to 1) by :func:`gait_cycles` on the compiled solver, on numba's
+           threads (two: ``--threads``), its first call (loading or compiling the kernel)
+           timed apart; against :func:`limit_cycle` (scipy, one core) on 50 gaits of the grid
+           drawn at random (seed 0), scaled to the grid: the ratio, and the largest
+           differences of the means on those gaits (relative, over each mean's largest).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import time
 
@@ -26,7 +33,7 @@ from _timing import timed
 from scipy.integrate import solve_ivp
 
 from hydrosleigh import Sleigh, simulate
-from hydrosleigh.analysis.swimming import gait_sweep, limit_cycle
+from hydrosleigh.analysis.swimming import SWEPT, gait_cycles, gait_sweep, limit_cycle
 from hydrosleigh.dynamics import Actuation, Drag
 
 SLEIGH = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, N=3.0, rho=1.0, alpha=-0.9,
@@ -75,7 +82,7 @@ def plain(a: float, f: float, rtol: float) -> tuple[float, float]:
 def gaits_case(n: int) -> None:
     amps, freqs = np.linspace(0.25, 2.0, n), np.linspace(0.25, 1.0, n)
     t0 = time.perf_counter()
-    sweep = gait_sweep(SLEIGH, GAIT, DRAG, amplitude=amps, frequency=freqs)
+    sweep = gait_sweep(SLEIGH, GAIT, DRAG, amplitude=amps, frequency=freqs, method="scipy")
     ours = (time.perf_counter() - t0) / n**2
     theirs = {}
     for rtol in (1e-10, 1e-12):
@@ -98,12 +105,44 @@ def gaits_case(n: int) -> None:
           f"{amps[best[1]]:.3g}, frequency {freqs[best[0]]:.3g}")
 
 
+def sweep_case(n: int, threads: int, subset: int = 50) -> None:
+    import numba
+
+    numba.set_num_threads(threads)
+    grid = [(a, f) for f in np.linspace(0.25, 1.0, n) for a in np.linspace(0.25, 2.0, n)]
+    gaits = [dataclasses.replace(GAIT, amplitude=a, frequency=f) for a, f in grid]
+    t0 = time.perf_counter()
+    gait_cycles(SLEIGH, gaits[:1], DRAG)
+    first = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    cycles = gait_cycles(SLEIGH, gaits, DRAG)
+    ours = time.perf_counter() - t0
+    picks = np.random.default_rng(0).choice(len(gaits), subset, replace=False)
+    t0 = time.perf_counter()
+    alone = [limit_cycle(SLEIGH, gaits[i], DRAG) for i in picks]
+    theirs = (time.perf_counter() - t0) / subset * len(gaits)
+    worst = {}
+    for name in SWEPT[:-1]:
+        want = np.array([getattr(c, name) for c in alone])
+        worst[name] = np.max(np.abs(cycles[name][picks] - want)) / np.max(np.abs(want))
+    want = np.array([np.max(np.abs(c.multipliers)) for c in alone])
+    worst["multiplier"] = np.max(np.abs(cycles["multiplier"][picks] - want) / want)
+    print(f"compiled gait sweep {n} x {n} on {threads} threads: {ours:.2f} s "
+          f"({ours / len(gaits) * 1e3:.2f} ms a gait; first call {first:.1f} s); scipy "
+          f"limit_cycle on {subset} of its gaits, scaled: {theirs:.0f} s on one core "
+          f"(ratio {theirs / ours:.0f})")  # fmt: skip
+    print("  largest difference on those gaits, of each mean's largest: "
+          + ", ".join(f"{k} {v:.2g}" for k, v in worst.items()))  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     cycle_case()
     gaits_case(4 if args.quick else 10)
+    sweep_case(20 if args.quick else 100, args.threads, 10 if args.quick else 50)
 
 
 if __name__ == "__main__":
