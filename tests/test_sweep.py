@@ -46,7 +46,7 @@ TENSOR = {
     "sleigh": {"J": 2.5, "M": 1.2, "L1": 0.4, "L2": 0.2, "Z": -0.6, "rho": 1.0, "alpha": -0.9},
     "initial": {"omega": 0.0, "v1": 0.8},
 }
-ALL = tuple(QUANTITIES)
+ALL = tuple(q for q in QUANTITIES if QUANTITIES[q].group != "swim")  # swim: a gait's
 
 
 def small_spec(chunk: int = 3) -> SweepSpec:

@@ -4,6 +4,7 @@ the limit cycles of many gaits at once against :func:`limit_cycle`."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from hydrosleigh.analysis.swimming import (
 )
 from hydrosleigh.dynamics import Actuation, Drag, MovingMass
 from hydrosleigh.integrate import ensemble
+from hydrosleigh.sweep import Axis, SweepSpec
 
 SLEIGH = Sleigh(**REFERENCE)
 GAIT = Actuation(rotor_inertia=0.3, law="sine", amplitude=1.0, frequency=0.5)
@@ -87,3 +89,42 @@ def test_compiled_refusals():
         gait_sweep(SLEIGH, GAIT, DRAG, method="fast")
     with pytest.raises(ValueError, match="rotor_inertia"):
         ensemble(SLEIGH, np.zeros((1, 5)), 1.0, actuation=Actuation(rotor_inertia=99.0))
+
+
+TENSOR = {
+    "sleigh": {"J": 2.5, "M": 1.2, "L1": 0.4, "L2": 0.2, "Z": -0.6, "rho": 1.0, "alpha": -0.9},
+    "actuation": {"rotor_inertia": 0.3, "law": "sine", "amplitude": 1.0, "frequency": 0.5},
+    "drag": {"c_omega": 0.3, "c_v": 0.8},
+    "initial": {"omega": 0.0, "v1": 0.0},
+}
+SWIM = ("mean_speed", "mean_power", "cost_of_transport", "heading_drift")
+
+
+def test_sweep_over_gait_parameters_is_the_limit_cycles():
+    from hydrosleigh.sweep import run
+
+    axes = (Axis("actuation.amplitude", values=(0.5, 1.5)),
+            Axis("actuation.frequency", values=(0.4, 0.8)))  # fmt: skip
+    spec = SweepSpec(TENSOR, SWIM, grid=axes)
+    ds = run(spec)
+    assert (ds.status == 0).all()
+    sleigh = Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, rho=1.0, alpha=-0.9)
+    for a in (0.5, 1.5):
+        for f in (0.4, 0.8):
+            gait = Actuation(rotor_inertia=0.3, law="sine", amplitude=a, frequency=f)
+            alone = limit_cycle(sleigh, gait, Drag(0.3, 0.8))
+            point = ds.sel({"actuation.amplitude": a, "actuation.frequency": f})
+            for name in SWIM:
+                assert float(point[name]) == pytest.approx(getattr(alone, name), rel=1e-8)
+    assert ds["mean_power"].attrs["units"] and ds["actuation.frequency"].attrs["long_name"]
+    assert math.isfinite(float(ds["cost_of_transport"].min()))
+
+
+def test_sweep_of_swimming_needs_a_periodic_gait():
+    from hydrosleigh.sweep import run
+
+    passive = {"sleigh": TENSOR["sleigh"], "initial": TENSOR["initial"]}
+    with pytest.raises(ValueError, match=r"mean_speed needs a base \[actuation\]"):
+        run(SweepSpec(passive, SWIM, grid=(Axis("sleigh.L2", values=(0.1, 0.2)),)))
+    with pytest.raises(ValueError, match="frequency"):  # the design is refused before any work
+        run(SweepSpec(TENSOR, SWIM, grid=(Axis("actuation.frequency", values=(0.5, -1.0)),)))

@@ -201,6 +201,8 @@ def _integrate(
                       "integrate fewer states (y0) or times (t_eval) at a time, or raise "
                       "max_values")  # fmt: skip
 
+    import numba
+
     from hydrosleigh.integrate import _dop853  # loads numba
 
     out = np.empty((n, max(times.size, 1), width))
@@ -210,11 +212,16 @@ def _integrate(
     for start in range(0, n, CHUNK):
         part = slice(start, min(start + CHUNK, n))
         rows = np.ascontiguousarray(states[part, :5], dtype=float)
-        with ONE_AT_A_TIME:
-            _dop853.solve_many(
-                params, laws[part], rows, ends[part], rtol, atol, times, int(max_steps),
-                out[part], status[part], nfev[part], t_reached[part],
-            )  # fmt: skip
+        with ONE_AT_A_TIME:  # no more threads than trajectories: idle ones cost their wake-up
+            threads = numba.get_num_threads()
+            numba.set_num_threads(min(threads, rows.shape[0]))
+            try:
+                _dop853.solve_many(
+                    params, laws[part], rows, ends[part], rtol, atol, times, int(max_steps),
+                    out[part], status[part], nfev[part], t_reached[part],
+                )  # fmt: skip
+            finally:
+                numba.set_num_threads(threads)
     out[status != 0] = np.nan
     return _Run(out if t_eval is not None else out.reshape(n, width), status, nfev, t_reached)
 

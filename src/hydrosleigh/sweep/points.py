@@ -20,7 +20,7 @@ from hydrosleigh.analysis import state_energy
 from hydrosleigh.dynamics.reduced import energy
 from hydrosleigh.io.config import Config, ConfigError
 from hydrosleigh.io.config import load_config_document as config_from_document
-from hydrosleigh.sweep.quantities import evaluate
+from hydrosleigh.sweep.quantities import QUANTITIES, evaluate
 from hydrosleigh.sweep.spec import PARAMETERS, SweepSpec, parse_parameter
 
 __all__ = [
@@ -142,14 +142,15 @@ def compute_chunk(spec: SweepSpec, index: int) -> dict[str, np.ndarray]:
             raise SweepPointError(f"{_describe(values, i0, start)}: {exc}") from None
         omega, v1 = initial_velocities(config, point, len(rows))
         out["status"][rows[np.isnan(omega)]] = 1
+        gait = (config.actuation, config.drag)
         try:
-            result = evaluate(config.sleigh, omega, v1, spec.quantities)
+            result = evaluate(config.sleigh, omega, v1, spec.quantities, gait)
         except (ValueError, ArithmeticError):  # find the points the analysis refuses
             result = {q: out[q][rows].copy() for q in spec.quantities}
             for k in range(len(rows)):
                 try:
                     one = evaluate(config.sleigh, omega[k : k + 1], v1[k : k + 1],
-                                   spec.quantities)  # fmt: skip
+                                   spec.quantities, gait)  # fmt: skip
                 except (ValueError, ArithmeticError):
                     out["status"][rows[k]] = 2
                     continue
@@ -214,6 +215,11 @@ def preflight(spec: SweepSpec) -> Config:
         choices = {r[0]: (r[1], r[2]) for r in spec.sample.ranges}
     else:
         choices = {a.name: tuple(a.array()) for a in spec.grid}
+    swim = [q for q in spec.quantities if QUANTITIES[q].group == "swim"]
+    gait = base.actuation
+    if swim and (gait is None or gait.law not in ("sine", "square") or gait.moving_mass):
+        raise ValueError(f"{swim[0]} needs a base [actuation] with a periodic law 'sine' or "
+                         "'square' (no moving mass)")  # fmt: skip
     if "initial.energy_fraction" in choices and min(choices["initial.energy_fraction"]) < 0:
         raise ValueError("initial.energy_fraction must be >= 0 (an energy), got a negative value")
     design = {k: v for k, v in choices.items() if not k.startswith("initial.")}

@@ -7,7 +7,9 @@ J m-1 = kg m s-2 and ``rho alpha`` is in kg s-1.
 
 Every quantity belongs to a *group* that says what it needs: the sleigh alone (``sleigh``),
 the initial velocities (``state``), :func:`~hydrosleigh.analysis.region` per point
-(``region``) or :func:`~hydrosleigh.analysis.analyze` per point (``analysis``). Each group has
+(``region``), :func:`~hydrosleigh.analysis.analyze` per point (``analysis``) or the limit
+cycle of the design's gait, ``[actuation]`` and ``[drag]`` (``swim``, one per design, by
+:func:`~hydrosleigh.analysis.swimming.gait_cycles`). Each group has
 one evaluator in :data:`EVALUATORS`, called once per design with all of its states: this is
 the seam where a vectorised path replaces the per-point calls of a group.
 
@@ -86,6 +88,7 @@ _SUPER = "NaN unless h >= h0 (or the state is an equilibrium, whose radius it is
 _REGIMES = ("subcritical", "critical", "supercritical")
 _BOUNDARIES = ("none", "h0", "h1", "h2", "equilibrium")
 _MOTIONS = ("none", "periodic", "unbounded", "annulus-periodic", "annulus-dense")
+_GAIT = "of the design's gait, whatever the initial state; NaN where the state is undefined"
 
 QUANTITIES: dict[str, Quantity] = {
     q.name: q
@@ -126,6 +129,18 @@ QUANTITIES: dict[str, Quantity] = {
                  "none above h0 (the path tends to the limit circles)"),
         Quantity("centre_distance", "distance between the centres of the limit circles", "m",
                  "analysis", comment=_SUPER + "; NaN if a limit is straight"),
+        Quantity("mean_speed", "net speed of the gait's limit cycle (chord per period / T)",
+                 "m s-1", "swim", comment=_GAIT),
+        Quantity("mean_v1", "mean forward velocity v1 on the limit cycle", "m s-1", "swim",
+                 comment=_GAIT),
+        Quantity("mean_power", "mean actuator power on the limit cycle", "kg m s-3", "swim",
+                 comment=_GAIT),
+        Quantity("cost_of_transport", "actuator work per distance on the limit cycle",
+                 "kg s-2", "swim", comment=_GAIT + "; inf for a gait that goes nowhere"),
+        Quantity("heading_drift", "heading change per period on the limit cycle", "rad",
+                 "swim", comment=_GAIT),
+        Quantity("multiplier", "largest modulus of the limit cycle's Floquet multipliers",
+                 "1", "swim", comment=_GAIT),
     )
 }  # fmt: skip
 """Every quantity a sweep can compute, by name."""
@@ -139,7 +154,7 @@ STATUS = Quantity(
 )  # fmt: skip
 """Always written: 0 where every quantity was computed."""
 
-GROUPS = ("sleigh", "state", "region", "analysis")
+GROUPS = ("sleigh", "state", "region", "analysis", "swim")
 """Groups from the cheapest to the costliest; ``analysis`` gives everything ``region`` gives."""
 
 
@@ -247,18 +262,40 @@ def _compiled(per_point: Callable) -> Callable:
     return evaluator
 
 
+def _swim(sleigh: Sleigh, omega, v1, names: Sequence[str], gait) -> dict[str, np.ndarray]:
+    """The limit cycle's means of the gait ``(actuation, drag)``, at every defined state.
+
+    Raises
+    ------
+    ValueError
+        If the search does not converge (the points get status ``refused``).
+    """
+    from hydrosleigh.analysis.swimming import CycleNotFoundError, gait_cycles
+
+    actuation, drag = gait
+    try:
+        cycle = gait_cycles(sleigh, [actuation], drag)
+    except CycleNotFoundError as exc:
+        raise ValueError(str(exc)) from None
+    return {n: np.where(np.isfinite(omega), cycle[n][0], np.nan) for n in names}
+
+
 EVALUATORS: dict[str, Callable] = {
     "sleigh": _constants,
     "state": _state,
     "region": _compiled(_per_point(_region_record)),
     "analysis": _compiled(_per_point(analyze)),
+    "swim": _swim,
 }
 """``group -> evaluator(sleigh, omega, v1, names) -> {name: array}``: the states of one
-design (NaN where undefined) in, one array per requested name out."""
+design (NaN where undefined) in, one array per requested name out; ``swim``'s takes the
+design's ``gait = (actuation, drag)`` too."""
 
 
-def evaluate(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.ndarray]:
-    """The quantities ``names`` for the states ``(omega, v1)`` of one design.
+def evaluate(sleigh: Sleigh, omega, v1, names: Sequence[str],
+             gait=(None, None)) -> dict[str, np.ndarray]:  # fmt: skip
+    """The quantities ``names`` for the states ``(omega, v1)`` of one design, whose gait
+    is ``(actuation, drag)``.
 
     ``region`` quantities come from the ``analysis`` evaluator when that one runs anyway.
     """
@@ -272,5 +309,6 @@ def evaluate(sleigh: Sleigh, omega, v1, names: Sequence[str]) -> dict[str, np.nd
         elif group == "region" and "analysis" in groups:
             continue
         if wanted:
-            out.update(EVALUATORS[group](sleigh, omega, v1, wanted))
+            extra = (gait,) if group == "swim" else ()
+            out.update(EVALUATORS[group](sleigh, omega, v1, wanted, *extra))
     return out

@@ -58,6 +58,12 @@ PARAMETERS: dict[str, tuple[str, str]] = {
     "initial.v1": ("m s-1", "initial forward velocity v1"),
     "initial.energy_fraction": ("1", "initial energy as a fraction of h0"),
     "initial.angle": ("rad", "direction of (omega, v1) in the phase plane"),
+    "actuation.amplitude": ("rad", "amplitude of the rotor's periodic angle law"),
+    "actuation.frequency": ("s-1", "frequency f of the rotor's law"),
+    "actuation.skew": ("1", "second harmonic of the rotor's sine law"),
+    "actuation.rotor_inertia": ("kg m", "J_r: moment of inertia of the rotor"),
+    "drag.c_omega": ("kg m s-1", "linear drag coefficient of the turning rate omega"),
+    "drag.c_v": ("kg m-1 s-1", "linear drag coefficient of the forward velocity v1"),
 }
 """Every parameter a sweep may vary: ``name -> (units, long_name)``."""
 
@@ -78,7 +84,7 @@ DEFAULT_MAX_POINTS = 1_000_000
 many points."""
 
 EPS = float(np.finfo(float).eps)
-_COST = {"sleigh": 1, "state": 1, "region": 16, "analysis": 128}
+_COST = {"sleigh": 1, "state": 1, "region": 16, "analysis": 128, "swim": 512}
 """Relative cost of a point of each evaluator group: ``2**16 / cost`` points are about a
 second of work on one core."""
 SECONDS_PER_DESIGN = 1e-3
