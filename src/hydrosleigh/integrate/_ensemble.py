@@ -236,17 +236,17 @@ def _parameters(sleigh: Sleigh, system: str) -> tuple[float, ...]:
 
 
 def _actuated_parameters(sleigh, actuation, drag, n: int):
-    """The actuated system's parameter tuple and the ``(n, 7)`` laws (one per state)."""
+    """The actuated system's parameter tuple and the laws (one row per state)."""
     from hydrosleigh.dynamics.actuation import Actuation
     from hydrosleigh.integrate._actuated import check_actuation
-    from hydrosleigh.integrate._dop853 import LAW_CODES
+    from hydrosleigh.integrate._dop853 import LAW_CODES, LAW_PARAMETERS
 
     gaits = [actuation] * n if actuation is None or isinstance(actuation, Actuation) else (
         list(actuation))  # fmt: skip
     if len(gaits) != n:
         raise ValueError(f"actuation must be one Actuation or one per state ({n}), got "
                          f"{len(gaits)}")  # fmt: skip
-    laws = np.empty((n, 7))
+    laws = np.empty((n, len(LAW_PARAMETERS)))
     for i, gait in enumerate(gaits):
         gait, drag = check_actuation(sleigh, gait, drag)
         if not isinstance(gait.law, str) or gait.law not in LAW_CODES or gait.moving_mass:
