@@ -128,3 +128,51 @@ def test_sweep_of_swimming_needs_a_periodic_gait():
         run(SweepSpec(passive, SWIM, grid=(Axis("sleigh.L2", values=(0.1, 0.2)),)))
     with pytest.raises(ValueError, match="frequency"):  # the design is refused before any work
         run(SweepSpec(TENSOR, SWIM, grid=(Axis("actuation.frequency", values=(0.5, -1.0)),)))
+
+
+SWEEP_TOML = """
+[sweep]
+quantities = ["mean_speed", "mean_power", "cost_of_transport", "heading_drift"]
+[sweep.grid]
+"actuation.amplitude" = [0.5, 1.5]
+"actuation.frequency" = {start = 0.4, stop = 0.8, num = 2}
+[sleigh]
+J = 2.5
+M = 1.2
+L1 = 0.4
+L2 = 0.2
+Z = -0.6
+rho = 1.0
+alpha = -0.9
+[actuation]
+rotor_inertia = 0.3
+law = "sine"
+amplitude = 1.0
+frequency = 0.5
+[drag]
+c_omega = 0.3
+c_v = 0.8
+[initial]
+omega = 0.0
+v1 = 0.0
+"""
+
+
+def test_cli_sweep_over_gait_parameters(tmp_path, monkeypatch):
+    import xarray as xr
+    from test_cli import assert_refused, run
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.toml").write_text(SWEEP_TOML)
+    result = run("sweep", "s.toml", "--out", "o", "--format", "netcdf")
+    assert result.exit_code == 0, result.output
+    ds = xr.open_dataset(tmp_path / "o" / "sweep.nc").load()
+    assert ds.sizes == {"actuation.amplitude": 2, "actuation.frequency": 2}
+    gait = Actuation(rotor_inertia=0.3, law="sine", amplitude=1.5, frequency=0.8)
+    alone = limit_cycle(Sleigh(J=2.5, M=1.2, L1=0.4, L2=0.2, Z=-0.6, rho=1.0, alpha=-0.9),
+                        gait, Drag(0.3, 0.8))  # fmt: skip
+    point = ds.sel({"actuation.amplitude": 1.5, "actuation.frequency": 0.8})
+    assert float(point.mean_speed) == pytest.approx(alone.mean_speed, rel=1e-8)
+    (tmp_path / "bad.toml").write_text(SWEEP_TOML.replace('law = "sine"', 'law = "none"'))
+    assert_refused(run("sweep", "bad.toml", "--out", "p"), "needs a base [actuation]")
+    assert not (tmp_path / "p").exists()
