@@ -131,19 +131,13 @@ def test_sweep_of_swimming_needs_a_periodic_gait():
 
 
 SWEEP_TOML = """
+sleigh = {J = 2.5, M = 1.2, L1 = 0.4, L2 = 0.2, Z = -0.6, rho = 1.0, alpha = -0.9}
+initial = {omega = 0.0, v1 = 0.0}
 [sweep]
 quantities = ["mean_speed", "mean_power", "cost_of_transport", "heading_drift"]
 [sweep.grid]
 "actuation.amplitude" = [0.5, 1.5]
 "actuation.frequency" = {start = 0.4, stop = 0.8, num = 2}
-[sleigh]
-J = 2.5
-M = 1.2
-L1 = 0.4
-L2 = 0.2
-Z = -0.6
-rho = 1.0
-alpha = -0.9
 [actuation]
 rotor_inertia = 0.3
 law = "sine"
@@ -152,9 +146,6 @@ frequency = 0.5
 [drag]
 c_omega = 0.3
 c_v = 0.8
-[initial]
-omega = 0.0
-v1 = 0.0
 """
 
 
