@@ -37,6 +37,45 @@ class Shedding:
     kutta_before: np.ndarray
     vortices: PointVortices
 
+    def trajectory(self):
+        """The segments as one :class:`~hydrosleigh.integrate.Trajectory` on strictly
+        increasing ``t``: each segment but the last without its final sample (the state just
+        before a release; the next segment starts at that time with the state just after).
+        ``vortex_x``, ``vortex_y`` have a row per vortex of the end, ``NaN`` before its
+        release; ``extra["circulation"]`` is ``kappa + sum Gamma``; ``events["release"]``
+        the release times; ``sleigh`` the first segment's; the solver counts are summed."""
+        from hydrosleigh.integrate import Trajectory
+
+        segs = self.segments
+        cut = [slice(None, -1)] * (len(segs) - 1) + [slice(None)]
+        n = segs[-1].extra["vortex_x"].shape[0]
+        gam = np.asarray(self.vortices.strengths)
+
+        def joined(get) -> np.ndarray | None:
+            parts = [get(s) for s in segs]
+            return None if parts[0] is None else np.concatenate(
+                [p[..., c] for p, c in zip(parts, cut, strict=True)], axis=-1)  # fmt: skip
+
+        def padded(s, name: str) -> np.ndarray:
+            rows = s.extra[name]
+            return np.vstack([rows, np.full((n - rows.shape[0], rows.shape[1]), np.nan)])
+
+        extra = {name: joined(lambda s, k=name: s.extra[k]) for name in segs[0].extra
+                 if segs[0].extra[name].ndim == 1}  # fmt: skip
+        extra["circulation"] = joined(lambda s: np.full(
+            s.t.size, s.sleigh.kappa + gam[:s.extra["vortex_x"].shape[0]].sum()))  # fmt: skip
+        extra |= {k: joined(lambda s, k=k: padded(s, k)) for k in ("vortex_x", "vortex_y")}
+        stats = dict(segs[-1].stats)
+        for key in ("nfev", "njev", "nlu"):
+            stats[key] = sum(int(s.stats[key]) for s in segs)
+        stats["notes"] = tuple(sorted({note for s in segs for note in s.stats["notes"]}))
+        events = {k: np.concatenate([s.events[k] for s in segs]) for k in segs[0].events}
+        events["release"] = np.array([s.t[-1] for s in segs[:-1]])
+        fields = ("t", "omega", "v1", "theta", "x", "y", "v2", "fin_force")
+        return Trajectory(**{f: joined(lambda s, f=f: getattr(s, f)) for f in fields},
+                          sleigh=segs[0].sleigh, system=segs[0].system, method=segs[0].method,
+                          stats=stats, events=events, extra=extra)  # fmt: skip
+
 
 def edge_preimage(vortices: PointVortices, samples: int = 1 << 14) -> complex:
     """``sigma_te``, ``|sigma_te| = 1``: the point of the circle where the map's ``|F'|`` is
