@@ -125,30 +125,38 @@ def simulate(
     ] = None,
 ) -> None:
     """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json
-    (and vortices.csv with [[vortex]] entries)."""
+    (and vortices.csv with [[vortex]] entries or [shedding])."""
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)
-        if streamlines and cfg.vortices is None:
-            raise ValueError("--streamlines needs [[vortex]] entries in the configuration")
+        if streamlines and (cfg.vortices is None or cfg.shedding is not None):
+            raise ValueError("--streamlines needs [[vortex]] entries (and no [shedding]) in "
+                             "the configuration")  # fmt: skip
+        run = None
         with output_folder(out, overwrite=overwrite, replaceable=OUTPUT_FILES) as folder:
-            with progress_bar(progress) as report:
-                trajectory = cfg.simulate(
-                    system=system.value, method=method.value, max_steps=max_steps,
-                    max_samples=max_samples, progress=report,
-                )  # fmt: skip
+            if cfg.shedding is not None:  # segments of their own: no progress bar
+                run = cfg.shed(system.value, method.value, max_steps=max_steps,
+                               max_samples=max_samples)  # fmt: skip
+                trajectory = run.trajectory()
+            else:
+                with progress_bar(progress) as report:
+                    trajectory = cfg.simulate(
+                        system=system.value, method=method.value, max_steps=max_steps,
+                        max_samples=max_samples, progress=report,
+                    )  # fmt: skip
             write_csv(folder / "trajectory.csv", trajectory.columns())
-            if cfg.vortices is not None:
+            if "vortex_x" in trajectory.extra:
                 write_csv(folder / "vortices.csv", vortex_columns(trajectory))
             from hydrosleigh.plotting import trajectory_figure
 
             t0, t1 = float(trajectory.t[0]), float(trajectory.t[-1])
             instants = [t0 + (t1 - t0) * k / max(streamlines - 1, 1) for k in range(streamlines)]
-            figure = trajectory_figure(trajectory, cfg.body, cfg.vortices, instants)
+            drawn = cfg.vortices if run is None else None  # shed paths start late: not drawn
+            figure = trajectory_figure(trajectory, cfg.body, drawn, instants)
             write_png(folder / "trajectory.png", figure)
             if netcdf:
                 write_netcdf(folder / "trajectory.nc", trajectory.to_xarray())
-            summary = run_summary(cfg, trajectory, notes=_notes(caught))
+            summary = run_summary(cfg, trajectory, notes=_notes(caught), shedding=run)
             write_json(folder / "summary.json", summary)
             files = sorted(p.name for p in folder.iterdir())
             committed()

@@ -25,6 +25,7 @@ import scipy
 
 from hydrosleigh import _validate as check
 from hydrosleigh.dynamics.actuation import Actuation, Drag, MovingMass, read_samples
+from hydrosleigh.dynamics.shedding import Shedding, shed
 from hydrosleigh.dynamics.vortices import PointVortices
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
 from hydrosleigh.integrate import (
@@ -130,6 +131,7 @@ class Config:
     drag: Drag | None = None
     vortices: PointVortices | None = None
     fin: bool = True
+    shedding: dict[str, float] | None = None
 
     def __post_init__(self) -> None:
         for name, kind in (("sleigh", Sleigh), ("initial", State), ("run", RunSettings)):
@@ -153,23 +155,16 @@ class Config:
 
         ``max_steps``, ``max_samples`` and ``progress`` are those of
         :func:`~hydrosleigh.integrate.simulate`; ``samples`` above ``max_samples`` is
-        refused before any memory is taken. With ``[[vortex]]`` entries or ``[fin] constraint
-        = false`` the configuration sets the system: ``"constrained"`` with the fin,
-        ``"chaplygin-lamb"`` without (the default ``"reduced"`` gives way to it).
+        refused before any memory is taken. With ``[[vortex]]`` entries, ``[shedding]`` or
+        ``[fin] constraint = false`` the configuration sets the system: ``"constrained"`` with
+        the fin, ``"chaplygin-lamb"`` without (the default ``"reduced"`` gives way to it);
+        with ``[shedding]`` the run is :meth:`shed`'s, merged by
+        :meth:`~hydrosleigh.dynamics.shedding.Shedding.trajectory`.
         """
-        if self.vortices is not None or not self.fin:
-            implied = "constrained" if self.fin else "chaplygin-lamb"
-            if system not in ("reduced", implied):
-                why = "[[vortex]]" if self.fin else "[fin] constraint = false"
-                raise ConfigError(f"{why} runs the {implied} system, not {system!r}")
-            system = implied
-        r = self.run
-        max_samples = check.count("max_samples", max_samples, minimum=1)
-        if r.samples > max_samples:
-            raise WorkBudgetError(
-                f"[run] samples={r.samples} is more than max_samples={max_samples}; "
-                "raise max_samples (--max-samples)"
-            )
+        if self.shedding is not None:
+            return self.shed(system, method, max_steps=max_steps,
+                             max_samples=max_samples).trajectory()  # fmt: skip
+        system, r = self._system(system), self._checked_run(max_samples)
         return simulate(
             self.sleigh,
             self.initial,
@@ -186,6 +181,45 @@ class Config:
             drag=self.drag,
             vortices=self.vortices,
         )
+
+    def shed(self, system: str = "reduced", method: str = "DOP853", *,
+             max_steps: int = DEFAULT_MAX_STEPS,
+             max_samples: int = DEFAULT_MAX_SAMPLES) -> Shedding:  # fmt: skip
+        """The ``[shedding]`` run (:func:`~hydrosleigh.dynamics.shedding.shed`) over
+        ``[0, t_final]``: ``[shedding] interval`` and ``offset``, the ``[[vortex]]`` entries
+        (or none) at the start, each interval sampled at the spacing of ``[run] samples``
+        (at least its two ends); ``max_steps`` is each segment's budget."""
+        if self.shedding is None:
+            raise ConfigError("shed needs a [shedding] table")
+        system, r = self._system(system), self._checked_run(max_samples)
+        interval = self.shedding["interval"]
+        per = max(2, round((r.samples - 1) * min(interval, r.t_final) / r.t_final) + 1)
+        vortices = self.vortices or PointVortices.around(self.body, np.empty((0, 2)), [])
+        return shed(self.sleigh, self.initial, (0.0, r.t_final), vortices, system=system,
+                    samples=per, method=method, rtol=r.rtol, atol=r.atol, max_steps=max_steps,
+                    max_samples=max_samples, **self.shedding)  # fmt: skip
+
+    def _system(self, system: str) -> str:
+        """``system``, or the one that ``[[vortex]]``, ``[shedding]`` or ``[fin] constraint =
+        false`` implies (refused if it is another than ``"reduced"``)."""
+        if self.vortices is None and self.shedding is None and self.fin:
+            return system
+        implied = "constrained" if self.fin else "chaplygin-lamb"
+        if system not in ("reduced", implied):
+            why = "[fin] constraint = false" if not self.fin else (
+                "[[vortex]]" if self.shedding is None else "[shedding]")  # fmt: skip
+            raise ConfigError(f"{why} runs the {implied} system, not {system!r}")
+        return implied
+
+    def _checked_run(self, max_samples: int) -> RunSettings:
+        """``[run]``, its ``samples`` refused above ``max_samples``."""
+        max_samples = check.count("max_samples", max_samples, minimum=1)
+        if self.run.samples > max_samples:
+            raise WorkBudgetError(
+                f"[run] samples={self.run.samples} is more than max_samples={max_samples}; "
+                "raise max_samples (--max-samples)"
+            )
+        return self.run
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data: the sleigh's parameters, the initial state, the run and the body."""
@@ -216,6 +250,7 @@ class Config:
             "vortices": None if self.vortices is None else [
                 {"position": p.tolist(), "strength": float(g)}
                 for p, g in zip(self.vortices.positions, self.vortices.strengths, strict=True)],
+            "shedding": self.shedding,
             "notes": list(self.notes),
             **{name: _plain(getattr(self, name)) for name in ("actuation", "drag")
                if getattr(self, name) is not None},
@@ -383,6 +418,7 @@ _ACTUATION: _Schema = {
 _DRAG: _Schema = {k: (check.real, False)
                   for k in ("c_omega", "c_v", "c_omega2", "c_v2", "c_rotor")}  # fmt: skip
 _VORTEX: _Schema = {"position": (check.point, True), "strength": (check.real, True)}
+_SHEDDING: _Schema = {"interval": (check.positive, True), "offset": (check.positive, False)}
 _TABLES = {
     "sleigh": _SLEIGH,
     "body": _BODY,
@@ -393,6 +429,7 @@ _TABLES = {
     "actuation": _ACTUATION,
     "drag": _DRAG,
     "vortex": _VORTEX,
+    "shedding": _SHEDDING,
 }
 
 
@@ -565,6 +602,9 @@ def load_config_document(
                 raise ConfigError(f"[{name}] goes with [body], not with [sleigh]")
         sleigh = _build("sleigh", Sleigh, **_table(doc, "sleigh"))
         _vortices(doc, None, initial)
+        if "shedding" in doc:
+            raise ConfigError("[shedding] goes with [body] (a shape with a sharp trailing "
+                              "edge), not with [sleigh]")  # fmt: skip
         return Config(sleigh=sleigh, initial=initial, run=run, **terms)
     for name in ("fin", "fluid"):
         if name not in doc:
@@ -572,7 +612,23 @@ def load_config_document(
     body, flow, sleigh, notes = _body_sleigh(doc, initial, base)
     fin = _table(doc, "fin").get("constraint", True)
     return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes,
-                  vortices=_vortices(doc, body, initial), fin=fin, **terms)  # fmt: skip
+                  vortices=_vortices(doc, body, initial), fin=fin,
+                  shedding=_shedding(doc, body, terms), **terms)  # fmt: skip
+
+
+def _shedding(doc: dict, body: Body, terms: dict) -> dict[str, float] | None:
+    """The checked ``[shedding]`` table (``interval``, optionally ``offset``), refused for
+    a body without a sharp trailing edge and with ``[actuation]`` or ``[drag]``."""
+    if "shedding" not in doc:
+        return None
+    table = _table(doc, "shedding")
+    if "interval" in table and body.shape.trailing_edge is None:
+        raise ConfigError("[shedding] interval needs a body with a sharp trailing edge "
+                          "(joukowski, karman-trefftz, naca), not "
+                          f"{type(body.shape).__name__}")  # fmt: skip
+    if terms:
+        raise ConfigError(f"[shedding] does not go with [{next(iter(terms))}]")
+    return table
 
 
 def _terms(doc: dict, base: Path | None) -> dict[str, Any]:
@@ -690,16 +746,41 @@ def _vortex_summary(trajectory: Trajectory) -> dict[str, Any]:
     return out
 
 
+def _shedding_summary(run: Shedding) -> dict[str, Any]:
+    """The ``vortices`` table of a ``[shedding]`` run: the drifts of :func:`_vortex_summary`
+    over each segment (the largest), the number shed, the total circulation
+    ``kappa + sum Gamma`` at the end and its largest change, and the Kutta residual."""
+    parts = [_vortex_summary(s) for s in run.segments]
+    gam = np.asarray(run.vortices.strengths)
+    free = gam[: gam.size - run.strengths.size].sum()  # the [[vortex]] entries'
+    total = np.r_[run.segments[0].sleigh.kappa, run.kappa] + free
+    total[1:] += np.cumsum(run.strengths)
+    out = {"count": int(gam.size), "shed": int(run.strengths.size),
+           "energy_initial": parts[0]["energy_initial"]}  # fmt: skip
+    for key in ("energy_max_relative_drift", "impulse_max_relative_drift"):
+        values = [p[key] for p in parts if p.get(key) is not None]
+        if key in parts[0]:
+            out[key] = max(values, default=None)
+    out["circulation_total"] = float(total[-1])
+    out["circulation_max_drift"] = float(np.abs(total - total[0]).max())
+    out["kutta_residual_max"] = float(run.kutta_residual.max(initial=0.0))
+    return out
+
+
 def vortex_columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
-    """The columns ``t, index, x, y`` of ``vortices.csv``: one row per vortex per sample."""
+    """The columns ``t, index, x, y`` of ``vortices.csv``: one row per vortex per sample at
+    which it exists (a shed vortex from its release on, where the paths are not ``NaN``)."""
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
     n = x.shape[0]
-    return {"t": np.repeat(trajectory.t, n), "index": np.tile(np.arange(n), trajectory.t.size),
-            "x": x.T.ravel(), "y": y.T.ravel()}  # fmt: skip
+    rows = ~np.isnan(x.T.ravel())
+    return {"t": np.repeat(trajectory.t, n)[rows],
+            "index": np.tile(np.arange(n), trajectory.t.size)[rows],
+            "x": x.T.ravel()[rows], "y": y.T.ravel()[rows]}  # fmt: skip
 
 
 def run_summary(
-    config: Config, trajectory: Trajectory, notes: Sequence[str] = ()
+    config: Config, trajectory: Trajectory, notes: Sequence[str] = (),
+    shedding: Shedding | None = None,
 ) -> dict[str, Any]:
     """The contents of ``summary.json`` for a run of ``config``.
 
@@ -709,7 +790,9 @@ def run_summary(
     tolerances it used, the versions of the packages that produced them, and ``notes``: the
     trajectory's (e.g. a raised ``rtol``, numerical warnings of the solver) and ``notes``;
     for a run with ``[actuation]`` or ``[drag]``, ``energy_balance``
-    (:func:`~hydrosleigh.analysis.swimming.energy_balance`).
+    (:func:`~hydrosleigh.analysis.swimming.energy_balance`); with ``[[vortex]]`` entries
+    ``vortices`` (the drifts), or for the ``shedding`` run that made ``trajectory`` the
+    drifts over each interval, the number shed and the total circulation.
     """
     from hydrosleigh import __version__
     from hydrosleigh.analysis.swimming import energy_balance
@@ -727,7 +810,8 @@ def run_summary(
         "derived": {name: getattr(s, name) for name in ("D", "E", "h0", "h1", "h2")},
         "energy": {"initial": h_initial, "max_relative_drift": drift},
         **balance,
-        **({} if config.vortices is None else {"vortices": _vortex_summary(trajectory)}),
+        **({"vortices": _shedding_summary(shedding)} if shedding is not None else
+           {} if config.vortices is None else {"vortices": _vortex_summary(trajectory)}),
         "integrator": {
             "system": trajectory.system,
             "method": trajectory.method,
