@@ -1,12 +1,16 @@
-"""``hydrosleigh simulate`` with ``[[vortex]]`` entries and ``[fin] constraint = false``."""
+"""``hydrosleigh simulate`` with ``[[vortex]]`` entries, ``[fin] constraint = false`` and
+``[shedding]``."""
 
 from __future__ import annotations
 
 import cmath
 import json
+import tomllib
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from hydrosleigh.cli import app
@@ -159,3 +163,109 @@ def test_simulate_draws_streamlines_on_request(tmp_path):
                                   "--streamlines", "2"])  # fmt: skip
     assert refused.exit_code == 2 and "--streamlines needs [[vortex]]" in refused.stderr
     assert not (tmp_path / "c").exists()
+
+
+SHEDDING = """\
+[body]
+shape = "joukowski"
+centre = [-0.1, 0.05]
+density = 1.0
+
+[fin]
+contact = [0.0, 0.0]
+angle = 3.141592653589793
+
+[fluid]
+rho = 1.0
+kappa = 0.3
+
+[initial]
+omega = 0.2
+v1 = 1.0
+
+[run]
+t_final = 0.6
+samples = 13
+rtol = 1e-10
+atol = 1e-12
+
+[shedding]
+interval = 0.2
+
+[[vortex]]
+position = [-3.0, 1.5]
+strength = 0.4
+"""
+
+
+@pytest.mark.parametrize("free", [False, True])
+def test_simulate_sheds_vortices_from_the_trailing_edge(tmp_path, free):
+    """Two releases (t = 0.2, 0.4) in [0, 0.6]: vortices.csv has each shed vortex from its
+    release on (no NaN rows), its last rows are the API's final vortices, the total
+    circulation is conserved and the Kutta condition holds after each release."""
+    from hydrosleigh.io import load_config_text
+
+    text = SHEDDING.replace("angle = 3.1", "constraint = false\nangle = 3.1") if free else SHEDDING
+    result, out = simulate(tmp_path, text)
+    assert result.exit_code == 0, result.output
+    assert (out / "vortices.csv").read_text().splitlines()[0] == "t,index,x,y"
+    rows = np.loadtxt(out / "vortices.csv", delimiter=",", skiprows=1)
+    assert np.all(np.isfinite(rows)) and len(rows) == 13 + 9 + 5
+    for index, release in enumerate([0.0, 0.2, 0.4]):
+        mine = rows[rows[:, 1] == index]
+        np.testing.assert_allclose(mine[[0, -1], 0], [release, 0.6], atol=1e-12)
+        assert np.all(np.diff(mine[:, 0]) > 0)
+    t = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)[:, 0]
+    assert t.size == 13 and np.all(np.diff(t) > 0)
+    run = load_config_text(text).shed()
+    last = run.segments[-1].extra
+    np.testing.assert_allclose(rows[-3:, 2:], np.c_[last["vortex_x"][:, -1], last["vortex_y"][:, -1]],
+                               rtol=0, atol=1e-12)  # fmt: skip
+    born = rows[rows[:, 1] == 2][0, 2:]  # at the edge: the position of its release
+    np.testing.assert_allclose(born, run.vortices.positions[2], rtol=0, atol=1e-12)
+    table = json.loads((out / "summary.json").read_text())["vortices"]
+    assert table["count"] == 3 and table["shed"] == 2
+    assert 0 <= table["energy_max_relative_drift"] < 1e-8
+    assert ("impulse_max_relative_drift" in table) == free
+    if free:
+        assert 0 <= table["impulse_max_relative_drift"] < 1e-8
+    assert abs(table["circulation_total"] - 0.7) < 1e-14 and table["circulation_max_drift"] < 1e-14
+    assert table["kutta_residual_max"] < 1e-10
+    np.testing.assert_allclose(table["circulation_total"],
+                               run.kappa[-1] + run.vortices.strengths.sum(), atol=1e-15)  # fmt: skip
+
+
+SHED_BAD = [
+    (CONFIG + "\n[shedding]\ninterval = 0.2\n",
+     "[shedding] interval needs a body with a sharp trailing edge"),
+    (SHEDDING.replace("interval = 0.2", "interval = 0.0"), "[shedding] interval must be > 0"),
+    (SHEDDING.replace("interval = 0.2", "interval = 0.2\noffset = -1"),
+     "[shedding] offset must be > 0"),
+    (SHEDDING.replace("interval = 0.2", "period = 0.2"), "unknown key [shedding] period"),
+    (SHEDDING.replace("interval = 0.2", ""), "missing key [shedding] interval"),
+    (SHEDDING + "\n[drag]\nc_v = 0.1\n", "[shedding] does not go with [drag]"),
+    ("[sleigh]\nJ = 2.5\nM = 1.2\nL1 = 0.4\nL2 = 0.2\nZ = -0.6\nN = 3.0\nrho = 1.0\nalpha = -0.9\n"
+     "[initial]\nomega = 0.0\nv1 = 0.8\n[shedding]\ninterval = 0.2\n",
+     "[shedding] goes with [body]"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("text, needle", SHED_BAD)
+def test_bad_shedding_is_one_line_exit_2_and_nothing_written(tmp_path, text, needle):
+    result, out = simulate(tmp_path, text)
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and needle in lines[0], lines
+    assert not out.exists()
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.one_of(st.floats(max_value=0.0), st.just(float("inf")), st.just(float("nan")),
+                 st.text(max_size=5), st.booleans(), st.lists(st.floats(), max_size=2)))  # fmt: skip
+def test_hostile_intervals_are_refused_by_name(value):
+    from hydrosleigh.io import ConfigError, load_config_document
+
+    doc = tomllib.loads(SHEDDING)
+    doc["shedding"]["interval"] = value
+    with pytest.raises(ConfigError, match=r"^\[shedding\] interval "):
+        load_config_document(doc)
