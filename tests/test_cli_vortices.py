@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import cmath
 import json
+import math
 import tomllib
 
 import numpy as np
@@ -219,8 +220,8 @@ def test_simulate_sheds_vortices_from_the_trailing_edge(tmp_path, free):
     assert t.size == 13 and np.all(np.diff(t) > 0)
     run = load_config_text(text).shed()
     last = run.segments[-1].extra
-    np.testing.assert_allclose(rows[-3:, 2:], np.c_[last["vortex_x"][:, -1], last["vortex_y"][:, -1]],
-                               rtol=0, atol=1e-12)  # fmt: skip
+    end = np.c_[last["vortex_x"][:, -1], last["vortex_y"][:, -1]]
+    np.testing.assert_allclose(rows[-3:, 2:], end, rtol=0, atol=1e-12)
     born = rows[rows[:, 1] == 2][0, 2:]  # at the edge: the position of its release
     np.testing.assert_allclose(born, run.vortices.positions[2], rtol=0, atol=1e-12)
     table = json.loads((out / "summary.json").read_text())["vortices"]
@@ -231,8 +232,8 @@ def test_simulate_sheds_vortices_from_the_trailing_edge(tmp_path, free):
         assert 0 <= table["impulse_max_relative_drift"] < 1e-8
     assert abs(table["circulation_total"] - 0.7) < 1e-14 and table["circulation_max_drift"] < 1e-14
     assert table["kutta_residual_max"] < 1e-10
-    np.testing.assert_allclose(table["circulation_total"],
-                               run.kappa[-1] + run.vortices.strengths.sum(), atol=1e-15)  # fmt: skip
+    total = run.kappa[-1] + run.vortices.strengths.sum()
+    np.testing.assert_allclose(table["circulation_total"], total, rtol=0, atol=1e-15)
 
 
 SHED_BAD = [
@@ -260,8 +261,8 @@ def test_bad_shedding_is_one_line_exit_2_and_nothing_written(tmp_path, text, nee
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.one_of(st.floats(max_value=0.0), st.just(float("inf")), st.just(float("nan")),
-                 st.text(max_size=5), st.booleans(), st.lists(st.floats(), max_size=2)))  # fmt: skip
+@given(st.one_of(st.floats(max_value=0.0), st.sampled_from([math.inf, math.nan]),
+                 st.text(max_size=5), st.booleans(), st.lists(st.floats(), max_size=2)))
 def test_hostile_intervals_are_refused_by_name(value):
     from hydrosleigh.io import ConfigError, load_config_document
 

@@ -767,6 +767,13 @@ def _shedding_summary(run: Shedding) -> dict[str, Any]:
     return out
 
 
+def _vortex_table(config: Config, trajectory: Trajectory, shedding: Shedding | None) -> dict:
+    """``{"vortices": ...}`` for a run with ``[[vortex]]`` entries or ``[shedding]``."""
+    if shedding is not None:
+        return {"vortices": _shedding_summary(shedding)}
+    return {} if config.vortices is None else {"vortices": _vortex_summary(trajectory)}
+
+
 def vortex_columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
     """The columns ``t, index, x, y`` of ``vortices.csv``: one row per vortex per sample at
     which it exists (a shed vortex from its release on, where the paths are not ``NaN``)."""
@@ -779,7 +786,9 @@ def vortex_columns(trajectory: Trajectory) -> dict[str, np.ndarray]:
 
 
 def run_summary(
-    config: Config, trajectory: Trajectory, notes: Sequence[str] = (),
+    config: Config,
+    trajectory: Trajectory,
+    notes: Sequence[str] = (),
     shedding: Shedding | None = None,
 ) -> dict[str, Any]:
     """The contents of ``summary.json`` for a run of ``config``.
@@ -810,8 +819,7 @@ def run_summary(
         "derived": {name: getattr(s, name) for name in ("D", "E", "h0", "h1", "h2")},
         "energy": {"initial": h_initial, "max_relative_drift": drift},
         **balance,
-        **({"vortices": _shedding_summary(shedding)} if shedding is not None else
-           {} if config.vortices is None else {"vortices": _vortex_summary(trajectory)}),
+        **_vortex_table(config, trajectory, shedding),
         "integrator": {
             "system": trajectory.system,
             "method": trajectory.method,
