@@ -261,8 +261,15 @@ def test_bad_shedding_is_one_line_exit_2_and_nothing_written(tmp_path, text, nee
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.one_of(st.floats(max_value=0.0), st.sampled_from([math.inf, math.nan]),
-                 st.text(max_size=5), st.booleans(), st.lists(st.floats(), max_size=2)))
+@given(
+    st.one_of(
+        st.floats(max_value=0.0),
+        st.sampled_from([math.inf, math.nan]),
+        st.text(max_size=5),
+        st.booleans(),
+        st.lists(st.floats(), max_size=2),
+    )
+)
 def test_hostile_intervals_are_refused_by_name(value):
     from hydrosleigh.io import ConfigError, load_config_document
 
