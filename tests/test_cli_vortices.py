@@ -277,3 +277,11 @@ def test_hostile_intervals_are_refused_by_name(value):
     doc["shedding"]["interval"] = value
     with pytest.raises(ConfigError, match=r"^\[shedding\] interval "):
         load_config_document(doc)
+
+
+def test_animate_refuses_shedding(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(SHEDDING)
+    result = runner.invoke(app, ["animate", str(path), "--out", str(tmp_path / "a.gif")])
+    assert result.exit_code == 2 and result.stderr.startswith("error: animate does not run")
+    assert len(result.stderr.splitlines()) == 1 and not (tmp_path / "a.gif").exists()

@@ -126,6 +126,8 @@ def animate(
         if suffix == ".mp4" and not FFMpegWriter.isAvailable():
             raise ValueError("an .mp4 needs ffmpeg, which is not installed: write a .gif")
         cfg = load_config(config)
+        if cfg.shedding is not None:
+            raise ValueError("animate does not run [shedding] configurations: use simulate")
         anim = None
         try:
             with output_file(out, overwrite=overwrite) as tmp:

@@ -694,7 +694,10 @@ def load_config(path: str | PathLike[str], *, require_initial: bool = True) -> C
         :class:`~hydrosleigh.dynamics.actuation.Actuation`; ``samples`` a CSV file of
         ``t, phi``; ``mass`` and ``mass_centre, mass_stroke, mass_frequency, mass_phase`` a
         :class:`~hydrosleigh.dynamics.actuation.MovingMass`) and ``[drag]`` (``c_omega, c_v,
-        c_omega2, c_v2, c_rotor``). :data:`EXAMPLE` is a complete file.
+        c_omega2, c_v2, c_rotor``), ``[[vortex]]`` (``position, strength``) and
+        ``[shedding]`` (``interval`` and optionally ``offset``: a body with a sharp
+        trailing edge sheds vortices, :meth:`Config.shed`). :data:`EXAMPLE` is a complete
+        file.
 
     Returns
     -------
