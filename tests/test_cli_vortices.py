@@ -103,8 +103,55 @@ BAD = [
      "[[vortex]] goes with [body]"),
 ]  # fmt: skip
 
+SHEDDING = """\
+[body]
+shape = "joukowski"
+centre = [-0.1, 0.05]
+density = 1.0
 
-@pytest.mark.parametrize("text, needle", BAD)
+[fin]
+contact = [0.0, 0.0]
+angle = 3.141592653589793
+
+[fluid]
+rho = 1.0
+kappa = 0.3
+
+[initial]
+omega = 0.2
+v1 = 1.0
+
+[run]
+t_final = 0.6
+samples = 13
+rtol = 1e-10
+atol = 1e-12
+
+[shedding]
+interval = 0.2
+
+[[vortex]]
+position = [-3.0, 1.5]
+strength = 0.4
+"""
+
+
+SHED_BAD = [
+    (CONFIG + "\n[shedding]\ninterval = 0.2\n",
+     "[shedding] interval needs a body with a sharp trailing edge"),
+    (SHEDDING.replace("interval = 0.2", "interval = 0.0"), "[shedding] interval must be > 0"),
+    (SHEDDING.replace("interval = 0.2", "interval = 0.2\noffset = -1"),
+     "[shedding] offset must be > 0"),
+    (SHEDDING.replace("interval = 0.2", "period = 0.2"), "unknown key [shedding] period"),
+    (SHEDDING.replace("interval = 0.2", ""), "missing key [shedding] interval"),
+    (SHEDDING + "\n[drag]\nc_v = 0.1\n", "[shedding] does not go with [drag]"),
+    ("[sleigh]\nJ = 2.5\nM = 1.2\nL1 = 0.4\nL2 = 0.2\nZ = -0.6\nN = 3.0\nrho = 1.0\nalpha = -0.9\n"
+     "[initial]\nomega = 0.0\nv1 = 0.8\n[shedding]\ninterval = 0.2\n",
+     "[shedding] goes with [body]"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("text, needle", BAD + SHED_BAD)
 def test_bad_vortices_are_one_line_exit_2_and_nothing_written(tmp_path, text, needle):
     result, out = simulate(tmp_path, text)
     assert result.exit_code == 2, result.output
@@ -166,39 +213,6 @@ def test_simulate_draws_streamlines_on_request(tmp_path):
     assert not (tmp_path / "c").exists()
 
 
-SHEDDING = """\
-[body]
-shape = "joukowski"
-centre = [-0.1, 0.05]
-density = 1.0
-
-[fin]
-contact = [0.0, 0.0]
-angle = 3.141592653589793
-
-[fluid]
-rho = 1.0
-kappa = 0.3
-
-[initial]
-omega = 0.2
-v1 = 1.0
-
-[run]
-t_final = 0.6
-samples = 13
-rtol = 1e-10
-atol = 1e-12
-
-[shedding]
-interval = 0.2
-
-[[vortex]]
-position = [-3.0, 1.5]
-strength = 0.4
-"""
-
-
 @pytest.mark.parametrize("free", [False, True])
 def test_simulate_sheds_vortices_from_the_trailing_edge(tmp_path, free):
     """Two releases (t = 0.2, 0.4) in [0, 0.6]: vortices.csv has each shed vortex from its
@@ -234,30 +248,6 @@ def test_simulate_sheds_vortices_from_the_trailing_edge(tmp_path, free):
     assert table["kutta_residual_max"] < 1e-10
     total = run.kappa[-1] + run.vortices.strengths.sum()
     np.testing.assert_allclose(table["circulation_total"], total, rtol=0, atol=1e-15)
-
-
-SHED_BAD = [
-    (CONFIG + "\n[shedding]\ninterval = 0.2\n",
-     "[shedding] interval needs a body with a sharp trailing edge"),
-    (SHEDDING.replace("interval = 0.2", "interval = 0.0"), "[shedding] interval must be > 0"),
-    (SHEDDING.replace("interval = 0.2", "interval = 0.2\noffset = -1"),
-     "[shedding] offset must be > 0"),
-    (SHEDDING.replace("interval = 0.2", "period = 0.2"), "unknown key [shedding] period"),
-    (SHEDDING.replace("interval = 0.2", ""), "missing key [shedding] interval"),
-    (SHEDDING + "\n[drag]\nc_v = 0.1\n", "[shedding] does not go with [drag]"),
-    ("[sleigh]\nJ = 2.5\nM = 1.2\nL1 = 0.4\nL2 = 0.2\nZ = -0.6\nN = 3.0\nrho = 1.0\nalpha = -0.9\n"
-     "[initial]\nomega = 0.0\nv1 = 0.8\n[shedding]\ninterval = 0.2\n",
-     "[shedding] goes with [body]"),
-]  # fmt: skip
-
-
-@pytest.mark.parametrize("text, needle", SHED_BAD)
-def test_bad_shedding_is_one_line_exit_2_and_nothing_written(tmp_path, text, needle):
-    result, out = simulate(tmp_path, text)
-    assert result.exit_code == 2, result.output
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and needle in lines[0], lines
-    assert not out.exists()
 
 
 @settings(max_examples=30, deadline=None)
