@@ -173,8 +173,10 @@ def test_three_clicks_in_three_regions_agree_with_the_library(context, page_file
                 assert shown[key] == pytest.approx(record[key], rel=AGREEMENT), key
         for key in ("planar_motion", "cusps", "same_direction"):
             assert shown[key] == record[key], key
-        row = opened.js("[...document.querySelectorAll('#readouts tr')]"
-                        ".find((r) => r.cells[0].textContent === 'region').cells[1].textContent")
+        row = opened.js(
+            "[...document.querySelectorAll('#readouts tr')]"
+            ".find((r) => r.cells[0].textContent === 'region').cells[1].textContent"
+        )
         assert row == LABELS[n - 1]
     print(json.dumps({"largest relative difference from simulate": worst}))
     assert opened.js("window.hydrosleigh.traces.length") == 3

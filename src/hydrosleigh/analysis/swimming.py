@@ -346,8 +346,15 @@ def _means(end: np.ndarray, periods: np.ndarray) -> dict[str, np.ndarray]:
     }
 
 
-def gait_at_power(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, power: float, *,
-                  amplitude_max: float = 10.0, **options) -> LimitCycle:
+def gait_at_power(
+    sleigh: Sleigh,
+    actuation: Actuation,
+    drag: Drag | None,
+    power: float,
+    *,
+    amplitude_max: float = 10.0,
+    **options,
+) -> LimitCycle:
     """The limit cycle of ``actuation``'s gait with the amplitude whose mean power is
     ``power`` (Brent's method on the amplitude in ``(0, amplitude_max]``; the mean power
     grows as the amplitude squared at small amplitudes).
@@ -381,8 +388,15 @@ def gait_at_power(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, power
     return cycles[a]
 
 
-def steering_gait(sleigh: Sleigh, actuation: Actuation, drag: Drag | None, drift: float, *,
-                  skew_max: float = 1.0, **options) -> LimitCycle:
+def steering_gait(
+    sleigh: Sleigh,
+    actuation: Actuation,
+    drag: Drag | None,
+    drift: float,
+    *,
+    skew_max: float = 1.0,
+    **options,
+) -> LimitCycle:
     """The limit cycle of ``actuation``'s sine gait with the ``skew`` (its second harmonic)
     whose heading drift per period is ``drift`` radians (Brent's method on the skew in
     ``[-skew_max, skew_max]``).

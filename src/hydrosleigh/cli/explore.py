@@ -43,6 +43,7 @@ def explore(
     table.add_row("open", Text("in a web browser (Chromium, Firefox, Safari)"))
     print_table(table, written=out)
 
+
 def register(app: typer.Typer) -> None:
     """Add the ``explore`` command to ``app``."""
     app.command("explore")(explore)

@@ -163,9 +163,11 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
     sigma = edge_preimage(vortices)
     scale = abs(vortices.boundary.coefficients[0])
     if abs(vortices.boundary.derivative(sigma)) > 1e-3 * scale:
-        raise ValueError("vortices: shedding needs a body with a sharp trailing edge "
-                         "(JoukowskiFoil, KarmanTrefftzFoil, Naca4); this map's |F'| is at "
-                         f"least {abs(vortices.boundary.derivative(sigma)):.3g} on the circle")
+        raise ValueError(
+            "vortices: shedding needs a body with a sharp trailing edge "
+            "(JoukowskiFoil, KarmanTrefftzFoil, Naca4); this map's |F'| is at "
+            f"least {abs(vortices.boundary.derivative(sigma)):.3g} on the circle"
+        )
     fin = system == "constrained"
     Iinv = np.linalg.inv(sleigh.tensor)
     born = sigma * (1.0 + offset)
@@ -200,13 +202,17 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
         kappa -= gamma
         turn = cmath.exp(1j * pose[0])
         at = complex(pose[1], pose[2]) + turn * complex(vortices.boundary(born))
-        vortices = PointVortices(vortices.boundary,
-                                 np.r_[vortices.positions, [[at.real, at.imag]]],
-                                 np.r_[vortices.strengths, gamma], vortices.min_distance)
+        vortices = PointVortices(
+            vortices.boundary,
+            np.r_[vortices.positions, [[at.real, at.imag]]],
+            np.r_[vortices.strengths, gamma],
+            vortices.min_distance,
+        )
         zeta = np.r_[zeta, born]
         after = edge_velocity(sigma, xi, kappa, vortices, zeta)
         alpha_beta = complex(sleigh.alpha, sleigh.beta) + gamma * complex(
-            vortices.boundary.coefficients[1])  # alpha + i beta = -kappa a0
+            vortices.boundary.coefficients[1]
+        )  # alpha + i beta = -kappa a0
         sleigh = dataclasses.replace(sleigh, kappa=kappa, alpha=alpha_beta.real,
                                      beta=alpha_beta.imag)  # fmt: skip
         state = State(xi[0], xi[1], *pose, v2=0.0 if fin else xi[2])

@@ -174,8 +174,14 @@ def minimum_nodes(shape: Shape) -> int:
     return _mesh(shape, 0j, 1.0, base, 0).size
 
 
-def mesh(shape: Shape, centre: complex, scale: float, nodes: int | None = None,
-         refine: int = 0, knots: bool = True) -> Panels:
+def mesh(
+    shape: Shape,
+    centre: complex,
+    scale: float,
+    nodes: int | None = None,
+    refine: int = 0,
+    knots: bool = True,
+) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent (with
     ``nodes``, the longest of them split until there are that many nodes; if they are more,
     the panels spread by arc length); then every such panel split ``refine`` times. On arcs
@@ -422,7 +428,8 @@ class BoundarySolver:
             for k in range(4):
                 mine = np.repeat(host == k, p.order)
                 interp[mine, k * p.order : (k + 1) * p.order] = values[host == k].reshape(
-                    -1, p.order)
+                    -1, p.order
+                )
             out.append((own, fine_cauchy(blk, own), p.take(outside), rest, interp))
         return out
 
@@ -436,8 +443,9 @@ class BoundarySolver:
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
-        for blk, sec, (_, m_own, _, rest, interp) in zip(self.blocks, sections[1:],
-                                                         self._corner_parts, strict=True):
+        for blk, sec, (_, m_own, _, rest, interp) in zip(
+            self.blocks, sections[1:], self._corner_parts, strict=True
+        ):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
             # the coarse panels outside the block: their sums and row sums at the block's
             # coarse nodes, interpolated to its graded ones as the compression does
@@ -468,8 +476,9 @@ class BoundarySolver:
             winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
             mid, half, _ = p.local
-            for blk, sec, (own, _, sub, rest, _) in zip(self.blocks, self._sections[1:],
-                                                        self._corner_parts, strict=True):
+            for blk, sec, (own, _, sub, rest, _) in zip(
+                self.blocks, self._sections[1:], self._corner_parts, strict=True
+            ):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
                 centre = p.anchor[inner] + mid[inner]
                 reach = _BLOCK_NEAR * np.abs(half[inner])

@@ -100,4 +100,3 @@ def near(tau0, lens, vinv, panel, h, derivative):
                 for j in range(n):
                     dw[i, j] += v[k, j] * q[k] * scale
     return w, dw
-

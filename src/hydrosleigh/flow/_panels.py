@@ -256,8 +256,13 @@ class Panels:
         out[maybe] = np.where(inside, np.where(up, -1.0, 1.0), 0.0)
         return out
 
-    def near_weights(self, panel: np.ndarray, target: np.ndarray, derivative: bool = False,
-                     anchor: np.ndarray | None = None):
+    def near_weights(
+        self,
+        panel: np.ndarray,
+        target: np.ndarray,
+        derivative: bool = False,
+        anchor: np.ndarray | None = None,
+    ):
         """Weights ``W`` (pairs, order) with ``int_panel f dzeta/(zeta - z) = W @ f`` exactly for
         ``f`` a polynomial of degree ``< order`` in ``zeta`` (and, with ``derivative``, also
         ``int f dzeta/(zeta - z)^2``): Helsing and Ojala's method with Legendre polynomials
@@ -310,8 +315,9 @@ def _target(panels: Panels, targets, rows, own):
     return panels.offset[rows], panels.node_anchor[rows]
 
 
-def cauchy_matrix(panels: Panels, targets: np.ndarray, own: np.ndarray | None = None,
-                  derivative: bool = False):
+def cauchy_matrix(
+    panels: Panels, targets: np.ndarray, own: np.ndarray | None = None, derivative: bool = False
+):
     """``M`` with ``sum_j M[i, j] f_j = oint f dzeta/(zeta - z_i)`` for densities ``f``
     polynomial on each panel: the Gauss rule, exact weights on near panels. ``own`` gives the
     panel of a target that is a node (its own panel keeps the Gauss weights and a zero on the
@@ -338,4 +344,3 @@ def cauchy_matrix(panels: Panels, targets: np.ndarray, own: np.ndarray | None = 
             w = panels.near_weights(cols, t, False, anchor)
         m[rows[:, None], idx] = w
     return (m, dm) if derivative else m
-

@@ -107,7 +107,8 @@ def _level_kernels(local: Panels, levels: int) -> np.ndarray:
           ((cols % 6) * order)[:, None] + np.arange(order)[None, :]] = w  # fmt: skip
     k = m.imag / TWO_PI
     k[:, idx, idx] = (local.weight * (local.d2z / (2.0 * local.dz)).imag).reshape(
-        levels, size) / TWO_PI
+        levels, size
+    ) / TWO_PI
     return -2.0 * k
 
 

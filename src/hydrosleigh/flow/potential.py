@@ -238,7 +238,8 @@ class PotentialFlow:
         else:
             # a spline's knot panels while their first refinement fits the budget
             knots = not any(arc.breaks for arc in shape.arcs) or (
-                mesh(shape, centre, size, refine=1).size <= budget)
+                mesh(shape, centre, size, refine=1).size <= budget
+            )
             panels = mesh(shape, centre, size, knots=knots)
             if panels.size > budget:
                 raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
@@ -312,7 +313,8 @@ class PotentialFlow:
         at any distance from the boundary (points on it count as outside)."""
         z = _targets("z", z)
         return self._evaluate(z.ravel(), np.zeros((self._res.hat.shape[0], 0)), None)[2].reshape(
-            z.shape)
+            z.shape
+        )
 
     def _evaluate(self, z: np.ndarray, hat: np.ndarray, mu: np.ndarray | None):
         """``w``, ``dw/dz`` (scaled frame columns) and the inside mask at shape-frame points."""
@@ -470,8 +472,9 @@ class PotentialFlow:
                 f"{type(self.shape).__name__} has no sharp trailing edge: the Kutta condition "
                 "needs one (a foil)"
             )
-        return _singular(self.shape, self._res) @ _columns(self.shape.size,
-                                                           self.shape.interior_point)
+        return _singular(self.shape, self._res) @ _columns(
+            self.shape.size, self.shape.interior_point
+        )
 
     def kutta_circulation(self, xi) -> float:
         """The circulation ``kappa`` that makes the velocity finite at the trailing edge for

@@ -167,8 +167,19 @@ def check_result_size(states: int, times: int, max_values: int, hint: str) -> No
 
 
 def _integrate(
-    sleigh, y0, t_final, *, rtol, atol, t_eval, system, max_steps, max_values=MAX_VALUES,
-    actuation=None, drag=None, t_finals=None,
+    sleigh,
+    y0,
+    t_final,
+    *,
+    rtol,
+    atol,
+    t_eval,
+    system,
+    max_steps,
+    max_values=MAX_VALUES,
+    actuation=None,
+    drag=None,
+    t_finals=None,
 ) -> _Run:
     """Validate everything, then run the compiled kernel chunk by chunk; ``t_finals`` (one
     per state, each <= ``t_final``) ends each trajectory at its own time. With

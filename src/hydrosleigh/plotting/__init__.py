@@ -10,5 +10,12 @@ from hydrosleigh.plotting.trajectory import (
     vortex_style,
 )
 
-__all__ = ["outline_indices", "plot_path", "plot_streamlines", "plot_velocities", "plot_vortices",
-           "trajectory_figure", "vortex_style"]
+__all__ = [
+    "outline_indices",
+    "plot_path",
+    "plot_streamlines",
+    "plot_velocities",
+    "plot_vortices",
+    "trajectory_figure",
+    "vortex_style",
+]

@@ -114,5 +114,7 @@ def _vortex_paths(trajectory: Trajectory, vortices: PointVortices | None,
         return np.empty((0, t.size)), np.empty((0, t.size))
     check_drawable(trajectory, vortices)
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
-    return (np.array([np.interp(t, trajectory.t, row) for row in x]).reshape(-1, t.size),
-            np.array([np.interp(t, trajectory.t, row) for row in y]).reshape(-1, t.size))
+    return (
+        np.array([np.interp(t, trajectory.t, row) for row in x]).reshape(-1, t.size),
+        np.array([np.interp(t, trajectory.t, row) for row in y]).reshape(-1, t.size),
+    )

@@ -97,9 +97,11 @@ code { font-size: 0.85rem; }
 """
 
 
-_EXPLORE = ('<p><a href="explore.html">Explore the phase plane</a> (explore.html, beside this '
-            "page): click to start trajectories, move the fin and the circulation, see the "
-            "flow; it works offline too.</p>")
+_EXPLORE = (
+    '<p><a href="explore.html">Explore the phase plane</a> (explore.html, beside this '
+    "page): click to start trajectories, move the fin and the circulation, see the "
+    "flow; it works offline too.</p>"
+)
 
 
 def _table(rows: list[tuple[str, ...]], head: tuple[str, ...]) -> str:
