@@ -100,6 +100,7 @@ def main() -> None:
         print(f"{n:>6} {1e6 * fast:>9.1f} us {1e6 * slow:>9.1f} us {ratios[n]:>7.1f}x "
               f"{difference:>11.2e}")  # fmt: skip
         assert difference < 1e-12, f"the two implementations differ by {difference:.2e}"
+    print(f"compiled at N = 1000: {1e9 * fast / n**2:.2f} ns per ordered vortex pair (N^2 of them)")
     verdict = "met" if ratios[100] >= REQUIRED else "MISSED"
     print(f"ratio at N = 100: {ratios[100]:.1f}x (requirement: >= {REQUIRED:.0f}x, {verdict})")
     if not quick:

@@ -16,7 +16,13 @@ import numba
 import numpy as np
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
-_TWO_PI_I = 2j * math.pi
+_INV_TWO_PI_I = -0.5j / math.pi  # 1 / (2 pi i)
+
+
+@_jit
+def _reciprocal(z):
+    """``1 / z`` as ``conj(z) / |z|^2``: no branches (numba's complex division has them)."""
+    return np.conj(z) * (1.0 / (z.real * z.real + z.imag * z.imag))
 
 
 @_jit
@@ -40,7 +46,7 @@ def _geometry(y, b, h):
     s1 = np.empty(n, np.complex128)
     for k in range(n):
         z = complex(y[6 + 2 * k], y[7 + 2 * k])
-        q = 1.0 / z
+        q = _reciprocal(z)
         zeta[k] = z
         a, d1, d2 = b[0] * z + b[1], b[0] + 0j, 0j
         power = 1.0 + 0j  # q^(j - 1)
@@ -90,22 +96,26 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
     vel = complex(v1, v2)
     c, a0 = b[0], b[1]
     zeta, f0, f1, f2, _, s1 = _geometry(y, b, h)
-    image = 1.0 / np.conj(zeta)
-    sums = _pair_sums(zeta.real.copy(), zeta.imag.copy(), image.real.copy(), image.imag.copy(),
-                      gam)  # fmt: skip
+    x, y_, ix, iy = np.empty(n), np.empty(n), np.empty(n), np.empty(n)  # structure of arrays
+    for k in range(n):
+        x[k], y_[k] = zeta[k].real, zeta[k].imag
+        image = _reciprocal(np.conj(zeta[k]))
+        ix[k], iy[k] = image.real, image.imag
+    sums = _pair_sums(x, y_, ix, iy, gam)
     total = kappa + np.sum(gam)
     pv, dpv, dkv = 0j, 0j, 0.0
     for k in range(n):
-        zk, inv = zeta[k], 1.0 / f1[k]
-        q = 1.0 / zk
+        zk, inv = zeta[k], _reciprocal(f1[k])
+        q = _reciprocal(zk)
+        image = np.conj(q)
         w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1[k] - c) - 1j * omega * s1[k]
-             + (total * q + sums[k] - 0.5 * gam[k] * f2[k] * inv) / _TWO_PI_I)  # fmt: skip
+             + (total * q + sums[k] - 0.5 * gam[k] * f2[k] * inv) * _INV_TWO_PI_I)  # fmt: skip
         rel = np.conj(w * inv) - vel - 1j * omega * f0[k]  # dZ/dt in the body frame
         dz = rel * inv
         dy[6 + 2 * k], dy[7 + 2 * k] = dz.real, dz.imag
         g = rho * gam[k]
-        pv += -1j * g * (a0 + c * (zk - image[k]))
-        dpv += -1j * g * c * (dz + np.conj(dz) * image[k] * image[k])
+        pv += -1j * g * (a0 + c * (zk - image))
+        dpv += -1j * g * c * (dz + np.conj(dz) * image * image)
         dkv += -g * ((np.conj(f0[k]) * rel).real - (s1[k] * dz).real)
     p = complex(y[1], y[2]) + 1j * rho * complex(alpha, beta) + pv
     dp = -1j * omega * p + 1j * rho * total * vel - dpv
