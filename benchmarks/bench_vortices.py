@@ -6,7 +6,9 @@ of each (the two timed in turn, repeat after repeat, so that a load on the machi
 both; the least of the repeats, the one least disturbed), their ratio and the largest
 difference of their results relative to the largest entry. The requirement is a ratio of
 at least 50 at N = 100; a full run asserts it, ``--quick`` (the smoke run of CI) only
-reports it.
+reports it. The numpy reference multiplies its ``N x N`` array by the strengths with BLAS:
+run it with ``OPENBLAS_NUM_THREADS=1`` (as ``run.py`` does), or a BLAS thread pool on a loaded
+machine disturbs the reference.
 """
 
 from __future__ import annotations
