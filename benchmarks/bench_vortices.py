@@ -6,7 +6,9 @@ of each (the two timed in turn, repeat after repeat, so that a load on the machi
 both; the least of the repeats, the one least disturbed), their ratio and the largest
 difference of their results relative to the largest entry. The requirement is a ratio of
 at least 50 at N = 100; a full run asserts it, ``--quick`` (the smoke run of CI) only
-reports it.
+reports it. The numpy reference multiplies its ``N x N`` array by the strengths with BLAS:
+run it with ``OPENBLAS_NUM_THREADS=1`` (as ``run.py`` does), or a BLAS thread pool on a loaded
+machine disturbs the reference.
 """
 
 from __future__ import annotations
@@ -100,6 +102,7 @@ def main() -> None:
         print(f"{n:>6} {1e6 * fast:>9.1f} us {1e6 * slow:>9.1f} us {ratios[n]:>7.1f}x "
               f"{difference:>11.2e}")  # fmt: skip
         assert difference < 1e-12, f"the two implementations differ by {difference:.2e}"
+    print(f"compiled at N = 1000: {1e9 * fast / n**2:.2f} ns per ordered vortex pair (N^2 of them)")
     verdict = "met" if ratios[100] >= REQUIRED else "MISSED"
     print(f"ratio at N = 100: {ratios[100]:.1f}x (requirement: >= {REQUIRED:.0f}x, {verdict})")
     if not quick:
