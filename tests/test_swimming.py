@@ -220,3 +220,16 @@ def test_cycle_of_a_moving_mass(cycle):
     assert np.max(np.abs(rows[:, 1] - rows[:, 0])) <= 1e-10
     assert np.max(np.abs(orbit.multipliers)) < 1.0
     assert orbit.mean_power == pytest.approx(run.extra["actuator_work"][-1] / 2.0, rel=1e-9)
+
+
+def test_power_and_speed_grow_as_the_amplitude_squared(cycle):
+    """What a search at a power budget relies on: along a frequency the mean power grows
+    with the amplitude, and both it and the speed go as ``a^2`` at small amplitudes."""
+    sleigh, _ = cycle
+    amps = np.array([0.01, 0.02, 0.1, 0.3, 1.0, 2.0])
+    sweep = gait_sweep(sleigh, GAIT, DRAG, amplitude=amps, frequency=[0.3, 1.0])
+    power, speed = sweep["mean_power"], sweep["mean_speed"]
+    assert np.all(np.diff(power, axis=1) > 0.0)
+    # the a^4 terms: below 0.1% of the a^2 ones here
+    assert power[:, 1] / power[:, 0] == pytest.approx([4.0, 4.0], rel=5e-3)
+    assert speed[:, 1] / speed[:, 0] == pytest.approx([4.0, 4.0], rel=5e-3)
