@@ -87,7 +87,8 @@ def main() -> None:
         f"{'hull':15} {'length':>6} {'J':>7} {'L1':>8} {'amplitude':>9} {'frequency':>9} "
         f"{'speed':>7} {'cost':>7} {'turning':>8}"
     )
-    for name, make in HULLS.items():
+    for k, name in enumerate(HULLS):
+        make = HULLS[name]
         start = time.perf_counter()
         sleigh, shape, length = hull(make)
         sweep = gait_sweep(sleigh, GAIT, DRAG, amplitude=AMPLITUDES, frequency=FREQUENCIES)
@@ -97,7 +98,9 @@ def main() -> None:
         c = best_at_power(sleigh, sweep)
         ax.plot(c.mean_power, c.mean_speed, "o", color=line.get_color())
         outline = shape.outline(400)
+        outline -= outline.real.min() + 0.15j * k  # the nose at x = 0, one below the other
         bx.plot(outline.real, outline.imag, color=line.get_color())
+        bx.plot(FIN * length, -0.15 * k, "|", color=line.get_color(), ms=12)
         print(
             f"{name:15} {length:6.3f} {sleigh.J:7.4f} {sleigh.L1:8.4f} "
             f"{c.actuation.amplitude:9.3f} {c.actuation.frequency:9.3f} "
@@ -106,12 +109,14 @@ def main() -> None:
         )
     ax.axvline(POWER, color="0.7", lw=0.8, ls="--")
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("mean power")
     ax.set_ylabel("mean speed")
     ax.set_title("Pareto fronts (dots: the best gait at the power budget)")
     ax.legend()
     bx.set_aspect("equal")
-    bx.set_title("the hulls (equal area)")
+    bx.set_title("the hulls (equal area) and their fins")
+    bx.set_yticks([])
     fig.tight_layout()
     tmp = OUT.with_suffix(".tmp.png")
     fig.savefig(tmp, dpi=110)
