@@ -385,3 +385,16 @@ def test_progress_bar_is_drawn_on_request_and_erased(tmp_path):
     assert "integrating" in result.stderr and "\x1b[2K" in result.stderr  # drawn, then erased
     quiet = run("simulate", config, "--out", tmp_path / "quiet")  # not a terminal: no bar
     assert quiet.exit_code == 0 and quiet.stderr == ""
+
+
+@pytest.mark.parametrize(
+    ("command", "tables"),
+    [("simulate", ["[[vortex]]", "[shedding]"]), ("animate", ["[[vortex]]"]),
+     ("swim", ["[actuation]", "[drag]"])],
+)  # fmt: skip
+def test_help_names_the_tables(command, tables):
+    """The help is rich markup: a table's name left unescaped vanishes from it."""
+    result = runner.invoke(app, [command, "--help"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0
+    text = " ".join(result.output.split())
+    assert all(t in text for t in tables), text

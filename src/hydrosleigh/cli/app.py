@@ -106,7 +106,7 @@ def simulate(
             min=0,
             max=10,
             help="Draw the flow's streamlines around the body at this many instants in "
-            "trajectory.png (needs [[vortex]] entries).",
+            "trajectory.png (needs \\[\\[vortex]] entries).",
         ),
     ] = 0,
     max_steps: Annotated[
@@ -125,7 +125,7 @@ def simulate(
     ] = None,
 ) -> None:
     """Integrate a configuration; write trajectory.csv, trajectory.png and summary.json
-    (and vortices.csv with [[vortex]] entries or [shedding])."""
+    (and vortices.csv with \\[\\[vortex]] entries or \\[shedding])."""
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)

@@ -103,7 +103,7 @@ def animate(
         int, typer.Option(min=2, help="Work budget: the most frames an animation may have.")
     ] = MAX_FRAMES,
 ) -> None:
-    """The body moving on the plane with its path (and the [[vortex]] entries' vortices with
+    """The body moving on the plane with its path (and the \\[\\[vortex]] entries' vortices with
     theirs), as a GIF (Pillow) or an MP4 (ffmpeg)."""
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
