@@ -45,6 +45,7 @@ _GMRES = 1e-14
 # (a pole at 4 half chords: 2e-15)
 _BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
+_POINT = 2.0  # longest panel, in its distances from the interior point
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
@@ -153,15 +154,18 @@ def _corner(before: int, after: int, angle: float, a: tuple, b: tuple) -> Corner
     return Corner(before, after, angle, max(2, levels), q, compressed)
 
 
-def _split(arc, ends: np.ndarray) -> np.ndarray:
-    """Split panels of one arc until none turns by more than ``_TURN``."""
+def _split(arc, ends: np.ndarray, point: complex) -> np.ndarray:
+    """Split panels of one arc until none turns by more than ``_TURN`` or is longer than
+    ``_POINT`` times its distance from ``point`` (the circulatory flow's logarithm: inside a
+    thin body it is near the boundary, and its data vary on that scale)."""
     x = np.cos(math.pi * (np.arange(9) + 0.5) / 9)  # inside: z' may vanish at an end
     for _ in range(40):
         a, b = ends[:-1], ends[1:]
         s = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * x[None, :]
-        dz = arc.evaluate(s)[1]
+        z, dz, _ = arc.evaluate(s)
         turn = np.abs(np.angle(dz / dz[:, :1])).max(axis=1)
-        bad = turn > _TURN
+        length = np.abs(dz).mean(axis=1) * (b - a)
+        bad = (turn > _TURN) | (length > _POINT * np.abs(z - point).min(axis=1))
         if not bad.any():
             return ends
         ends = np.union1d(ends, 0.5 * (a[bad] + b[bad]))
@@ -217,12 +221,13 @@ def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
     """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
     arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
+    point = shape.interior_point
     out = []
     for arc, share in zip(shape.arcs, shares, strict=True):
         ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
-        out.append(_split(arc, ends))
+        out.append(_split(arc, ends, point))
     return out
 
 
@@ -359,17 +364,18 @@ class BoundarySolver:
         p = self.panels
         power = np.ones(p.count) if p.power is None else p.power
         arc, a, b = [p.arc[self._plain]], [p.a[self._plain]], [p.b[self._plain]]
-        q = [power[self._plain]]
+        q, reach = [power[self._plain]], [p.distances[self._plain]]
         for blk in self.blocks:
             arc.append(blk.fine[0])
             a.append(blk.fine[1])
             b.append(blk.fine[2])
+            reach.append(blk.fine[3])
             q.append(np.ones(blk.fine[0].size))
         arc, a, b, q = np.concatenate(arc), np.concatenate(a), np.concatenate(b), np.concatenate(q)
         order = np.lexsort((a, arc))
         self.__dict__["_fine_order"] = order
         return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
-                      p.depth, q[order])  # fmt: skip
+                      p.depth, q[order], np.concatenate(reach)[order])  # fmt: skip
 
     @cached_property
     def _plain(self) -> np.ndarray:

@@ -23,6 +23,8 @@ __all__ = ["Panels", "cauchy_matrix", "gauss"]
 
 TWO_PI = 2.0 * math.pi
 NEAR = 1.6  # a target within NEAR half-chords of a panel's midpoint is integrated exactly
+_ROUND = 1e-14  # rounding of absolute coordinates (scaled frame: of order 1), and more
+_FROM_END = 1e-3  # panels nearer the end s = 1 than this take z', z'' from their offsets
 
 
 @cache
@@ -66,6 +68,10 @@ class Panels:
     scale: float
     depth: int = 0  # levels the corners get beyond their own (a refined mesh)
     power: np.ndarray | None = None  # per panel: nodes uniform in x^power (x from its arc end)
+    # per panel: the distances (lo, hi) of its ends from the nearer end of its arc, exact
+    # where 1 - a and 1 - b would have lost their digits (the levels at a corner); None: from
+    # a and b
+    reach: np.ndarray | None = None
 
     def take(self, keep: np.ndarray) -> Panels:
         """The panels ``keep`` (a mask or indices), their nodes and the near-panel data
@@ -73,7 +79,8 @@ class Panels:
         idx = np.arange(self.count)[keep]
         out = Panels(self.shape, self.arc[idx], self.a[idx], self.b[idx], self.order,
                      self.centre, self.scale, self.depth,
-                     None if self.power is None else self.power[idx])  # fmt: skip
+                     None if self.power is None else self.power[idx],
+                     None if self.reach is None else self.reach[idx])  # fmt: skip
         nodes = (idx[:, None] * self.order + np.arange(self.order)).ravel()
         shift, offset, dz, d2z, weight, ends = self._nodes
         out.__dict__["_nodes"] = (shift[idx], offset[idx], dz[nodes], d2z[nodes],
@@ -102,8 +109,7 @@ class Panels:
         keep them."""
         u, w = gauss(self.order)
         first = (0.5 * (self.a + self.b) < 0.5)[:, None]
-        lo = np.where(first, self.a[:, None], 1.0 - self.b[:, None])  # distances from the end
-        hi = np.where(first, self.b[:, None], 1.0 - self.a[:, None])
+        lo, hi = self.distances[:, :1], self.distances[:, 1:]
         q = np.ones((self.count, 1)) if self.power is None else self.power[:, None]
         sig_mid, sig_half = 0.5 * (hi**q + lo**q), 0.5 * (hi**q - lo**q)
         sigma = sig_mid + np.where(first, 1.0, -1.0) * sig_half * u[None, :]
@@ -112,7 +118,7 @@ class Panels:
         ds = x / (q * sigma) * sig_half
         d2s = np.where(first, 1.0, -1.0) * (1.0 / q - 1.0) * x / (q * sigma**2) * sig_half**2
         ends = np.column_stack([self.a, self.b])
-        ends_x = np.where(first, ends, 1.0 - ends)
+        ends_x = np.where(first, np.hstack([lo, hi]), np.hstack([hi, lo]))
         anchor = np.zeros(self.count, complex)
         offset = np.empty(s.shape, complex)
         end_offset = np.empty((self.count, 2), complex)
@@ -139,6 +145,15 @@ class Panels:
             offset[b] = arc.relative(x[b], True)
             end_offset[f] = arc.relative(ends_x[f], False)
             end_offset[b] = arc.relative(ends_x[b], True)
+            # next to the end s = 1 the parameter 1 - x has lost the digits of x, and z'(s)
+            # with them where z' varies (z' ~ x at a trailing edge: a relative error
+            # 1e-16/x); the derivatives in u of the exact offsets keep them
+            close = b[hi[b, 0] < _FROM_END]
+            if close.size:
+                diff = _differentiation(self.order)
+                dz[close] = offset[close] @ diff.T
+                curved = np.any(d2z[close] != 0.0, axis=1)
+                d2z[close[curved]] = dz[close[curved]] @ diff.T
         shift = (anchor - self.centre) / self.scale
         self.__dict__["s"] = s.ravel()
         return (
@@ -149,6 +164,16 @@ class Panels:
             np.tile(w, self.count),
             end_offset / self.scale,
         )
+
+    @cached_property
+    def distances(self) -> np.ndarray:
+        """Per panel, the distances ``(lo, hi)`` of its ends from the nearer end of its arc
+        (:attr:`reach`, or from ``a`` and ``b``)."""
+        if self.reach is not None:
+            return self.reach
+        first = 0.5 * (self.a + self.b) < 0.5
+        return np.column_stack([np.where(first, self.a, 1.0 - self.b),
+                                np.where(first, self.b, 1.0 - self.a)])  # fmt: skip
 
     @property
     def anchor(self) -> np.ndarray:
@@ -280,12 +305,14 @@ class Panels:
 
     def near_pairs(self, targets: np.ndarray, own: np.ndarray | None = None):
         """``(target, panel)`` pairs with the target within ``NEAR`` half chords of the panel's
-        midpoint (a target's own panel, ``own``, left out)."""
-        m, h, _ = self.local
-        m = m + self.anchor
+        midpoint (a target's own panel, ``own``, left out; with ``own`` the targets are the
+        nodes)."""
+        offset, h, _ = self.local
+        m = offset + self.anchor
         radius = NEAR * np.abs(h)
-        # a coarse screen by boxes, then the exact test
-        lo_x, hi_x = m.real - radius, m.real + radius
+        # a coarse screen by boxes in absolute coordinates (widened by their rounding: panels
+        # next to a corner can be shorter than it), then the exact test on the offsets
+        lo_x, hi_x = m.real - radius - _ROUND, m.real + radius + _ROUND
         order = np.argsort(lo_x)
         lo_sorted = lo_x[order]
         reach = np.maximum.accumulate(hi_x[order])
@@ -298,7 +325,11 @@ class Panels:
             rows = np.repeat(np.arange(targets.size), count)
             start = np.repeat(first - np.cumsum(count) + count, count)
             cols = order[np.arange(count.sum()) + start]
-            keep = np.abs(targets[rows] - m[cols]) < radius[cols]
+            if own is None:
+                d = (targets[rows] - self.anchor[cols]) - offset[cols]
+            else:
+                d = (self.node_anchor[rows] - self.anchor[cols]) + (self.offset[rows] - offset[cols])
+            keep = np.abs(d) < radius[cols]
             rows, cols = rows[keep], cols[keep]
         else:
             rows = cols = np.zeros(0, int)
