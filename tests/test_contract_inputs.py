@@ -294,14 +294,8 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
                      "[body] tolerance must be in [1e-14, 1)", id="tol-1e-16"),
         pytest.param('shape = "naca"\ndigits = "0012"\nchord = 1e-300', 2,
                      "[body] chord must be in [1e-50, 1e+50]", id="chord-1e-300"),
-        pytest.param('shape = "naca"\ndigits = "9901"', 1, "[body] tolerance", id="naca-9901",
-                     marks=pytest.mark.slow),
         pytest.param(f'shape = "polygon"\nvertices = {UNSOLVABLE}', 1, "[body] tolerance",
                      id="many-vertices"),
-        # solved by the graded solver at 1e-7 (6944 nodes), not by the compressed one at the
-        # default 1e-10 within the memory budget: a failed run that names the options
-        pytest.param('shape = "naca"\ndigits = "0001"', 1, "[body] tolerance", id="naca-0001",
-                     marks=pytest.mark.slow),
         pytest.param('shape = "fourier"\nmodes = [["1", "1.0", "0.0"]]', 2,
                      "[body] modes[0][0] must be a real number, got str '1'", id="string-modes"),
     ],
@@ -311,6 +305,17 @@ def test_the_reported_shapes_are_named_errors(tmp_path, shape, code, needle):
     result = runner.invoke(app, ["added-mass", str(tmp_path / "c.toml")])
     line = error_line(result)
     assert result.exit_code == code and needle in line, line
+
+
+@pytest.mark.slow
+def test_a_thin_naca_section_solves_at_the_defaults(tmp_path):
+    """NACA 0001 (1% thick, a trailing edge of 0.024 rad) was a failed run at the default
+    tolerance (issue 14); the NACA 9901 that was here converges too (3360 nodes), and the
+    refusal keeps its case above (``many-vertices``)."""
+    (tmp_path / "c.toml").write_text(body('shape = "naca"\ndigits = "0001"'))
+    result = runner.invoke(app, ["added-mass", str(tmp_path / "c.toml")])
+    assert result.exit_code == 0, result.output
+    assert "boundary nodes" in result.output and "error estimate" in result.output
 
 
 @pytest.mark.slow

@@ -12,7 +12,7 @@ from conformal import ConformalBody
 from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
-from hydrosleigh.flow import ConvergenceError, PotentialFlow
+from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
 from hydrosleigh.flow._boundary import corners, mesh
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
@@ -49,6 +49,58 @@ def test_the_default_solve_converges(shape):
     f = PotentialFlow(shape)
     assert f.error < f.tol == 1e-10
     assert np.all(np.isfinite(f.added_inertia()))
+
+
+def scaled_error(shape, got: PotentialFlow, tensor, centre) -> float:
+    """The error of a solve in the terms of its estimate: tensor entries scaled by
+    ``diag(L^2, L, L)`` relative to the largest, the centre relative to ``L``."""
+    scale = np.array([shape.size**2, shape.size, shape.size])
+    a, b = got.added_inertia() / np.outer(scale, scale), tensor / np.outer(scale, scale)
+    return max(rel(a, b), abs(got.centre_of_circulation - centre) / shape.size)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("digits", ["0001", "0002", "0004", "1401"])
+def test_thin_naca_sections_converge_at_the_defaults(digits):
+    """Sections 1-4% thick (trailing edges of 0.024-0.1 rad, interior points within half the
+    thickness of the surfaces) converge at the defaults, to within the estimate of an
+    independent reference: the conformal map where it is accurate (0002, 0004), else a solve
+    on a different mesh (``nodes``: panels spread by arc length)."""
+    shape = Naca4(digits)
+    f = PotentialFlow(shape)
+    assert f.error < f.tol == 1e-10
+    if digits in ("0002", "0004"):
+        ref = ConformalMap.from_shape(shape)
+        assert ref.error < 1e-10
+        tensor, centre, floor = ref.added_inertia(), ref.a0, 2 * ref.error + _FLOOR
+    else:
+        ref = PotentialFlow(shape, nodes=3072)
+        assert ref.error < 1e-11
+        tensor, centre, floor = ref.added_inertia(), ref.centre_of_circulation, ref.error
+    assert scaled_error(shape, f, tensor, centre) <= f.error + floor
+
+
+def test_deep_corner_levels_change_nothing(monkeypatch):
+    """The compressed trailing edge with 36 levels instead of its 23: the innermost panels
+    (1e-22 of the chord) are shorter than the rounding of absolute coordinates, so the near
+    panels are found by offsets from the edge (found in absolute coordinates, every panel of
+    the deep levels was near every other, and the recursion of the near weights for the
+    distant ones blew up: a change of 0.6)."""
+    import dataclasses
+
+    import hydrosleigh.flow._boundary as boundary
+
+    shape = Naca4("0012")
+    base = PotentialFlow(shape, nodes=1024)
+    plain = boundary.corners
+
+    def deeper(s):
+        return [dataclasses.replace(c, levels=36) if c.angle < 1.0 else c for c in plain(s)]
+
+    monkeypatch.setattr(boundary, "corners", deeper)
+    deep = PotentialFlow(shape, nodes=1024)
+    assert max(c.levels for c in boundary.corners(shape)) == 36
+    assert scaled_error(shape, deep, base.added_inertia(), base.centre_of_circulation) < 1e-13
 
 
 # ---- 2. the nodes follow the arc length ---------------------------------------------------------

@@ -364,18 +364,17 @@ class BoundarySolver:
         p = self.panels
         power = np.ones(p.count) if p.power is None else p.power
         arc, a, b = [p.arc[self._plain]], [p.a[self._plain]], [p.b[self._plain]]
-        q, reach = [power[self._plain]], [p.distances[self._plain]]
+        q = [power[self._plain]]
         for blk in self.blocks:
             arc.append(blk.fine[0])
             a.append(blk.fine[1])
             b.append(blk.fine[2])
-            reach.append(blk.fine[3])
             q.append(np.ones(blk.fine[0].size))
         arc, a, b, q = np.concatenate(arc), np.concatenate(a), np.concatenate(b), np.concatenate(q)
         order = np.lexsort((a, arc))
         self.__dict__["_fine_order"] = order
         return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
-                      p.depth, q[order], np.concatenate(reach)[order])  # fmt: skip
+                      p.depth, q[order])  # fmt: skip
 
     @cached_property
     def _plain(self) -> np.ndarray:

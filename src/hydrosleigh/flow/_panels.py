@@ -24,7 +24,6 @@ __all__ = ["Panels", "cauchy_matrix", "gauss"]
 TWO_PI = 2.0 * math.pi
 NEAR = 1.6  # a target within NEAR half-chords of a panel's midpoint is integrated exactly
 _ROUND = 1e-14  # rounding of absolute coordinates (scaled frame: of order 1), and more
-_FROM_END = 1e-3  # panels nearer the end s = 1 than this take z', z'' from their offsets
 
 
 @cache
@@ -68,10 +67,6 @@ class Panels:
     scale: float
     depth: int = 0  # levels the corners get beyond their own (a refined mesh)
     power: np.ndarray | None = None  # per panel: nodes uniform in x^power (x from its arc end)
-    # per panel: the distances (lo, hi) of its ends from the nearer end of its arc, exact
-    # where 1 - a and 1 - b would have lost their digits (the levels at a corner); None: from
-    # a and b
-    reach: np.ndarray | None = None
 
     def take(self, keep: np.ndarray) -> Panels:
         """The panels ``keep`` (a mask or indices), their nodes and the near-panel data
@@ -79,8 +74,7 @@ class Panels:
         idx = np.arange(self.count)[keep]
         out = Panels(self.shape, self.arc[idx], self.a[idx], self.b[idx], self.order,
                      self.centre, self.scale, self.depth,
-                     None if self.power is None else self.power[idx],
-                     None if self.reach is None else self.reach[idx])  # fmt: skip
+                     None if self.power is None else self.power[idx])  # fmt: skip
         nodes = (idx[:, None] * self.order + np.arange(self.order)).ravel()
         shift, offset, dz, d2z, weight, ends = self._nodes
         out.__dict__["_nodes"] = (shift[idx], offset[idx], dz[nodes], d2z[nodes],
@@ -109,7 +103,8 @@ class Panels:
         keep them."""
         u, w = gauss(self.order)
         first = (0.5 * (self.a + self.b) < 0.5)[:, None]
-        lo, hi = self.distances[:, :1], self.distances[:, 1:]
+        lo = np.where(first, self.a[:, None], 1.0 - self.b[:, None])  # distances from the end
+        hi = np.where(first, self.b[:, None], 1.0 - self.a[:, None])
         q = np.ones((self.count, 1)) if self.power is None else self.power[:, None]
         sig_mid, sig_half = 0.5 * (hi**q + lo**q), 0.5 * (hi**q - lo**q)
         sigma = sig_mid + np.where(first, 1.0, -1.0) * sig_half * u[None, :]
@@ -118,7 +113,7 @@ class Panels:
         ds = x / (q * sigma) * sig_half
         d2s = np.where(first, 1.0, -1.0) * (1.0 / q - 1.0) * x / (q * sigma**2) * sig_half**2
         ends = np.column_stack([self.a, self.b])
-        ends_x = np.where(first, np.hstack([lo, hi]), np.hstack([hi, lo]))
+        ends_x = np.where(first, ends, 1.0 - ends)
         anchor = np.zeros(self.count, complex)
         offset = np.empty(s.shape, complex)
         end_offset = np.empty((self.count, 2), complex)
@@ -145,15 +140,6 @@ class Panels:
             offset[b] = arc.relative(x[b], True)
             end_offset[f] = arc.relative(ends_x[f], False)
             end_offset[b] = arc.relative(ends_x[b], True)
-            # next to the end s = 1 the parameter 1 - x has lost the digits of x, and z'(s)
-            # with them where z' varies (z' ~ x at a trailing edge: a relative error
-            # 1e-16/x); the derivatives in u of the exact offsets keep them
-            close = b[hi[b, 0] < _FROM_END]
-            if close.size:
-                diff = _differentiation(self.order)
-                dz[close] = offset[close] @ diff.T
-                curved = np.any(d2z[close] != 0.0, axis=1)
-                d2z[close[curved]] = dz[close[curved]] @ diff.T
         shift = (anchor - self.centre) / self.scale
         self.__dict__["s"] = s.ravel()
         return (
@@ -164,16 +150,6 @@ class Panels:
             np.tile(w, self.count),
             end_offset / self.scale,
         )
-
-    @cached_property
-    def distances(self) -> np.ndarray:
-        """Per panel, the distances ``(lo, hi)`` of its ends from the nearer end of its arc
-        (:attr:`reach`, or from ``a`` and ``b``)."""
-        if self.reach is not None:
-            return self.reach
-        first = 0.5 * (self.a + self.b) < 0.5
-        return np.column_stack([np.where(first, self.a, 1.0 - self.b),
-                                np.where(first, self.b, 1.0 - self.a)])  # fmt: skip
 
     @property
     def anchor(self) -> np.ndarray:

@@ -63,7 +63,7 @@ class Block:
     nodes: np.ndarray
     R: np.ndarray
     steps: list
-    fine: tuple  # arc, a, b and the distances from the arcs' ends of the graded panels
+    fine: tuple[np.ndarray, np.ndarray, np.ndarray]  # arc, a, b of the graded panels
     key: tuple | None = None  # the same for corners of one straight-sided geometry
 
     def reconstruct(self, tilde: np.ndarray) -> np.ndarray:
@@ -140,22 +140,15 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
     edges = np.append(2.0 ** np.arange(1.0, -levels - 1.0, -1.0), 0.0)  # 2, 1, ..., 0
     fine_a, fine_b = 1.0 - h_a * edges, h_b * edges[::-1]
     arc = np.array([arc_a] * (levels + 2) + [arc_b] * (levels + 2))
-    x_a, x_b = h_a * edges, h_b * edges[::-1]
     fine = (arc, np.concatenate([fine_a[:-1], fine_b[:-1]]),
-            np.concatenate([fine_a[1:], fine_b[1:]]),
-            np.column_stack([np.concatenate([x_a[1:], x_b[:-1]]),
-                             np.concatenate([x_a[:-1], x_b[1:]])]))  # fmt: skip
+            np.concatenate([fine_a[1:], fine_b[1:]]))  # fmt: skip
     d = 2.0 ** (np.arange(1, levels + 1) - levels)[:, None]
     a = np.hstack([1.0 - h_a * 2 * d, 1.0 - h_a * d, 1.0 - h_a * 0.5 * d, 0 * d, h_b * 0.5 * d,
                    h_b * d])  # fmt: skip
     b = np.hstack([1.0 - h_a * d, 1.0 - h_a * 0.5 * d, 1.0 + 0 * d, h_b * 0.5 * d, h_b * d,
                    h_b * 2 * d])  # fmt: skip
-    # the distances from the corner, exact (1 - a has lost the digits of the deep levels)
-    reach = np.stack([np.hstack([h_a * d, h_a * 0.5 * d, 0 * d, 0 * d, h_b * 0.5 * d, h_b * d]),
-                      np.hstack([h_a * 2 * d, h_a * d, h_a * 0.5 * d, h_b * 0.5 * d, h_b * d,
-                                 h_b * 2 * d])], axis=-1).reshape(-1, 2)  # fmt: skip
     local = Panels(p.shape, np.tile([arc_a] * 3 + [arc_b] * 3, levels), a.ravel(), b.ravel(),
-                   order, p.centre, p.scale, reach=reach)  # fmt: skip
+                   order, p.centre, p.scale)  # fmt: skip
     key = None
     if not np.any(local.d2z):  # straight sides: the same wedge at every scale
         dz = local.dz.reshape(levels, 6 * order)
