@@ -45,7 +45,7 @@ _GMRES = 1e-14
 # (a pole at 4 half chords: 2e-15)
 _BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
-_POINT = 2.0  # longest panel, in its distances from the interior point
+_POINT = 3.0  # longest panel, in its distances from the interior point
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 

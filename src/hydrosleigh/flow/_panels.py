@@ -304,7 +304,8 @@ class Panels:
             if own is None:
                 d = (targets[rows] - self.anchor[cols]) - offset[cols]
             else:
-                d = (self.node_anchor[rows] - self.anchor[cols]) + (self.offset[rows] - offset[cols])
+                d = self.node_anchor[rows] - self.anchor[cols]
+                d += self.offset[rows] - offset[cols]
             keep = np.abs(d) < radius[cols]
             rows, cols = rows[keep], cols[keep]
         else:
