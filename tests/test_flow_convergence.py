@@ -80,6 +80,19 @@ def test_thin_naca_sections_converge_at_the_defaults(digits):
     assert scaled_error(shape, f, tensor, centre) <= f.error + floor
 
 
+@pytest.mark.slow
+def test_given_nodes_on_a_thin_section_agree_with_the_map():
+    """With ``nodes`` the trailing edge's block had sides of 1.7 to 1 in length (the
+    panels split by chord on each surface): NACA 0002 at 1104 nodes was wrong by 4.8e-9 (its
+    estimate 4.8e-9); the block now has one length on both sides."""
+    shape = Naca4("0002")
+    ref = ConformalMap.from_shape(shape)
+    for nodes in (1104, 2560):
+        f = PotentialFlow(shape, nodes=nodes)
+        err = scaled_error(shape, f, ref.added_inertia(), ref.a0)
+        assert err < 1e-10 and err <= f.error + 2 * ref.error + _FLOOR, (nodes, err, f.error)
+
+
 def test_deep_corner_levels_change_nothing(monkeypatch):
     """The compressed trailing edge with 36 levels instead of its 23: the innermost panels
     (1e-22 of the chord) are shorter than the rounding of absolute coordinates, so the near

@@ -46,6 +46,7 @@ _GMRES = 1e-14
 _BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _POINT = 3.0  # longest panel, in its distances from the interior point
+_THIN = 0.5  # wedges below this interior angle get blocks of one length on both sides
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
@@ -246,29 +247,67 @@ def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     return base
 
 
+def _reach(arc, x: float, at_end: bool) -> float:
+    """``|z - z_end|`` at the parameter's distance ``x`` from an end of an arc."""
+    if arc.relative is not None:
+        return float(abs(arc.relative(np.array([x]), at_end)[0]))
+    p = arc.evaluate(np.array([1.0, 1.0 - x] if at_end else [0.0, x]))[0]
+    return float(abs(p[1] - p[0]))
+
+
+def _balance(arcs, c: Corner, x_a: float, x_b: float) -> tuple[float, float]:
+    """The sides of a thin corner's block (parameter lengths ``x_a`` before it, ``x_b``
+    after it) shortened to the same distance from the corner: where one side's block faces
+    the other's plain panel across the gap, the block's weighted density meets the exact
+    near-panel weights, which take it for a polynomial (NACA 0002: 5e-9 with sides of 1.7 to
+    1, 1e-12 with 1.2 to 1)."""
+    d_a, d_b = _reach(arcs[c.before], x_a, True), _reach(arcs[c.after], x_b, False)
+    for _ in range(4):
+        if d_a > 1.05 * d_b:
+            x_a *= (d_b / d_a) ** (1.0 / c.vanishing)
+            d_a = _reach(arcs[c.before], x_a, True)
+        elif d_b > 1.05 * d_a:
+            x_b *= (d_a / d_b) ** (1.0 / c.vanishing)
+            d_b = _reach(arcs[c.after], x_b, False)
+    return x_a, x_b
+
+
 def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
     cs = corners(shape)
-    arcs, a, b, power = [], [], [], []
-    for k in range(len(shape.arcs)):
-        ends = base[k]
+    refined = []
+    for ends in base:
         for _ in range(refine):
             ends = np.union1d(ends, 0.5 * (ends[1:] + ends[:-1]))
+        refined.append(ends)
+    block = {}  # (corner, at_end): the parameter length of the block's side (two panels)
+    for i, c in enumerate(cs):
+        x_a, x_b = 1.0 - refined[c.before][-2], refined[c.after][1]
+        if c.compressed and 0.0 < c.angle < _THIN:  # a wedge (at a cusp it made things worse)
+            x_a, x_b = _balance(shape.arcs, c, x_a, x_b)
+        block[i, True], block[i, False] = x_a, x_b
+    arcs, a, b, power = [], [], [], []
+    for k in range(len(shape.arcs)):
+        ends = refined[k]
         warp = np.ones(ends.size - 1)
-        for c in cs:
+        for i, c in enumerate(cs):
             for at_end in (False, True):
                 if (c.before if at_end else c.after) != k:
                     continue
-                end = 1.0 - ends[-2] if at_end else ends[1]
+                first = 1.0 - ends[-2] if at_end else ends[1]
+                end = block[i, at_end]
                 q = c.vanishing if c.warped else 1.0
                 # compressed: the block's two panels of the same length; else the levels
-                steps = end * 2.0 ** (-np.arange(1, 2 if c.compressed else c.levels + 2) / q)
+                shorter = int(end < first * (1.0 - 1e-9))  # then its end is a new one
+                steps = end * 2.0 ** (-np.arange(1 - shorter, 2 if c.compressed else
+                                                 c.levels + 2) / q)  # fmt: skip
                 if c.compressed and c.vanishing > 1.5:
                     # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
                     # end, so that none is far longer than its distance from the corner
                     # (there the density's polynomial in z, for the near-panel weights,
                     # would fail: 2e-8 on a NACA edge)
-                    after = 1.0 - ends[-3] if at_end else ends[2]
-                    grow = end * 2.0 ** (np.arange(1, 8) / c.vanishing)
+                    after = first if end < first * (1.0 - 1e-9) else (
+                        1.0 - ends[-3] if at_end else ends[2])  # fmt: skip
+                    grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
                     steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
                 grown = np.union1d(ends, 1.0 - steps if at_end else steps)
                 mid = 0.5 * (grown[1:] + grown[:-1])
