@@ -116,6 +116,30 @@ def test_deep_corner_levels_change_nothing(monkeypatch):
     assert scaled_error(shape, deep, base.added_inertia(), base.centre_of_circulation) < 1e-13
 
 
+def test_a_refined_mesh_reuses_the_corner_recursion(monkeypatch):
+    """The estimate's second mesh (every panel halved) takes its compressed corners from the
+    first mesh's recursion stopped a level early, the same blocks as computed afresh."""
+    import hydrosleigh.flow._rcip as rcip
+    from hydrosleigh.flow._boundary import BoundarySolver
+
+    shape = Naca4("2412")
+    calls = []
+    plain = rcip._level_kernels
+    monkeypatch.setattr(rcip, "_level_kernels", lambda *a: calls.append(1) or plain(*a))
+    rcip._LEVELS.clear()
+    f = PotentialFlow(shape)
+    assert len(calls) == len(corners(shape))  # the first mesh's corners only
+    refined = f._res.solver.panels
+    kept = [b.R for b in BoundarySolver(refined).blocks]
+    rcip._LEVELS.clear()
+    fresh = [b.R for b in BoundarySolver(refined).blocks]
+    assert len(calls) == 2 * len(corners(shape))
+    # the kept sides are the first mesh's halved, the fresh ones 1 - a of the refined mesh:
+    # they differ by a rounding, which the recursion's conditioning makes 2e-12 in R
+    for a, b in zip(kept, fresh, strict=True):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
+
+
 # ---- 2. the nodes follow the arc length ---------------------------------------------------------
 def test_given_nodes_are_spread_by_arc_length():
     shape = Naca4("2412")

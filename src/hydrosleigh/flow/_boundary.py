@@ -304,9 +304,12 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                     # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
                     # end, so that none is far longer than its distance from the corner
                     # (there the density's polynomial in z, for the near-panel weights,
-                    # would fail: 2e-8 on a NACA edge)
-                    after = first if end < first * (1.0 - 1e-9) else (
-                        1.0 - ends[-3] if at_end else ends[2])  # fmt: skip
+                    # would fail: 2e-8 on a NACA edge); a shortened block's old end goes,
+                    # or it would leave a sliver of a panel
+                    if shorter:
+                        gone = ends.size - 2 if at_end else 1
+                        ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
+                    after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
                     grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
                     steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
                 grown = np.union1d(ends, 1.0 - steps if at_end else steps)

@@ -127,16 +127,32 @@ def _operators(order: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 _CACHE: dict = {}
-_CACHE_SIZE = 64
+_CACHE_SIZE = 1024
+_SPARE = 4  # levels beyond the corner's own on the first mesh (refinements take one each)
+
+
+_LEVELS: dict = {}  # the recursion after each level, per curved corner (see compress)
+_LEVELS_SIZE = 1024
+
+
+def _level_key(p: Panels, arcs: tuple, h_a: float, h_b: float, levels: int) -> tuple:
+    # the sides to 12 digits: a refined mesh halves them up to a rounding of 1 - a
+    return (id(p.shape), p.centre, p.scale, p.order, arcs, float(f"{h_a:.12e}"),
+            float(f"{h_b:.12e}"), levels)  # fmt: skip
 
 
 def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
     """The compressed inverse of the corner whose four coarse panels hold ``nodes`` (in
-    boundary order: two on the arc ending at the corner, two on the arc leaving it)."""
+    boundary order: two on the arc ending at the corner, two on the arc leaving it), with
+    ``_SPARE`` levels more than ``levels`` on the first mesh and one less on each refinement:
+    the innermost panel stays that of the first mesh, and the block of a refined mesh (sides
+    halved, one level less) is the recursion of the first one stopped a level early, kept
+    (``_LEVELS``, and ``_CACHE`` for straight sides) and not computed again."""
     order = p.order
     panels = nodes[::order] // order
     arc_a, arc_b = int(p.arc[panels[0]]), int(p.arc[panels[3]])
     h_a, h_b = 1.0 - float(p.a[panels[1]]), float(p.b[panels[2]])
+    levels = max(2, levels + _SPARE - p.depth)
     edges = np.append(2.0 ** np.arange(1.0, -levels - 1.0, -1.0), 0.0)  # 2, 1, ..., 0
     fine_a, fine_b = 1.0 - h_a * edges, h_b * edges[::-1]
     arc = np.array([arc_a] * (levels + 2) + [arc_b] * (levels + 2))
@@ -147,6 +163,10 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
                    h_b * d])  # fmt: skip
     b = np.hstack([1.0 - h_a * d, 1.0 - h_a * 0.5 * d, 1.0 + 0 * d, h_b * 0.5 * d, h_b * d,
                    h_b * 2 * d])  # fmt: skip
+    here = _level_key(p, (arc_a, arc_b), h_a, h_b, levels)
+    if here in _LEVELS and _LEVELS[here][0] is p.shape:
+        _, r, steps = _LEVELS[here]
+        return Block(nodes, r, steps, fine)
     local = Panels(p.shape, np.tile([arc_a] * 3 + [arc_b] * 3, levels), a.ravel(), b.ravel(),
                    order, p.centre, p.scale)  # fmt: skip
     key = None
@@ -173,14 +193,21 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
         solve = np.linalg.solve(m, prolong)
         r = restrict @ solve
         steps.append((solve, back))
-    if key is not None:
-        _CACHE[key] = (r, steps)
-        while len(_CACHE) > _CACHE_SIZE:
-            _CACHE.pop(next(iter(_CACHE)))
+        # the block of sides d[i] h and i + 1 levels
+        if key is None:
+            scale = float(d[i, 0])
+            at = _level_key(p, (arc_a, arc_b), h_a * scale, h_b * scale, i + 1)
+            _LEVELS[at] = (p.shape, r, steps[:])
+        else:
+            _CACHE[(*key[:2], i + 1, order)] = (r, steps[:])
+    for kept, size in ((_LEVELS, _LEVELS_SIZE), (_CACHE, _CACHE_SIZE)):
+        while len(kept) > size:
+            kept.pop(next(iter(kept)))
     return Block(nodes, r, steps, fine, key)
 
 
 _FINE: dict = {}
+_FINE_SIZE = 16
 
 
 def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
@@ -191,6 +218,6 @@ def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
     m = cauchy_matrix(own, own.z, own=own.panel)
     if blk.key is not None:
         _FINE[blk.key] = m
-        while len(_FINE) > _CACHE_SIZE // 4:
+        while len(_FINE) > _FINE_SIZE:
             _FINE.pop(next(iter(_FINE)))
     return m
