@@ -163,13 +163,16 @@ def test_generated_configs_keep_the_analyze_contract(doc):
         assert left_on_disk(Path(work)) == ["c.toml"]
 
 
-COMMANDS = ["simulate", "simulate", "simulate", "analyze", "analyze", "cite", "bogus", "--help"]
+COMMANDS = ["simulate", "simulate", "simulate", "analyze", "analyze", "cite", "swim", "swim",
+            "explore", "bogus", "--help"]  # fmt: skip
 TOKENS = [
     "--example", "--example", "--out", "-o", "OUT", "OUT", "OUT", "--overwrite", "--system",
     "--method", "--netcdf", "--json", "--max-steps", "--max-samples", "--no-progress", "CONFIG",
     "CONFIG", "CONFIG", "reduced", "constrained", "exact", "RK45", "foo", "0", "-1", "1.5",
-    "99999999999999999999999", "--", "-x", "", "--help",
+    "99999999999999999999999", "--", "-x", "", "--help", "--sweep", "--max-iterations", "51",
 ]  # fmt: skip
+WRITES = {"swim": ["cycle.png", "path.png", "swim.json"], "explore": None}
+"""What a successful run leaves in OUT (``None``: OUT is one file), beside ``RUN_FILES``."""
 
 
 @FUZZ
@@ -192,7 +195,12 @@ def test_generated_command_lines_keep_the_contract(command, argv):
         made = [n for n in left_on_disk(work) if n != "c.toml"]
         assert made in ([], ["out"])
         if made:
-            assert result.exit_code == 0 and set(RUN_FILES) <= set(left_on_disk(work / "out"))
+            assert result.exit_code == 0
+            files = WRITES.get(command, RUN_FILES)
+            if files is None:
+                assert (work / "out").is_file()
+            else:
+                assert set(files) <= set(left_on_disk(work / "out"))
 
 
 # ---- the API -----------------------------------------------------------------------------

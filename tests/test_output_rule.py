@@ -1,6 +1,6 @@
 """One output rule for every command that writes (issue 13): the same hostile ``--out`` for
-``simulate``, ``flow``, ``reproduce``, ``sweep``, ``atlas`` (a folder) and ``animate``,
-``ensemble`` (a file).
+``simulate``, ``flow``, ``reproduce``, ``sweep``, ``atlas``, ``swim`` (a folder) and
+``animate``, ``ensemble``, ``explore`` (a file).
 
 Each refusal is one ``error:`` line, exit 2, and leaves the disk as it was; a path the rule
 protects (``.``, ``..``, ``/``, ``~``, a symbolic link) is refused before any code could
@@ -50,16 +50,20 @@ chunk = 10
 "fin.angle" = { start = 0.2, stop = 0.6, num = 10 }
 "initial.energy_fraction" = { start = 0.05, stop = 0.95, num = 100 }
 """
-FOLDERS = ("simulate", "flow", "reproduce", "sweep", "atlas")
-FILES = ("animate", "ensemble")
-SLOW = ("flow", "reproduce", "atlas")
+FOLDERS = ("simulate", "flow", "reproduce", "sweep", "atlas", "swim")
+FILES = ("animate", "ensemble", "explore")
+SLOW = ("flow", "reproduce", "atlas", "swim", "explore")
 """Commands whose full run takes seconds: their runs are marked slow."""
+COMPUTE_FIRST = ("swim", "explore")
+"""Commands that compute everything before they take the lock: no run is ever mid-write
+long enough for the signal tests (their signals are those of every command:
+``signals_as_exceptions``)."""
 
 
-def commands(slow: tuple[str, ...] = (), but: str = "") -> list:
-    """Every command but ``but``; those in ``slow`` marked slow."""
+def commands(slow: tuple[str, ...] = (), but: tuple[str, ...] = ()) -> list:
+    """Every command but those in ``but``; those in ``slow`` marked slow."""
     return [pytest.param(c, marks=pytest.mark.slow) if c in slow else c
-            for c in FOLDERS + FILES if c != but]  # fmt: skip
+            for c in FOLDERS + FILES if c not in but]  # fmt: skip
 
 
 def argv(command: str, here: Path, out: str, long: bool = False) -> list[str]:
@@ -81,11 +85,13 @@ def argv(command: str, here: Path, out: str, long: bool = False) -> list[str]:
         "ensemble": ["ensemble", str(here / "short.toml"), "--out", out, "--initial",
                      str(here / ("many.npy" if long else "two.npy")),
                      *(["--samples", "400"] if long else [])],
+        "swim": ["swim", "--example", "--out", out, "--sweep", "0"],
+        "explore": ["explore", "--out", out],
     }[command]  # fmt: skip
 
 
 def out_name(command: str) -> str:
-    return {"animate": "out.gif", "ensemble": "out.npy"}.get(command, "out")
+    return {"animate": "out.gif", "ensemble": "out.npy", "explore": "out.html"}.get(command, "out")
 
 
 def tree(root: Path) -> dict:
@@ -332,7 +338,9 @@ LEFT_BY_A_SWEEP = ({"spec.json", "work.zarr"}, {"spec.json"})
 """A sweep stopped after it began keeps its folder to continue (or an empty one goes)."""
 
 
-@pytest.mark.parametrize("command", commands(slow=(*SLOW, "ensemble", "animate", "sweep")))
+@pytest.mark.parametrize(
+    "command", commands(slow=(*SLOW, "ensemble", "animate", "sweep"), but=COMPUTE_FIRST)
+)
 def test_sigterm_mid_write_is_one_line_and_leaves_nothing(here, command):
     out = here / out_name(command)
     before = tree(here.parent)
@@ -357,7 +365,8 @@ def test_sigterm_mid_write_is_one_line_and_leaves_nothing(here, command):
 
 # (reproduce's folder is built as flow's and atlas's are, and its run takes 20 s)
 @pytest.mark.parametrize(
-    "command", commands(slow=(*SLOW, "ensemble", "animate", "sweep"), but="reproduce")
+    "command",
+    commands(slow=(*SLOW, "ensemble", "animate", "sweep"), but=("reproduce", *COMPUTE_FIRST)),
 )
 def test_the_run_after_a_kill_takes_over(here, command):
     """``kill -9`` leaves a lock and a hidden temporary (or a sweep's store); the next run
