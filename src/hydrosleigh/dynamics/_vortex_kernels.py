@@ -20,107 +20,100 @@ _INV_TWO_PI_I = -0.5j / math.pi  # 1 / (2 pi i)
 
 
 @_jit
-def _reciprocal(z):
-    """``1 / z`` as ``conj(z) / |z|^2``: no branches (numba's complex division has them)."""
-    return np.conj(z) * (1.0 / (z.real * z.real + z.imag * z.imag))
-
-
-@_jit
-def _velocity(Iinv, y):
-    """``xi = Iinv mu`` (a 3 x 3 product written out: no BLAS call)."""
-    xi = np.empty(3)
-    for i in range(3):
-        xi[i] = Iinv[i, 0] * y[0] + Iinv[i, 1] * y[1] + Iinv[i, 2] * y[2]
-    return xi
+def _series(b, h, z):
+    """``F``, ``F'``, ``F''``, ``S``, ``S'`` at ``z`` by Horner's rule in ``q = 1/z``."""
+    q = np.conj(z) * (1.0 / (z.real * z.real + z.imag * z.imag))
+    t0, t1, t2 = 0j, 0j, 0j  # T(q) = sum_(j >= 2) b_j q^(j - 1) and its q-derivatives
+    for j in range(b.size - 1, 1, -1):
+        t2 = t2 * q + t1
+        t1 = t1 * q + t0
+        t0 = t0 * q + b[j]
+    t2 = t2 * q + t1
+    t1 = t1 * q + t0
+    t0 = t0 * q
+    u0, u1 = 0j, 0j  # U(q) = S = sum_(m >= 1) h_m q^m and U'(q)
+    for m in range(h.size, 0, -1):
+        u1 = u1 * q + u0
+        u0 = u0 * q + h[m - 1]
+    u1 = u1 * q + u0
+    u0 = u0 * q
+    q2 = q * q
+    return (b[0] * z + b[1] + t0, b[0] - q2 * t1, 2.0 * q2 * q * (t1 + q * t2), u0, -q2 * u1)
 
 
 @_jit
 def _geometry(y, b, h):
-    """``zeta_k``, ``F``, ``F'``, ``F''``, ``S``, ``S'`` at every vortex."""
+    """``zeta_k``, ``F``, ``F'``, ``S`` at every vortex (:func:`_series`)."""
     n = (y.size - 6) // 2
     zeta = np.empty(n, np.complex128)
     f0 = np.empty(n, np.complex128)
     f1 = np.empty(n, np.complex128)
-    f2 = np.empty(n, np.complex128)
     s0 = np.empty(n, np.complex128)
-    s1 = np.empty(n, np.complex128)
     for k in range(n):
-        z = complex(y[6 + 2 * k], y[7 + 2 * k])
-        q = _reciprocal(z)
-        zeta[k] = z
-        a, d1, d2 = b[0] * z + b[1], b[0] + 0j, 0j
-        power = 1.0 + 0j  # q^(j - 1)
-        for j in range(2, b.size):
-            power *= q
-            a += b[j] * power
-            d1 -= (j - 1) * b[j] * power * q
-            d2 += (j - 1) * j * b[j] * power * q * q
-        f0[k], f1[k], f2[k] = a, d1, d2
-        a, d1, power = 0j, 0j, 1.0 + 0j
-        for m in range(1, h.size + 1):
-            power *= q
-            a += h[m - 1] * power
-            d1 -= m * h[m - 1] * power * q
-        s0[k], s1[k] = a, d1
-    return zeta, f0, f1, f2, s0, s1
+        zeta[k] = complex(y[6 + 2 * k], y[7 + 2 * k])
+        f0[k], f1[k], _, s0[k], _ = _series(b, h, zeta[k])
+    return zeta, f0, f1, s0
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def _pair_sums(x, y, ix, iy, gam):
-    """The O(N^2) sums ``sum_j gam_j (1/(zeta_k - zeta_j) [j != k] - 1/(zeta_k - image_j))``
-    in real arithmetic (``1/d = conj(d) / |d|^2``), one branch-free loop that LLVM
-    vectorises: ``|d|^2 + 1e-300`` makes the term ``j = k`` an exact ``0 * 1e300 = 0``."""
-    n = x.size
-    out = np.empty(n, np.complex128)
-    for k in range(n):
-        xk, yk = x[k], y[k]
-        sr, si = 0.0, 0.0
-        for j in range(n):
-            dx, dy = xk - x[j], yk - y[j]
-            q = 1.0 / (dx * dx + dy * dy + 1e-300)
-            ex, ey = xk - ix[j], yk - iy[j]
-            r = 1.0 / (ex * ex + ey * ey)
-            sr += gam[j] * (dx * q - ex * r)
-            si += gam[j] * (ey * r - dy * q)
-        out[k] = complex(sr, si)
-    return out
+def _pair_sum(xk, yk, soa):
+    """``sum_(j != k) w_j / ((zeta_k - zeta_j)(zeta_k - image_j))`` with ``w_j = Gamma_j
+    (zeta_j - image_j)``: the vortices' and their images' terms of vortex ``k`` at once,
+    ``1/P = conj(P) / |P|^2`` (one division a pair), in one branch-free loop that LLVM
+    vectorises; ``|P|^2 + 1e-300`` makes the term ``j = k`` (``P = 0``) an exact 0."""
+    x, y, ix, iy, wr, wi = soa[0], soa[1], soa[2], soa[3], soa[4], soa[5]
+    sr, si = 0.0, 0.0
+    for j in range(x.size):
+        dx, dy = xk - x[j], yk - y[j]
+        ex, ey = xk - ix[j], yk - iy[j]
+        pr, pi = dx * ex - dy * ey, dx * ey + dy * ex
+        g = 1.0 / (pr * pr + pi * pi + 1e-300)
+        sr += g * (wr[j] * pr + wi[j] * pi)
+        si += g * (wi[j] * pr - wr[j] * pi)
+    return complex(sr, si)
 
 
 @_jit
-def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
+def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     """Write the vector field at ``y`` into ``dy``; return the fin's multiplier ``lambda``
-    (0 without the fin, ``fin = False``)."""
+    (0 without the fin, ``fin = False``). ``torque`` and ``force`` (along the fin) are
+    further generalised forces on the body (actuation, drag; 0 for none)."""
     n = gam.size
-    xi = _velocity(Iinv, y)
-    omega, v1, v2 = xi[0], xi[1], xi[2]
+    omega = Iinv[0, 0] * y[0] + Iinv[0, 1] * y[1] + Iinv[0, 2] * y[2]
+    v1 = Iinv[1, 0] * y[0] + Iinv[1, 1] * y[1] + Iinv[1, 2] * y[2]
+    v2 = Iinv[2, 0] * y[0] + Iinv[2, 1] * y[1] + Iinv[2, 2] * y[2]
     vel = complex(v1, v2)
     c, a0 = b[0], b[1]
-    zeta, f0, f1, f2, _, s1 = _geometry(y, b, h)
-    x, y_, ix, iy = np.empty(n), np.empty(n), np.empty(n), np.empty(n)  # structure of arrays
+    soa = np.empty((6, n))  # zeta_j, image_j = 1/conj(zeta_j), w_j: structure of arrays
+    total = kappa
     for k in range(n):
-        x[k], y_[k] = zeta[k].real, zeta[k].imag
-        image = _reciprocal(np.conj(zeta[k]))
-        ix[k], iy[k] = image.real, image.imag
-    sums = _pair_sums(x, y_, ix, iy, gam)
-    total = kappa + np.sum(gam)
+        xk, yk = y[6 + 2 * k], y[7 + 2 * k]
+        r = 1.0 / (xk * xk + yk * yk)
+        soa[0, k], soa[1, k], soa[2, k], soa[3, k] = xk, yk, xk * r, yk * r
+        soa[4, k], soa[5, k] = gam[k] * (xk - xk * r), gam[k] * (yk - yk * r)
+        total += gam[k]
     pv, dpv, dkv = 0j, 0j, 0.0
     for k in range(n):
-        zk, inv = zeta[k], _reciprocal(f1[k])
-        q = _reciprocal(zk)
-        image = np.conj(q)
-        w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1[k] - c) - 1j * omega * s1[k]
-             + (total * q + sums[k] - 0.5 * gam[k] * f2[k] * inv) * _INV_TWO_PI_I)  # fmt: skip
-        rel = np.conj(w * inv) - vel - 1j * omega * f0[k]  # dZ/dt in the body frame
+        zk = complex(soa[0, k], soa[1, k])
+        image = complex(soa[2, k], soa[3, k])
+        q = np.conj(image)
+        f0, f1, f2, _, s1 = _series(b, h, zk)
+        inv = np.conj(f1) * (1.0 / (f1.real * f1.real + f1.imag * f1.imag))
+        r2 = zk.real * zk.real + zk.imag * zk.imag
+        sums = _pair_sum(zk.real, zk.imag, soa) - gam[k] * np.conj(zk) / (r2 - 1.0)  # own image
+        w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1 - c) - 1j * omega * s1
+             + (total * q + sums - 0.5 * gam[k] * f2 * inv) * _INV_TWO_PI_I)  # fmt: skip
+        rel = np.conj(w * inv) - vel - 1j * omega * f0  # dZ/dt in the body frame
         dz = rel * inv
         dy[6 + 2 * k], dy[7 + 2 * k] = dz.real, dz.imag
         g = rho * gam[k]
         pv += -1j * g * (a0 + c * (zk - image))
         dpv += -1j * g * c * (dz + np.conj(dz) * image * image)
-        dkv += -g * ((np.conj(f0[k]) * rel).real - (s1[k] * dz).real)
+        dkv += -g * ((np.conj(f0) * rel).real - (s1 * dz).real)
     p = complex(y[1], y[2]) + 1j * rho * complex(alpha, beta) + pv
     dp = -1j * omega * p + 1j * rho * total * vel - dpv
-    dy[0] = (vel * np.conj(p)).imag - dkv
-    dy[1], dy[2] = dp.real, dp.imag
+    dy[0] = (vel * np.conj(p)).imag - dkv + torque
+    dy[1], dy[2] = dp.real + force, dp.imag
     lam = 0.0
     if fin:
         lam = -(Iinv[2, 0] * dy[0] + Iinv[2, 1] * dy[1] + Iinv[2, 2] * dy[2]) / Iinv[2, 2]
@@ -133,22 +126,23 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy):
 @_jit
 def rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
     """The vector field ``dy/dt`` (scipy's signature)."""
-    dy = np.empty(y.size)
-    field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy)
+    dy = np.empty(y.size)  # scipy keeps the array it is given: a new one each call
+    field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, 0.0, 0.0, dy)
     return dy
 
 
 @_jit
-def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
+def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, forcing=None):
     """Rows ``(energy, Px, Py, A, lambda)`` at the states ``ys`` (columns): the energy, the
-    linear and angular impulse in the space frame (about its origin) and the fin force."""
+    linear and angular impulse in the space frame (about its origin) and the fin force, with
+    the further ``(torque, force)`` of :func:`field` at each state (rows of ``forcing``)."""
     out = np.empty((5, ys.shape[1]))
     dy = np.empty(ys.shape[0])
     n = gam.size
     for i in range(ys.shape[1]):
         y = ys[:, i].copy()
-        zeta, f0, f1, _, s0, _ = _geometry(y, b, h)
-        xi = _velocity(Iinv, y)
+        zeta, f0, f1, s0 = _geometry(y, b, h)
+        xi = Iinv @ y[:3]
         kinetic = 0.5 * (xi[0] * y[0] + xi[1] * y[1] + xi[2] * y[2])
         pair, total = 0.0, kappa
         pv, kv = 0j, 0.0
@@ -173,7 +167,8 @@ def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
         out[1, i], out[2, i] = impulse.real, impulse.imag
         kv -= 0.5 * rho * kappa * np.sum(np.abs(b) ** 2)  # the bound vorticity of kappa
         out[3, i] = y[0] + kv + (np.conj(zb) * turn * p).imag - 0.5 * rho * total * abs(zb) ** 2
-        out[4, i] = field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, dy)
+        torque, force = (0.0, 0.0) if forcing is None else (forcing[0, i], forcing[1, i])
+        out[4, i] = field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy)
     return out
 
 
@@ -181,7 +176,7 @@ def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
 def clearance(y, b, h):
     """``(gap, separation)``: the least ``(|zeta| - 1) |F'(zeta)|`` over the vortices (about
     their distance to the boundary) and the least distance between two vortices."""
-    zeta, f0, f1, _, _, _ = _geometry(y, b, h)
+    zeta, f0, f1, _ = _geometry(y, b, h)
     gap, separation = math.inf, math.inf
     for k in range(zeta.size):
         gap = min(gap, (abs(zeta[k]) - 1.0) * abs(f1[k]))
