@@ -101,7 +101,39 @@ BAD = [
     ("[sleigh]\nJ = 2.5\nM = 1.2\nL1 = 0.4\nL2 = 0.2\nZ = -0.6\nN = 3.0\nrho = 1.0\nalpha = -0.9\n"
      "[initial]\nomega = 0.0\nv1 = 0.8\n[[vortex]]\nposition = [3.0, 1.0]\nstrength = 1.0\n",
      "[[vortex]] goes with [body]"),
+    (CONFIG + "\n[actuation]\nrotor_inertia = 0.2\nmass = 0.3\nmass_stroke = [0.1, 0.0]\n",
+     "[actuation] mass does not go with [[vortex]]"),
 ]  # fmt: skip
+SWIM = CONFIG + """
+[actuation]
+rotor_inertia = 0.2
+law = "sine"
+amplitude = 1.0
+frequency = 0.5
+
+[drag]
+c_omega = 0.3
+c_v = 0.8
+"""
+
+
+@pytest.mark.parametrize("text, system", [(SWIM, "constrained"),
+    (SWIM.replace("angle = 0.2\n", "angle = 0.2\nconstraint = false\n"), "chaplygin-lamb")])
+def test_simulate_swims_among_the_vortices(tmp_path, text, system):
+    """[actuation] and [drag] with [[vortex]] entries: vortices.csv, the rotor's columns and
+    the energy balance; the energy changes, so the vortices table has no drift."""
+    result, out = simulate(tmp_path, text)
+    assert result.exit_code == 0, result.output
+    rows = np.loadtxt(out / "vortices.csv", delimiter=",", skiprows=1)
+    assert rows.shape == (2 * 51, 4) and np.abs(rows[-2:, 2:] - rows[:2, 2:]).max() > 0.05
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert {"rotor_rate", "actuator_work", "energy_residual"} <= set(header)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["integrator"]["system"] == system
+    assert summary["energy_balance"]["max_relative_residual"] < 1e-10
+    assert summary["energy_balance"]["dissipated_energy"] > 0.1
+    assert sorted(summary["vortices"]) == ["count", "energy_initial"]
+    assert summary["parameters"]["actuation"]["amplitude"] == 1.0
 
 SHEDDING = """\
 [body]

@@ -132,10 +132,9 @@ def rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
 
 
 @_jit
-def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, forcing=None):
+def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin):
     """Rows ``(energy, Px, Py, A, lambda)`` at the states ``ys`` (columns): the energy, the
-    linear and angular impulse in the space frame (about its origin) and the fin force, with
-    the further ``(torque, force)`` of :func:`field` at each state (rows of ``forcing``)."""
+    linear and angular impulse in the space frame (about its origin) and the fin force."""
     out = np.empty((5, ys.shape[1]))
     dy = np.empty(ys.shape[0])
     n = gam.size
@@ -167,8 +166,7 @@ def invariants(ys, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, forcing=None):
         out[1, i], out[2, i] = impulse.real, impulse.imag
         kv -= 0.5 * rho * kappa * np.sum(np.abs(b) ** 2)  # the bound vorticity of kappa
         out[3, i] = y[0] + kv + (np.conj(zb) * turn * p).imag - 0.5 * rho * total * abs(zb) ** 2
-        torque, force = (0.0, 0.0) if forcing is None else (forcing[0, i], forcing[1, i])
-        out[4, i] = field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy)
+        out[4, i] = field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, 0.0, 0.0, dy)
     return out
 
 

@@ -44,6 +44,7 @@ __all__ = [
     "actuated_rhs",
     "heading_error",
     "read_samples",
+    "rotor_law",
 ]
 
 LAWS = ("none", "sine", "square", "samples", "feedback-heading", "waypoints")
@@ -315,17 +316,9 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     ``target`` is the waypoint ``(x, y)`` a ``"waypoints"`` law steers to. Trailing axes of
     ``y`` are broadcast.
     """
-    omega, v1, theta = y[0], y[1], y[2]
-    psi_rate, z = y[6], y[7]
-    _, rate, acc = actuation.time_law(t)
+    omega, v1, theta, psi_rate = y[0], y[1], y[2], y[6]
     zero = 0.0 * omega
-    if actuation.feedback:
-        e = heading_error(actuation, theta, y[3], y[4], target)
-        command = -(actuation.kp * e + actuation.ki * z)
-        psi_acc = actuation.servo * (command - psi_rate)
-    else:
-        e = psi_acc = zero
-    acc = acc + psi_acc
+    rotor_rate, acc, psi_acc, e = rotor_law(t, y[2:5], psi_rate, y[7], actuation, target)
     jr = actuation.rotor_inertia
     J, M, L1, L2, m, (a, b, da, db, dda, ddb) = _moved(t, J, M, L1, L2, actuation)
     s = L1 * omega + Z * v1 + m * db + rho_alpha
@@ -335,7 +328,6 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     D = J * M - L2 * L2
     d_omega = (M * r1 + L2 * r2) / D
     d_v1 = (L2 * r1 + J * r2) / D
-    rotor_rate = rate + psi_rate
     torque = jr * (d_omega + acc) + drag.c_rotor * rotor_rate
     power = torque * rotor_rate + actuation.thrust * v1
     if m:  # the force that moves the mass, m (d/dt v_p + omega x v_p), times its velocity
@@ -346,6 +338,19 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     return np.array([d_omega, d_v1, omega, v1 * np.cos(theta), v1 * np.sin(theta),
                      psi_rate + zero, psi_acc + zero, e + zero, power + zero,
                      drag.power(omega, v1, rotor_rate)])  # fmt: skip
+
+
+def rotor_law(t, pose, psi_rate, z, actuation: Actuation, target=None):
+    """``(phi', phi'', psi'', e)``: the rotor's rate and acceleration, the servo's part
+    ``psi''`` of it and the heading error ``e`` (0 for a law of time), at the sleigh's
+    ``pose = (theta, x, y)`` and the controller's states ``psi'``, ``z`` (:data:`STATE`)."""
+    _, rate, acc = actuation.time_law(t)
+    e = psi_acc = 0.0 * psi_rate
+    if actuation.feedback:
+        e = heading_error(actuation, pose[0], pose[1], pose[2], target)
+        command = -(actuation.kp * e + actuation.ki * z)
+        psi_acc = actuation.servo * (command - psi_rate)
+    return rate + psi_rate, acc + psi_acc, psi_acc, e
 
 
 def actuated_jacobian(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag):

@@ -17,6 +17,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from hydrosleigh import _validate as check
+from hydrosleigh.dynamics.actuation import rotor_law
 from hydrosleigh.flow.conformal import ConformalMap, ExteriorMap
 
 __all__ = ["PointVortices", "fin_frame_map"]
@@ -166,13 +167,13 @@ class PointVortices:
         """The two terminal events on the solver's state (see ``min_distance``)."""
         from hydrosleigh.dynamics._vortex_kernels import clearance
 
-        b, h, distance = args[6], args[7], self.min_distance
+        b, h, distance, size = args[6], args[7], self.min_distance, 6 + 2 * self.count
 
-        def vortex_near_boundary(t, y):
-            return clearance(y, b, h)[0] - distance
+        def vortex_near_boundary(t, y):  # y: the state, with further entries after it
+            return clearance(y[:size], b, h)[0] - distance
 
         def vortex_collision(t, y):
-            return clearance(y, b, h)[1] - distance
+            return clearance(y[:size], b, h)[1] - distance
 
         for fn in (vortex_near_boundary, vortex_collision):
             fn.terminal, fn.direction = True, -1
@@ -184,7 +185,7 @@ class PointVortices:
         ``angular_impulse`` (about the origin) and ``fin_force``."""
         from hydrosleigh.dynamics._vortex_kernels import invariants
 
-        ys = np.ascontiguousarray(ys, dtype=float)
+        ys = np.ascontiguousarray(ys[: 6 + 2 * self.count], dtype=float)
         zeta = ys[6::2] + 1j * ys[7::2]
         z = (ys[4] + 1j * ys[5]) + np.exp(1j * ys[3]) * self.boundary(zeta)
         rows = invariants(ys, *args)
@@ -192,6 +193,37 @@ class PointVortices:
         if not args[-1]:
             out |= {"impulse_x": rows[1], "impulse_y": rows[2], "angular_impulse": rows[3]}
         return out | {"fin_force": rows[4]}
+
+
+def actuated_vortex_rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, actuation, drag,
+                        target=None) -> np.ndarray:  # fmt: skip
+    """The body-vortex field with a rotor, drag and thrust
+    (:class:`~hydrosleigh.dynamics.actuation.Actuation`, ``Drag``) as terms of the body's
+    equations; the state is the vortex system's followed by the rotor's entries
+    ``(psi, psi', z, W, Q)`` of :data:`~hydrosleigh.dynamics.actuation.STATE`."""
+    dy = np.empty(y.size)
+    forced_field(t, y, (Iinv, rho, kappa, alpha, beta, gam, b, h, fin), actuation, drag, target,
+                 dy)  # fmt: skip
+    return dy
+
+
+def forced_field(t, y, args: tuple, actuation, drag, target, dy: np.ndarray) -> float:
+    """Write :func:`actuated_vortex_rhs` into ``dy``; return the fin's multiplier. The rotor's
+    acceleration ``phi''`` enters the angular momentum's equation as the torque ``-J_r phi''``
+    beside the drag's; thrust and drag enter the impulse along the fin; the motor's power
+    ``tau phi' + F v1`` and the dissipated power are the last two rates."""
+    from hydrosleigh.dynamics._vortex_kernels import field
+
+    Iinv, n = args[0], y.size - 5
+    omega, v1 = Iinv[0] @ y[:3], Iinv[1] @ y[:3]
+    rate, acc, psi_acc, e = rotor_law(t, y[3:6], y[n + 1], y[n + 2], actuation, target)
+    jr = actuation.rotor_inertia
+    lam = field(y[:n], *args, drag.torque(omega) - jr * acc,
+                drag.force(v1) + actuation.thrust, dy[:n])  # fmt: skip
+    torque = jr * (Iinv[0] @ dy[:3] + acc) + drag.c_rotor * rate
+    dy[n:] = (y[n + 1], psi_acc, e, torque * rate + actuation.thrust * v1,
+              drag.power(omega, v1, rate))  # fmt: skip
+    return lam
 
 
 def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) -> complex:

@@ -124,11 +124,12 @@ def simulate(
         progress bar; ``None`` (the default) reports nothing.
     actuation, drag
         A rotor law and thrust (:class:`~hydrosleigh.dynamics.actuation.Actuation`) and drag
-        (:class:`~hydrosleigh.dynamics.actuation.Drag`): terms of the reduced system
-        (scipy methods). ``extra`` then holds the rotor's angle, rate and torque, the
-        actuator's and the dissipated power and work, the energy ``T`` and the balance's
-        residual ``T - T(0) - W + Q``; callable events see the state
-        :data:`~hydrosleigh.dynamics.actuation.STATE`.
+        (:class:`~hydrosleigh.dynamics.actuation.Drag`): terms of the reduced system, or with
+        ``vortices`` of the body-vortex system (no moving mass; scipy methods). ``extra``
+        then holds the rotor's angle, rate and torque, the actuator's and the dissipated
+        power and work, the energy ``T`` and the balance's residual ``T - T(0) - W + Q``;
+        callable events see the state :data:`~hydrosleigh.dynamics.actuation.STATE` (with
+        vortices: the vortex system's, then ``STATE[5:]``).
     vortices
         Free point vortices around the body (:class:`~hydrosleigh.dynamics.PointVortices`),
         for the ``"constrained"`` system (with the fin) or ``"chaplygin-lamb"`` (the free
@@ -182,9 +183,11 @@ def simulate(
     forced = actuation is not None or drag is not None
     if forced:
         actuation, drag = check_actuation(sleigh, actuation, drag)
-        if system != "reduced" or method not in _SCIPY_METHODS:
-            raise ValueError("actuation and drag act on the reduced system, with a scipy "
-                             f"method: got system={system!r}, method={method!r}")  # fmt: skip
+        systems = ("reduced",) if vortices is None else ("constrained", "chaplygin-lamb")
+        if system not in systems or method not in _SCIPY_METHODS:
+            raise ValueError("actuation and drag act on the reduced system (with vortices on "
+                             "the constrained or chaplygin-lamb system), with a scipy method: "
+                             f"got system={system!r}, method={method!r}")  # fmt: skip
     if vortices is not None:
         if not isinstance(vortices, PointVortices):
             raise TypeError(f"vortices must be PointVortices, got {type(vortices).__name__}")
@@ -243,6 +246,7 @@ def simulate(
             sleigh, state, (t0, t1), actuation, drag, method=method, t_eval=t_eval, rtol=rtol,
             atol=atol, events=event_fns, dense_output=dense_output, max_step=max_step,
             max_steps=max_steps, steps=steps, progress=progress, notes=notes,
+            vortices=vortices, fin=system == "constrained",
         )  # fmt: skip
     if vortices is not None:
         event_fns += vortices.events(args)

@@ -611,9 +611,14 @@ def load_config_document(
             raise ConfigError(f"missing table [{name}]: [body] needs [fin] and [fluid]")
     body, flow, sleigh, notes = _body_sleigh(doc, initial, base)
     fin = _table(doc, "fin").get("constraint", True)
+    vortices = _vortices(doc, body, initial)
+    if vortices is not None and getattr(terms.get("actuation"), "moving_mass", None):
+        raise ConfigError("[actuation] mass does not go with [[vortex]]: the moving mass "
+                          "changes the body's inertia tensor, which the vortex system holds "
+                          "fixed")  # fmt: skip
     return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes,
-                  vortices=_vortices(doc, body, initial), fin=fin,
-                  shedding=_shedding(doc, body, terms), **terms)  # fmt: skip
+                  vortices=vortices, fin=fin, shedding=_shedding(doc, body, terms),
+                  **terms)  # fmt: skip
 
 
 def _shedding(doc: dict, body: Body, terms: dict) -> dict[str, float] | None:
@@ -738,10 +743,13 @@ def _relative_drift(q: np.ndarray) -> float | None:
 
 def _vortex_summary(trajectory: Trajectory) -> dict[str, Any]:
     """The ``vortices`` table of ``summary.json``: the total energy's drift and, without the
-    fin, the larger of the linear and the angular impulse's drifts."""
+    fin, the larger of the linear and the angular impulse's drifts; none for an actuated or
+    dissipative run, whose energy and impulses change (``energy_balance`` checks it)."""
     extra = trajectory.extra
-    out = {"count": int(extra["vortex_x"].shape[0]), "energy_initial": float(extra["energy"][0]),
-           "energy_max_relative_drift": _relative_drift(extra["energy"])}  # fmt: skip
+    out = {"count": int(extra["vortex_x"].shape[0]), "energy_initial": float(extra["energy"][0])}
+    if "energy_residual" in extra:
+        return out
+    out["energy_max_relative_drift"] = _relative_drift(extra["energy"])
     if "impulse_x" in extra:
         drifts = (_relative_drift(np.vstack([extra["impulse_x"], extra["impulse_y"]])),
                   _relative_drift(extra["angular_impulse"]))  # fmt: skip
