@@ -16,46 +16,65 @@ import numba
 import numpy as np
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+_fast = numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
 _INV_TWO_PI_I = -0.5j / math.pi  # 1 / (2 pi i)
-
-
-@_jit
-def _series(b, h, z):
-    """``F``, ``F'``, ``F''``, ``S``, ``S'`` at ``z`` by Horner's rule in ``q = 1/z``."""
-    q = np.conj(z) * (1.0 / (z.real * z.real + z.imag * z.imag))
-    t0, t1, t2 = 0j, 0j, 0j  # T(q) = sum_(j >= 2) b_j q^(j - 1) and its q-derivatives
-    for j in range(b.size - 1, 1, -1):
-        t2 = t2 * q + t1
-        t1 = t1 * q + t0
-        t0 = t0 * q + b[j]
-    t2 = t2 * q + t1
-    t1 = t1 * q + t0
-    t0 = t0 * q
-    u0, u1 = 0j, 0j  # U(q) = S = sum_(m >= 1) h_m q^m and U'(q)
-    for m in range(h.size, 0, -1):
-        u1 = u1 * q + u0
-        u0 = u0 * q + h[m - 1]
-    u1 = u1 * q + u0
-    u0 = u0 * q
-    q2 = q * q
-    return (b[0] * z + b[1] + t0, b[0] - q2 * t1, 2.0 * q2 * q * (t1 + q * t2), u0, -q2 * u1)
 
 
 @_jit
 def _geometry(y, b, h):
     """``zeta_k``, ``F``, ``F'``, ``S`` at every vortex (:func:`_series`)."""
     n = (y.size - 6) // 2
-    zeta = np.empty(n, np.complex128)
-    f0 = np.empty(n, np.complex128)
-    f1 = np.empty(n, np.complex128)
-    s0 = np.empty(n, np.complex128)
+    work = np.empty((14, n))
     for k in range(n):
-        zeta[k] = complex(y[6 + 2 * k], y[7 + 2 * k])
-        f0[k], f1[k], _, s0[k], _ = _series(b, h, zeta[k])
-    return zeta, f0, f1, s0
+        x, v = y[6 + 2 * k], y[7 + 2 * k]
+        r = 1.0 / (x * x + v * v)
+        work[0, k], work[1, k], work[2, k], work[3, k] = x, v, x * r, v * r
+    _series(b, h, work[:4], work[4:])
+    return (work[0] + 1j * work[1], work[4] + 1j * work[5], work[6] + 1j * work[7],
+            work[10] + 1j * work[11])  # fmt: skip
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
+@_fast
+def _series(b, h, soa, out):
+    """``F``, ``F'``, ``F''``, ``S``, ``S'`` (rows of ``out``, real and imaginary parts) at
+    the vortices ``zeta = soa[0] + i soa[1]`` (``soa[2:4]``: ``1/conj(zeta)``) by Horner's
+    rule in ``q = 1/zeta``, each step on all of them at once (loops that LLVM vectorises);
+    ``out`` holds the sums on the way."""
+    n = soa.shape[1]
+    qr, qi = soa[2], soa[3]  # q = conj(image)
+    out[:] = 0.0  # T(q) = sum_(j >= 2) b_j q^(j - 1), T'(q), T''(q) / 2; U(q) = S, U'(q)
+    for j in range(b.size - 1, 0, -1):
+        bj = b[j] if j > 1 else 0j  # the last step multiplies by q (no constant term)
+        for k in range(n):
+            q = complex(qr[k], -qi[k])
+            t0, t1 = complex(out[0, k], out[1, k]), complex(out[2, k], out[3, k])
+            t2 = complex(out[4, k], out[5, k]) * q + t1
+            t1 = t1 * q + t0
+            t0 = t0 * q + bj
+            out[0, k], out[1, k], out[2, k], out[3, k] = t0.real, t0.imag, t1.real, t1.imag
+            out[4, k], out[5, k] = t2.real, t2.imag
+    for m in range(h.size, -1, -1):  # U(q) = sum_(m >= 1) h_m q^m
+        hm = h[m - 1] if m > 0 else 0j
+        for k in range(n):
+            q = complex(qr[k], -qi[k])
+            u0 = complex(out[6, k], out[7, k])
+            u1 = complex(out[8, k], out[9, k]) * q + u0
+            u0 = u0 * q + hm
+            out[6, k], out[7, k], out[8, k], out[9, k] = u0.real, u0.imag, u1.real, u1.imag
+    c, a0 = b[0], b[1]
+    for k in range(n):
+        q = complex(qr[k], -qi[k])
+        q2 = q * q
+        t1, t2 = complex(out[2, k], out[3, k]), complex(out[4, k], out[5, k])
+        f0 = c * complex(soa[0, k], soa[1, k]) + a0 + complex(out[0, k], out[1, k])
+        f1 = c - q2 * t1  # F' = c - q^2 T'
+        f2 = 2.0 * q2 * q * (t1 + q * t2)  # F'' = q^3 (2 T' + q T'')
+        s1 = -q2 * complex(out[8, k], out[9, k])  # S' = -q^2 U'
+        out[0, k], out[1, k], out[2, k], out[3, k] = f0.real, f0.imag, f1.real, f1.imag
+        out[4, k], out[5, k], out[8, k], out[9, k] = f2.real, f2.imag, s1.real, s1.imag
+
+
+@_fast
 def _pair_sum(xk, yk, soa):
     """``sum_(j != k) w_j / ((zeta_k - zeta_j)(zeta_k - image_j))`` with ``w_j = Gamma_j
     (zeta_j - image_j)``: the vortices' and their images' terms of vortex ``k`` at once,
@@ -83,8 +102,8 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     v1 = Iinv[1, 0] * y[0] + Iinv[1, 1] * y[1] + Iinv[1, 2] * y[2]
     v2 = Iinv[2, 0] * y[0] + Iinv[2, 1] * y[1] + Iinv[2, 2] * y[2]
     vel = complex(v1, v2)
-    c, a0 = b[0], b[1]
-    soa = np.empty((6, n))  # zeta_j, image_j = 1/conj(zeta_j), w_j: structure of arrays
+    work = np.empty((18, n))  # structure of arrays: zeta, image, w; F, F', F'', S, S'; sums
+    soa = work[:6]
     total = kappa
     for k in range(n):
         xk, yk = y[6 + 2 * k], y[7 + 2 * k]
@@ -92,15 +111,30 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
         soa[0, k], soa[1, k], soa[2, k], soa[3, k] = xk, yk, xk * r, yk * r
         soa[4, k], soa[5, k] = gam[k] * (xk - xk * r), gam[k] * (yk - yk * r)
         total += gam[k]
+    _series(b, h, soa, work[6:16])
+    for k in range(n):
+        s = _pair_sum(soa[0, k], soa[1, k], soa)
+        work[16, k], work[17, k] = s.real, s.imag
+    return _assemble(y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin,
+                     torque, force, dy)
+
+
+@_fast
+def _assemble(y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque,
+              force, dy):
+    """The vortices' velocities and the body's equations from the terms in ``work``."""
+    n = gam.size
+    c, a0 = b[0], b[1]
     pv, dpv, dkv = 0j, 0j, 0.0
     for k in range(n):
-        zk = complex(soa[0, k], soa[1, k])
-        image = complex(soa[2, k], soa[3, k])
+        zk = complex(work[0, k], work[1, k])
+        image = complex(work[2, k], work[3, k])
         q = np.conj(image)
-        f0, f1, f2, _, s1 = _series(b, h, zk)
+        f0, f1 = complex(work[6, k], work[7, k]), complex(work[8, k], work[9, k])
+        f2, s1 = complex(work[10, k], work[11, k]), complex(work[14, k], work[15, k])
         inv = np.conj(f1) * (1.0 / (f1.real * f1.real + f1.imag * f1.imag))
         r2 = zk.real * zk.real + zk.imag * zk.imag
-        sums = _pair_sum(zk.real, zk.imag, soa) - gam[k] * np.conj(zk) / (r2 - 1.0)  # own image
+        sums = complex(work[16, k], work[17, k]) - gam[k] * np.conj(zk) * (1.0 / (r2 - 1.0))
         w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1 - c) - 1j * omega * s1
              + (total * q + sums - 0.5 * gam[k] * f2 * inv) * _INV_TWO_PI_I)  # fmt: skip
         rel = np.conj(w * inv) - vel - 1j * omega * f0  # dZ/dt in the body frame
@@ -119,7 +153,7 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
         lam = -(Iinv[2, 0] * dy[0] + Iinv[2, 1] * dy[1] + Iinv[2, 2] * dy[2]) / Iinv[2, 2]
         dy[2] += lam
     cos, sin = math.cos(y[3]), math.sin(y[3])
-    dy[3], dy[4], dy[5] = omega, v1 * cos - v2 * sin, v1 * sin + v2 * cos
+    dy[3], dy[4], dy[5] = omega, vel.real * cos - vel.imag * sin, vel.real * sin + vel.imag * cos
     return lam
 
 
