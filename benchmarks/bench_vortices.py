@@ -2,9 +2,9 @@
 the same equations, in one run, for N = 10, 100, 1000 vortices around an ellipse with a fin.
 
 Run ``python benchmarks/bench_vortices.py [--quick]``. For each N: the time of one evaluation
-of each (the two timed in turn, repeat after repeat, so that a load on the machine meets
-both; the least of the repeats, the one least disturbed), their ratio and the largest
-difference of their results relative to the largest entry. The requirement is a ratio of
+of each (the two timed in turn, in short repeats of about 2 ms, so that a load on the
+machine meets both; the least of the repeats, the one least disturbed), their ratio and the
+largest difference of their results relative to the largest entry. The requirement is a ratio of
 at least 50 at N = 100; a full run asserts it, ``--quick`` (the smoke run of CI) only
 reports it. The numpy reference multiplies its ``N x N`` array by the strengths with BLAS:
 run it with ``OPENBLAS_NUM_THREADS=1`` (as ``run.py`` does), or a BLAS thread pool on a loaded
@@ -82,7 +82,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats (smoke run)")
     quick = parser.parse_args().quick
-    repeat = 3 if quick else 9
+    repeat = 5 if quick else 41
     rng = np.random.default_rng(1)
     y, args = case(3, rng)
     rhs(0.0, y, *args)  # compile (or load numba's cache)
@@ -93,8 +93,8 @@ def main() -> None:
         y, args = case(n, rng)
         fast, slow = [], []
         for _ in range(repeat):  # in turn: the same load for both
-            fast.append(timed(lambda y=y, args=args: rhs(0.0, y, *args), 1)[0])
-            slow.append(timed(lambda y=y, args=args: numpy_rhs(0.0, y, *args), 1)[0])
+            fast.append(timed(lambda y=y, args=args: rhs(0.0, y, *args), 1, 2e-3)[0])
+            slow.append(timed(lambda y=y, args=args: numpy_rhs(0.0, y, *args), 1, 2e-3)[0])
         fast, slow = min(fast), min(slow)
         a, b = rhs(0.0, y, *args), numpy_rhs(0.0, y, *args)
         ratios[n] = slow / fast
