@@ -104,17 +104,8 @@ BAD = [
     (CONFIG + "\n[actuation]\nrotor_inertia = 0.2\nmass = 0.3\nmass_stroke = [0.1, 0.0]\n",
      "[actuation] mass does not go with [[vortex]]"),
 ]  # fmt: skip
-SWIM = CONFIG + """
-[actuation]
-rotor_inertia = 0.2
-law = "sine"
-amplitude = 1.0
-frequency = 0.5
-
-[drag]
-c_omega = 0.3
-c_v = 0.8
-"""
+SWIM = ('actuation = {rotor_inertia = 0.2, law = "sine", amplitude = 1.0, frequency = 0.5, '
+        "thrust = 0.05}\ndrag = {c_omega = 0.3, c_v = 0.8, c_rotor = 0.05}\n" + CONFIG)
 
 
 @pytest.mark.parametrize("text, system", [(SWIM, "constrained"),
