@@ -84,6 +84,23 @@ def test_polygon_moments_against_triangle_formulas(vertices):
     assert m.inertia == pytest.approx(3.0 * np.trace(second) - 3.0 * area * abs(first / area) ** 2)
 
 
+def test_polygon_edges_are_exact_and_scale_to_many_vertices():
+    """A polygon's moments, lengths and point location come from its edges exactly (O(n)):
+    the same as the boundary quadrature every curved shape uses, and points 1e-12 off an
+    edge of a 20 000-gon fall on the right side."""
+    p = Polygon([(0, 0), (3, 0), (3, 1), (1, 1), (1, 3), (0, 3)])
+    area, first, second = Shape._moments.func(p)
+    assert p.area == pytest.approx(area, rel=1e-14) and abs(p.centroid * p.area - first) < 1e-13
+    np.testing.assert_allclose(p.second_moments, second, rtol=1e-13)
+    assert p.perimeter == pytest.approx(12.0, rel=1e-15)
+    t = 2 * np.pi * np.arange(20_000) / 20_000
+    star = Polygon(np.exp(1j * t) * (1 + 0.1 * np.cos(5 * t)))
+    a, b = star.vertices[:2]
+    mid, normal = 0.5 * (a + b), -1j * (b - a) / abs(b - a)  # outward (counter-clockwise)
+    assert star.contains([mid - 1e-12 * normal, mid + 1e-12 * normal]).tolist() == [True, False]
+    assert star.distance(mid + 1e-12 * normal) == pytest.approx(1e-12, rel=1e-3)
+
+
 def test_square_mass_properties():
     m = Polygon([(1, 1), (-1, 1), (-1, -1), (1, -1)]).mass_properties(0.5)
     assert m.mass == pytest.approx(2.0) and m.inertia == pytest.approx(2.0 * 8 / 12)

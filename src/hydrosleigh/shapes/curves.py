@@ -103,6 +103,31 @@ class Polygon(Shape):
         z = self.vertices
         return tuple(_segment(a, b) for a, b in zip(z, np.roll(z, -1), strict=True))
 
+    # exact for straight edges, O(n): a 20 000-gon is built in milliseconds, not seconds
+    @cached_property
+    def _polygon(self) -> np.ndarray:
+        """The vertices: the boundary itself, for the checks and point location."""
+        return self.vertices
+
+    @cached_property
+    def _arc_lengths(self) -> np.ndarray:
+        return np.abs(np.roll(self.vertices, -1) - self.vertices)
+
+    @cached_property
+    def _moments(self) -> tuple[float, complex, np.ndarray]:
+        """Green's theorem edge by edge, exactly: with ``c = x0 y1 - x1 y0`` per edge,
+        ``S = sum c / 2``, ``int x dA = sum (x0 + x1) c / 6``,
+        ``int x^2 dA = sum c (x0^2 + x0 x1 + x1^2) / 12``,
+        ``int x y dA = sum c (x0 y1 + 2 x0 y0 + 2 x1 y1 + x1 y0) / 24``."""
+        x0, y0 = self.vertices.real, self.vertices.imag
+        x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+        c = x0 * y1 - x1 * y0
+        first = complex(np.sum((x0 + x1) * c) / 6.0, np.sum((y0 + y1) * c) / 6.0)
+        xx = float(np.sum(c * (x0 * x0 + x0 * x1 + x1 * x1)) / 12.0)
+        yy = float(np.sum(c * (y0 * y0 + y0 * y1 + y1 * y1)) / 12.0)
+        xy = float(np.sum(c * (x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0)) / 24.0)
+        return float(np.sum(c) / 2.0), first, np.array([[xx, xy], [xy, yy]])
+
 
 def _segment(a: complex, b: complex) -> Arc:
     def evaluate(s):
