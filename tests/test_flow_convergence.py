@@ -240,6 +240,6 @@ def test_gmres_and_lu_give_the_same_solution(monkeypatch):
     direct = PotentialFlow(shape, nodes=576)
     monkeypatch.setattr(boundary, "_DIRECT", 0)
     iterative = PotentialFlow(shape, nodes=576)
-    assert isinstance(iterative._res.solver._operator, np.ndarray)  # GMRES converged: no LU
+    assert isinstance(iterative._density.solver._operator, np.ndarray)  # GMRES converged: no LU
     assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-13
     assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-13

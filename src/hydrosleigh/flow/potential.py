@@ -16,11 +16,14 @@ import math
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cached_property
+from itertools import chain, count, takewhile
 
 import numpy as np
 
 from hydrosleigh import _validate as check
+from hydrosleigh.flow import _trapezoid as trapezoid
 from hydrosleigh.flow._boundary import _MANY, ORDER, BoundarySolver, memory, mesh, minimum_nodes
+from hydrosleigh.flow._panels import _projection
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
 
@@ -28,6 +31,11 @@ __all__ = ["ConvergenceError", "Field", "PotentialFlow"]
 
 TWO_PI = 2.0 * math.pi
 _MEMORY = 2 * 1024**3  # bytes the solver may hold by default
+# the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
+# _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
+_PERIODIC_START = 32
+_PERIODIC = 512
+_MAX_PANELS = 1 << 15  # nodes of the panels that carry a trapezoidal density at most
 
 
 class ConvergenceError(RuntimeError):
@@ -59,17 +67,31 @@ def _data(z: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class _Resolution:
-    """The flow on one mesh. Everything is in the scaled frame ``zeta = (z - c)/L``
-    (``c = shape.interior_point``, ``L = shape.size``) but the tensor and the centre."""
+    """The coefficients from one discretisation of ``nodes`` unknowns: the added inertia
+    for rho = 1 (shape frame), the same in the scaled frame ``zeta = (z - c)/L``
+    (``c = shape.interior_point``, ``L = shape.size``; its entries divided by ``L^2, L^3,
+    L^4``), the centre of circulation, the asymmetry of the tensor and ``defect``, how
+    well the nodes resolve the curve and the density (0 on panels; on a periodic grid the
+    Fourier tail of both, see :class:`_trapezoid.Periodic`)."""
 
-    solver: BoundarySolver
-    hat: np.ndarray  # weighted density on the coarse nodes (four columns)
-    mu: np.ndarray  # density on the graded mesh
-    w: np.ndarray  # w = phi + i psi on the graded mesh (bounded part of the circulatory flow)
-    tensor: np.ndarray  # added inertia for rho = 1, shape frame
-    scaled: np.ndarray  # the same with its entries divided by L^2, L^3, L^4
+    nodes: int
+    tensor: np.ndarray
+    scaled: np.ndarray
     centre: complex
     asymmetry: float
+    defect: float
+
+
+@dataclass(frozen=True, eq=False)
+class _Density:
+    """What the fields sum, in the scaled frame: a solver on panels, the weighted density on
+    its coarse nodes, the density and ``w = phi + i psi`` on its graded mesh (four columns;
+    the bounded part of the circulatory flow)."""
+
+    solver: BoundarySolver
+    hat: np.ndarray
+    mu: np.ndarray
+    w: np.ndarray
 
 
 def _columns(size: float, centre: complex) -> np.ndarray:
@@ -82,30 +104,91 @@ def _columns(size: float, centre: complex) -> np.ndarray:
     return t
 
 
-def _resolve(solver: BoundarySolver, size: float, centre: complex) -> _Resolution:
-    coarse, fine = solver.panels, solver.fine
-    tilde, hat = solver.solve(_data(coarse.z))
-    mu, w = solver.boundary(tilde, hat, _data(fine.z))
-    dz = fine.dz
-    dpsi = np.column_stack([-(np.conj(fine.z) * dz).real, dz.imag, -dz.real])
+def _summary(nodes: int, z, dz, weight, phi, moment: complex, size: float, centre: complex,
+             defect: float = 0.0) -> _Resolution:  # fmt: skip
+    """The tensor from ``phi`` (three columns) at nodes ``z`` with ``dz`` and the weights
+    (scaled frame), and the centre of circulation from ``moment = oint mu_0 dzeta``."""
+    dpsi = np.column_stack([-(np.conj(z) * dz).real, dz.imag, -dz.real])
     # the tensor in the scaled frame carried to the shape frame's origin, then the units:
     # T = T1 diag(L^2, L, L) (see _columns), so no power of L is formed before the end
     t1 = _columns(1.0, centre / size)[:3, :3]
-    scaled = t1.T @ (-(w[:, :3].real.T @ (dpsi * fine.weight[:, None]))) @ t1
+    scaled = t1.T @ (-(phi.T @ (dpsi * weight[:, None]))) @ t1
     asymmetry = float(np.abs(scaled - scaled.T).max() / np.abs(scaled).max())
     scale = np.array([size * size, size, size])
     raw = scale[:, None] * (0.5 * (scaled + scaled.T)) * scale[None, :]
     # w_0 = log(z - c)/(2 pi i) + a/(z - c) + ...: the centre of circulation is c - 2 pi i a,
     # a = L (1/2 pi) oint mu dzeta (see docs/fluid.md)
-    a = size * (hat[:, 3] @ (coarse.dz * coarse.weight)) / TWO_PI
-    return _Resolution(solver, hat, mu, w, raw, 0.5 * (scaled + scaled.T),
-                       complex(centre - TWO_PI * 1j * a), asymmetry)  # fmt: skip
+    a = size * moment / TWO_PI
+    return _Resolution(nodes, raw, 0.5 * (scaled + scaled.T), complex(centre - TWO_PI * 1j * a),
+                       asymmetry, defect)  # fmt: skip
+
+
+def _resolve(solver: BoundarySolver, size: float, centre: complex):
+    """The coefficients and the density on the panels of ``solver``."""
+    coarse, fine = solver.panels, solver.fine
+    tilde, hat = solver.solve(_data(coarse.z))
+    mu, w = solver.boundary(tilde, hat, _data(fine.z))
+    res = _summary(coarse.size, fine.z, fine.dz, fine.weight, w[:, :3].real,
+                   hat[:, 3] @ (coarse.dz * coarse.weight), size, centre)  # fmt: skip
+    return res, _Density(solver, hat, mu, w)
+
+
+def _periodic(shape: Shape, size: float, centre: complex, n: int):
+    """The coefficients and the solution on the trapezoidal grid of ``n`` nodes."""
+    sol = trapezoid.solve(shape, centre, size, n, _data)
+    res = _summary(n, sol.z, sol.dz, sol.weight, sol.w[:, :3].real,
+                   sol.mu[:, 3] @ sol.dz / n, size, centre, sol.defect)  # fmt: skip
+    return res, sol
+
+
+def _smooth(shape: Shape) -> bool:
+    """One periodic arc without a corner, a cusp or breaks (knots of a spline)."""
+    return shape.periodic and shape.trailing_edge is None and not shape.arcs[0].breaks
+
+
+def _resolved(panels, values: np.ndarray, tol: float) -> bool:
+    """Whether the polynomials of the panels hold ``values`` (nodal, columns) and the curve to
+    ``tol``: their last two Legendre coefficients on every panel, relative to the largest
+    value (and to the size of the shape, 1 in the scaled frame)."""
+    both = np.column_stack([values / np.abs(values).max(), panels.z])
+    coef = np.einsum("kj,pjc->pkc", _projection(panels.order),
+                     both.reshape(panels.count, panels.order, -1))  # fmt: skip
+    return bool(np.abs(coef[:, -2:]).max() <= tol)
 
 
 def _difference(a: _Resolution, b: _Resolution, size: float) -> float:
-    """The change between two resolutions (see ``PotentialFlow.error``)."""
+    """The change from resolution ``b`` to ``a`` (see ``PotentialFlow.error``)."""
     tensor = np.abs(a.scaled - b.scaled).max() / np.abs(a.scaled).max()
-    return float(max(tensor, abs(a.centre - b.centre) / size, a.asymmetry, b.asymmetry))
+    return float(max(tensor, abs(a.centre - b.centre) / size, a.asymmetry, b.asymmetry,
+                     a.defect))  # fmt: skip
+
+
+def _converge(steps, tol: float, size: float, hopeless=None):
+    """``(step, estimate, converged)``: the first of the successive ``steps`` (a resolution
+    and its solution) whose change from the one before is below ``tol``, or the last when
+    they run out first (``None`` if there was none) or when ``hopeless(estimates)``."""
+    previous, estimate, history = next(steps, None), math.inf, []
+    for current in steps:
+        estimate = _difference(current[0], previous[0], size)
+        if estimate < tol:
+            return current, estimate, True
+        previous = current
+        history.append(estimate)
+        if hopeless is not None and hopeless(history):
+            break
+    return previous, estimate, False
+
+
+def _hopeless(estimates: list[float], tol: float, left: int) -> bool:
+    """Whether trapezoidal estimates would stay above ``tol`` for ``left`` more doublings of
+    the nodes: the error falls like ``exp(-a N)``, so the change of ``log(estimate)`` doubles
+    from one doubling to the next; none that do not fall yet."""
+    if len(estimates) < 2:
+        return False
+    slope = math.log(estimates[-1] / estimates[-2])
+    if slope >= 0.0:
+        return True
+    return math.log(estimates[-1]) + slope * (2 ** (left + 1) - 2) > math.log(tol)
 
 
 _LARGEST = 1e100  # parameters beyond this would overflow in squares (pressure, tensors)
@@ -212,6 +295,7 @@ class PotentialFlow:
         self.shape = shape
         self.tol = check.positive("tol", tol)
         budget = int(math.sqrt(_MEMORY / memory(1)))
+        self._trapezoidal = None
         if max_nodes is None:
             # every arc has two panels, four between two corners: refuse before meshing
             least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
@@ -234,30 +318,56 @@ class PotentialFlow:
             half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
             fine = _resolve(BoundarySolver(mesh(shape, centre, size, nodes)), size, centre)
             coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
-            self._res, self.error = fine, _difference(fine, coarse, size)
+            self._set(fine, _difference(fine[0], coarse[0], size))
+            return
+        if _smooth(shape):
+            # the trapezoidal rule, doubling the nodes while the dense solve stays cheap
+            doublings = int(math.log2(min(budget, _PERIODIC) / _PERIODIC_START))
+            steps = (_periodic(shape, size, centre, _PERIODIC_START << k)
+                     for k in range(doublings + 1))
+            step, estimate, done = _converge(steps, self.tol, size, lambda history: _hopeless(
+                history, self.tol, doublings - len(history)))  # fmt: skip
+            if done:
+                self._set(step, estimate)
+                return
+        # a spline's knot panels while their first refinement fits the budget
+        knots = not any(arc.breaks for arc in shape.arcs) or (
+            mesh(shape, centre, size, refine=1).size <= budget
+        )
+        meshes = (mesh(shape, centre, size, refine=depth, knots=knots) for depth in count())
+        first = next(meshes)
+        if first.size > budget:
+            raise ConvergenceError(self._refusal(math.inf, first.size, budget))
+        meshes = chain([first], takewhile(lambda p: p.size <= budget, meshes))
+        steps = (_resolve(BoundarySolver(p), size, centre) for p in meshes)
+        step, estimate, done = _converge(steps, self.tol, size)
+        if not done:
+            raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget))
+        self._set(step, estimate)
+
+    def _set(self, step, estimate: float) -> None:
+        """Keep a resolution and its solution (a density on panels, or the trapezoidal one,
+        carried to panels when a field is first asked for)."""
+        self._res, self.error, self.nodes = step[0], estimate, step[0].nodes
+        if isinstance(step[1], _Density):
+            self.__dict__["_density"] = step[1]
         else:
-            # a spline's knot panels while their first refinement fits the budget
-            knots = not any(arc.breaks for arc in shape.arcs) or (
-                mesh(shape, centre, size, refine=1).size <= budget
-            )
-            panels = mesh(shape, centre, size, knots=knots)
-            if panels.size > budget:
-                raise ConvergenceError(self._refusal(math.inf, panels.size, budget))
-            previous = _resolve(BoundarySolver(panels), size, centre)
-            estimate, depth = math.inf, 0
-            while True:
-                depth += 1
-                panels = mesh(shape, centre, size, refine=depth, knots=knots)
-                if panels.size > budget:
-                    raise ConvergenceError(self._refusal(estimate, previous.solver.panels.size,
-                                                         budget))  # fmt: skip
-                current = _resolve(BoundarySolver(panels), size, centre)
-                estimate = _difference(current, previous, size)
-                if estimate < self.tol:
-                    break
-                previous = current
-            self._res, self.error = current, estimate
-        self.nodes = self._res.solver.panels.size
+            self._trapezoidal = step[1]
+
+    @cached_property
+    def _density(self) -> _Density:
+        """The trapezoidal density on panels that resolve it (and the curve) to ``tol``:
+        every field is summed on panels."""
+        sol = self._trapezoidal
+        size, centre = self.shape.size, self.shape.interior_point
+        for depth in count():
+            panels = mesh(self.shape, centre, size, refine=depth)
+            mu = trapezoid.interpolate(sol.mu, panels.s)
+            if _resolved(panels, mu, 1e-3 * self.tol) or 2 * panels.size > _MAX_PANELS:
+                break
+        solver = BoundarySolver(panels)
+        w = trapezoid.interpolate(sol.w, panels.s)
+        return _Density(solver, mu, mu, w)
 
     def _refusal(self, estimate: float, nodes: int, budget: int) -> str:
         name = repr(self.shape)
@@ -312,7 +422,7 @@ class PotentialFlow:
         winding number of the boundary, with the panels' exact integrals near them, so exact
         at any distance from the boundary (points on it count as outside)."""
         z = _targets("z", z)
-        return self._evaluate(z.ravel(), np.zeros((self._res.hat.shape[0], 0)), None)[2].reshape(
+        return self._evaluate(z.ravel(), np.zeros((self._density.hat.shape[0], 0)), None)[2].reshape(
             z.shape
         )
 
@@ -320,13 +430,13 @@ class PotentialFlow:
         """``w``, ``dw/dz`` (scaled frame columns) and the inside mask at shape-frame points."""
         size, centre = self.shape.size, self.shape.interior_point
         zeta = (z - centre) / size
-        w, dw, winding = self._res.solver.evaluate(zeta, hat, mu)
+        w, dw, winding = self._density.solver.evaluate(zeta, hat, mu)
         return w, dw / size, np.abs(winding - 1.0) < 0.5
 
     def _modes(self, z_body: np.ndarray):
         """``w`` and ``dw/dz`` of the three Kirchhoff modes and of the unit circulatory flow
         at body points (rows), NaN inside the body."""
-        res = self._res
+        res = self._density
         flat = z_body.ravel()
         w, dw, inside = self._evaluate(flat, res.hat, res.mu)
         t = _columns(self.shape.size, self.shape.interior_point)
@@ -341,7 +451,7 @@ class PotentialFlow:
     def _boundary_values(self):
         """Nodes ``z``, ``dz/du``, weights, ``w`` (the circulatory flow whole) and ``dw/du`` on
         the graded mesh, in the shape frame."""
-        res = self._res
+        res = self._density
         fine = res.solver.fine
         size, centre = self.shape.size, self.shape.interior_point
         w = res.w @ _columns(size, centre)
@@ -472,7 +582,7 @@ class PotentialFlow:
                 f"{type(self.shape).__name__} has no sharp trailing edge: the Kutta condition "
                 "needs one (a foil)"
             )
-        return _singular(self.shape, self._res) @ _columns(
+        return _singular(self.shape, self._density) @ _columns(
             self.shape.size, self.shape.interior_point
         )
 
@@ -497,7 +607,7 @@ class PotentialFlow:
         zv = complex(zv)
         if self.inside(np.array([zv]))[0]:
             raise ValueError(f"z_vortex must be outside the body, got {zv}")
-        solver = self._res.solver
+        solver = self._density.solver
         size, centre = self.shape.size, self.shape.interior_point
         v = (zv - centre) / size
         coarse = solver.panels
@@ -521,7 +631,7 @@ class PotentialFlow:
         return w.reshape(z.shape), np.conj(dw).reshape(z.shape)
 
 
-def _singular(shape: Shape, res: _Resolution) -> np.ndarray:
+def _singular(shape: Shape, res: _Density) -> np.ndarray:
     """The coefficient of the singular part of the velocity at the trailing edge, for each
     column (three modes, unit circulation; scaled frame); the Kutta condition makes their
     combination vanish.
