@@ -323,8 +323,9 @@ class PotentialFlow:
         if _smooth(shape):
             # the trapezoidal rule, doubling the nodes while the dense solve stays cheap
             doublings = int(math.log2(min(budget, _PERIODIC) / _PERIODIC_START))
-            steps = (_periodic(shape, size, centre, _PERIODIC_START << k)
-                     for k in range(doublings + 1))
+            steps = (
+                _periodic(shape, size, centre, _PERIODIC_START << k) for k in range(doublings + 1)
+            )
             step, estimate, done = _converge(steps, self.tol, size, lambda history: _hopeless(
                 history, self.tol, doublings - len(history)))  # fmt: skip
             if done:
@@ -422,9 +423,8 @@ class PotentialFlow:
         winding number of the boundary, with the panels' exact integrals near them, so exact
         at any distance from the boundary (points on it count as outside)."""
         z = _targets("z", z)
-        return self._evaluate(z.ravel(), np.zeros((self._density.hat.shape[0], 0)), None)[2].reshape(
-            z.shape
-        )
+        none = np.zeros((self._density.hat.shape[0], 0))
+        return self._evaluate(z.ravel(), none, None)[2].reshape(z.shape)
 
     def _evaluate(self, z: np.ndarray, hat: np.ndarray, mu: np.ndarray | None):
         """``w``, ``dw/dz`` (scaled frame columns) and the inside mask at shape-frame points."""
