@@ -14,6 +14,7 @@ integrals of the panel polynomial on near ones (:func:`_panels.cauchy_matrix`).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -125,8 +126,18 @@ def _levels(angle: float) -> int:
     return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
 
 
+_CORNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def corners(shape: Shape) -> list[Corner]:
-    """The corners of the boundary (a cusp of a periodic arc counts as one)."""
+    """The corners of the boundary (a cusp of a periodic arc counts as one); found once a
+    shape (every mesh and solver of it asks)."""
+    if shape not in _CORNERS:
+        _CORNERS[shape] = _corners(shape)
+    return _CORNERS[shape]
+
+
+def _corners(shape: Shape) -> list[Corner]:
     arcs = shape.arcs  # built once: a property that makes them
     out = []
     if shape.periodic:
