@@ -10,8 +10,10 @@ archive`` into a temporary folder and run in a subprocess, so that both are toda
 machine) is timed with its defaults and with ``tol=1e-10, max_nodes=4096``. A last section times a
 series of NACA four-digit sections (the work of a sweep over the shape).
 
-Timings are medians over repeats (``time.perf_counter``); set ``OPENBLAS_NUM_THREADS=1`` on a
-busy machine (printed below).
+Timings are medians over repeats (``time.perf_counter``; with ``--cpu`` the process's CPU
+time, ``time.process_time``, steadier when other jobs share the cores, for both solvers); set
+``OPENBLAS_NUM_THREADS=1`` on a busy machine (printed below; with ``--cpu`` it is needed, or
+the CPU time counts every BLAS thread).
 """
 
 from __future__ import annotations
@@ -56,18 +58,23 @@ _IMPORTS = (
 )
 
 _OLD = """
-import json, sys, time
+import json, statistics, sys, time
 from hydrosleigh.flow import ConvergenceError, PotentialFlow
 out = {}
+clock = getattr(time, sys.argv[3])
 for name, text in json.loads(sys.argv[1]).items():
     shape = eval(text)
     for label, kw in (("default", {}), ("1e-10", {"tol": 1e-10, "max_nodes": 4096})):
-        t0 = time.perf_counter()
-        try:
-            f = PotentialFlow(shape, **kw)
-            out[name + "|" + label] = [time.perf_counter() - t0, f.nodes, f.error]
-        except (ConvergenceError, ValueError) as exc:  # ValueError: max_nodes below the least
-            out[name + "|" + label] = [time.perf_counter() - t0, None, str(exc)[:60]]
+        times = []  # the default once, then the median of the repeats (warm, like the new)
+        for _ in range(1 if label == "default" else int(sys.argv[2])):
+            t0 = clock()
+            try:
+                f = PotentialFlow(shape, **kw)
+                times.append(clock() - t0)
+                out[name + "|" + label] = [statistics.median(times), f.nodes, f.error]
+            except (ConvergenceError, ValueError) as exc:  # ValueError: max_nodes too small
+                out[name + "|" + label] = [clock() - t0, None, str(exc)[:60]]
+                break
 print(json.dumps(out))
 """
 
@@ -117,8 +124,9 @@ def kutta_references() -> dict:
     }
 
 
-def old_solver(base: str, names: list[str]) -> dict:
-    """Times of the solver of the ``base`` revision, in a subprocess."""
+def old_solver(base: str, names: list[str], repeat: int, clock: str) -> dict:
+    """Times of the solver of the ``base`` revision, in a subprocess (``clock``: the name of
+    the function of :mod:`time`)."""
     archive = subprocess.run(["git", "-C", str(ROOT), "archive", base, "src"],
                              check=True, capture_output=True).stdout  # fmt: skip
     with tempfile.TemporaryDirectory() as folder:
@@ -127,8 +135,8 @@ def old_solver(base: str, names: list[str]) -> dict:
         env = dict(os.environ, PYTHONPATH=str(Path(folder) / "src"))
         code = _IMPORTS + _OLD
         todo = json.dumps({n: SHAPES[n] for n in names})
-        out = subprocess.run([sys.executable, "-c", code, todo], env=env, check=True,
-                             capture_output=True, text=True).stdout  # fmt: skip
+        out = subprocess.run([sys.executable, "-c", code, todo, str(repeat), clock], env=env,
+                             check=True, capture_output=True, text=True).stdout  # fmt: skip
     return json.loads(out)
 
 
@@ -136,13 +144,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats and foils")
     parser.add_argument("--base", default="main", help="revision of the solver compared with")
+    parser.add_argument("--cpu", action="store_true", help="time by CPU time, not wall time")
     opts = parser.parse_args()
     repeat = 3 if opts.quick else 5
+    clock = "process_time" if opts.cpu else "perf_counter"
     from hydrosleigh.flow import ConvergenceError, PotentialFlow
 
     namespace: dict = {}
     exec(_IMPORTS, namespace)
-    print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}")
+    print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}, "
+          f"clock time.{clock}, load average {os.getloadavg()[0]:.1f}")
     t0 = time.perf_counter()
     refs, kuttas = references(), kutta_references()
     print("\n== default solve, PotentialFlow(shape): this branch")
@@ -152,7 +163,8 @@ def main() -> None:
     for name, text in SHAPES.items():
         shape = eval(text, namespace)
         try:
-            t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat)
+            t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat,
+                            clock=getattr(time, clock))  # fmt: skip
         except ConvergenceError as exc:
             print(f"   {name:24s} ConvergenceError: {str(exc)[-90:]}")
             continue
@@ -169,7 +181,7 @@ def main() -> None:
         mine[name] = t
         print(f"   {name:24s} {t * 1e3:7.1f}ms {f.nodes:6d} {f.error:9.1e} {err}")
     print(f"\n== the solver of {opts.base}, same shapes, same run")
-    old = old_solver(opts.base, list(SHAPES))
+    old = old_solver(opts.base, list(SHAPES), repeat, clock)
     for name in SHAPES:
         cells = []
         for label in ("default", "1e-10"):
@@ -187,13 +199,14 @@ def main() -> None:
     codes = codes[:count]
     header = f"\n== {count} NACA four-digit sections, PotentialFlow(Naca4(code)) each"
     print(header)
-    start = time.perf_counter()
+    start = getattr(time, clock)()
     for code in codes:
         PotentialFlow(namespace["Naca4"](code))
-    each = (time.perf_counter() - start) / count
+    each = (getattr(time, clock)() - start) / count
     print(f"   {each * 1e3:.0f} ms a section (one core); 1000 sections would take about "
           f"{1000 * each / 60:.1f} min on one core, {500 * each / 60:.1f} min on two")
-    print(f"\ntotal wall time {time.perf_counter() - t0:.1f} s")
+    print(f"\ntotal wall time {time.perf_counter() - t0:.1f} s, load average "
+          f"{os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -249,7 +249,10 @@ class PotentialFlow:
     Nystrom method on panels of Gauss-Legendre nodes (16; 8 on shapes of more than 32
     corners; from 4 on the knot intervals of a spline), compressed at corners by RCIP and
     factored once; every mode, the circulatory flow and point vortices are right-hand sides.
-    See ``docs/fluid.md``.
+    By default a smooth periodic shape (no corner, cusp or knots) is solved by the
+    trapezoidal rule instead, which converges exponentially, doubling its nodes from 32 up
+    to 512 (then panels); its density is carried to panels for the fields when they are
+    first asked for. See ``docs/fluid.md``.
 
     Parameters
     ----------
@@ -259,7 +262,8 @@ class PotentialFlow:
         Number of coarse boundary nodes (a multiple of 16, at least the corners' own): the
         panels away from the corners are spread by arc length. ``None`` starts from panels
         that follow the arc length and the turning of the tangent and splits every panel
-        until the error estimate is below ``tol``.
+        until the error estimate is below ``tol`` (or, on a smooth periodic shape, doubles
+        the trapezoidal nodes).
     tol
         Target of the error estimate when ``nodes`` is ``None``.
     max_nodes
@@ -276,10 +280,12 @@ class PotentialFlow:
         by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
         centre of circulation (relative to ``L``) between the returned mesh and the one with
         half its panels (every panel merged with its neighbour; on the knots of a spline,
-        one node a panel less), and of the asymmetry of both tensors.
-        Panel quadratures converge geometrically in the panel size, so the change measures
-        the error of the coarser solution and bounds that of the returned one
-        (``tests/test_flow_convergence.py`` checks it against independent references).
+        one node a panel less; on the trapezoidal grid every other node), and of the
+        asymmetry of both tensors; on the trapezoidal grid also the Fourier coefficients of
+        the curve and the density in the top eighth of the band.
+        The quadratures converge geometrically, so the change measures the error of the
+        coarser solution and bounds that of the returned one (``tests/test_flow_convergence.py``
+        and ``tests/test_flow_periodic.py`` check it against independent references).
     """
 
     def __init__(
