@@ -77,7 +77,7 @@ def solve(shape: Shape, centre: complex, scale: float, n: int, data) -> Periodic
     z, dz, d2z = shape.arcs[0].evaluate(np.arange(n) / n)
     z, dz, d2z = (z - centre) / scale, dz / scale, d2z / scale
     zero = np.zeros(n, complex)
-    cauchy = far(z, zero, z, zero, dz / n, True, False)[0]  # Re: phi's kernel, Im: -2 pi K
+    cauchy = far(z, zero, z, zero, dz / n, True, False)[0]  # Re: phi's kernel, Im: 2 pi K
     a = np.multiply(cauchy.imag, -2.0 / TWO_PI)
     np.fill_diagonal(a, -2.0 * (d2z / (2.0 * dz)).imag / (TWO_PI * n))
     arclength = np.abs(dz) / n

@@ -182,7 +182,7 @@ def _converge(steps, tol: float, size: float, hopeless=None):
 def _hopeless(estimates: list[float], tol: float, left: int) -> bool:
     """Whether trapezoidal estimates would stay above ``tol`` for ``left`` more doublings of
     the nodes: the error falls like ``exp(-a N)``, so the change of ``log(estimate)`` doubles
-    from one doubling to the next; none that do not fall yet."""
+    from one doubling to the next (estimates that do not fall yet: hopeless)."""
     if len(estimates) < 2:
         return False
     slope = math.log(estimates[-1] / estimates[-2])
@@ -363,18 +363,19 @@ class PotentialFlow:
 
     @cached_property
     def _density(self) -> _Density:
-        """The trapezoidal density on panels that resolve it (and the curve) to ``tol``:
-        every field is summed on panels."""
+        """The trapezoidal density on panels that hold it and the curve to ``1e-3 tol``
+        (every field is summed on panels; a smooth shape has no graded ones)."""
         sol = self._trapezoidal
         size, centre = self.shape.size, self.shape.interior_point
         for depth in count():
             panels = mesh(self.shape, centre, size, refine=depth)
-            mu = trapezoid.interpolate(sol.mu, panels.s)
-            if _resolved(panels, mu, 1e-3 * self.tol) or 2 * panels.size > _MAX_PANELS:
+            hat = trapezoid.interpolate(sol.mu, panels.s)
+            if _resolved(panels, hat, 1e-3 * self.tol) or 2 * panels.size > _MAX_PANELS:
                 break
         solver = BoundarySolver(panels)
-        w = trapezoid.interpolate(sol.w, panels.s)
-        return _Density(solver, mu, mu, w)
+        fine = solver.fine.s
+        return _Density(solver, hat, trapezoid.interpolate(sol.mu, fine),
+                        trapezoid.interpolate(sol.w, fine))  # fmt: skip
 
     def _refusal(self, estimate: float, nodes: int, budget: int) -> str:
         name = repr(self.shape)
