@@ -454,6 +454,7 @@ class BoundarySolver:
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
+        shared: dict[int, tuple[np.ndarray, list]] = {}
         for blk, sec, (_, m_own, _, rest, interp) in zip(
             self.blocks, sections[1:], self._corner_parts, strict=True
         ):
@@ -462,8 +463,15 @@ class BoundarySolver:
             # coarse nodes, interpolated to its graded ones as the compression does
             out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
                 [hat[rest], np.ones(rest.sum())]))  # fmt: skip
-            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + out[:, :-1].real - (
-                out[:, -1].real[:, None] * mu[rows])  # fmt: skip
+            phi[rows] = out[:, :-1].real - out[:, -1].real[:, None] * mu[rows]
+            shared.setdefault(id(m_own), (m_own, []))[1].append(rows)
+        # the graded panels on themselves: the corners of one straight-sided geometry share
+        # their matrix (fine_cauchy), so one product (one pass over it) serves them all
+        for m_own, group in shared.values():
+            both = np.hstack([mu[rows] for rows in group])
+            parts = np.split(_phi(m_own, both, both), len(group), axis=1)
+            for rows, part in zip(group, parts, strict=True):
+                phi[rows] += part
         phi += f.weight[:, None] * f.derivative(mu)
         phi *= -1.0 / TWO_PI
         constant = -(p.arclength @ hat)
