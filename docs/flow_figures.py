@@ -21,6 +21,7 @@ import numpy as np
 from scipy.special import gamma
 
 from hydrosleigh.flow import PotentialFlow
+from hydrosleigh.flow.potential import _periodic
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Polygon
 
@@ -53,7 +54,7 @@ def convergence() -> None:
     r = abs(lam - zc)
     kutta = 4 * math.pi * (1j * r / ((lam - zc) / r)).imag  # V = i
     cases = [
-        ("ellipse 5:1, tensor vs closed form", Ellipse(3.0, 0.6),
+        ("ellipse 5:1 on panels, tensor vs closed form", Ellipse(3.0, 0.6),
          lambda f: rel(f.added_inertia(), ellipse_added_inertia(3.0, 0.6, 1.0)),
          [96, 128, 192, 256, 320, 384]),
         ("ellipse 100:1, tensor vs closed form", Ellipse(1.0, 0.01),
@@ -81,10 +82,19 @@ def convergence() -> None:
             errs.append(max(error(f), 1e-16))
         ax.semilogy(ns, errs, marker + "-", label=label)
         print(f"{label}: " + ", ".join(f"{n}: {e:.1e}" for n, e in zip(ns, errs, strict=True)))
+    # the default of smooth bodies: the trapezoidal rule on N nodes (PotentialFlow doubles N)
+    for axes, marker in (((2.0, 1.0), "P"), ((3.0, 0.6), "*")):
+        shape, want = Ellipse(*axes), ellipse_added_inertia(*axes, 1.0)
+        ns = [16, 32, 48, 64, 96, 128, 192, 256]
+        errs = [max(rel(_periodic(shape, shape.size, 0j, n)[0].tensor, want), 1e-16) for n in ns]
+        label = f"ellipse {axes[0] / axes[1]:g}:1, trapezoidal rule (the default), tensor"
+        ax.semilogy(ns, errs, marker + "--", label=label)
+        print(f"{label}: " + ", ".join(f"{n}: {e:.1e}" for n, e in zip(ns, errs, strict=True)))
     ax.axhline(1e-10, color="0.6", lw=0.8, ls="--")
     ax.set_xlabel("unknowns (coarse boundary nodes)")
     ax.set_ylabel("relative error")
-    ax.set_title("panels of 16 Gauss-Legendre nodes, corners compressed (RCIP)")
+    ax.set_title("panels of 16 Gauss-Legendre nodes, corners compressed (RCIP); "
+                 "trapezoidal rule", fontsize=9)  # fmt: skip
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(ROOT / "images" / "flow-convergence.png", dpi=120)
