@@ -35,7 +35,6 @@ _MEMORY = 2 * 1024**3  # bytes the solver may hold by default
 # _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
 _PERIODIC_START = 32
 _PERIODIC = 512
-_MAX_PANELS = 1 << 15  # nodes of the panels that carry a trapezoidal density at most
 
 
 class ConvergenceError(RuntimeError):
@@ -370,7 +369,9 @@ class PotentialFlow:
         for depth in count():
             panels = mesh(self.shape, centre, size, refine=depth)
             hat = trapezoid.interpolate(sol.mu, panels.s)
-            if _resolved(panels, hat, 1e-3 * self.tol) or 2 * panels.size > _MAX_PANELS:
+            # at most the memory budget's nodes: a point vortex factors the panels' system
+            budget = math.sqrt(_MEMORY / memory(1))
+            if _resolved(panels, hat, 1e-3 * self.tol) or 2 * panels.size > budget:
                 break
         solver = BoundarySolver(panels)
         fine = solver.fine.s
