@@ -296,10 +296,9 @@ def memory(nodes: int) -> int:
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (the real part
-    copied once: as fast as the complex product for four columns, faster for more)."""
-    real = np.ascontiguousarray(m.real)
-    return real @ mu_src - real.sum(axis=1)[:, None] * mu_own
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
+    products: BLAS on the contiguous matrix, no copy of its real part)."""
+    return (m @ mu_src.astype(complex)).real - m.sum(axis=1).real[:, None] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
