@@ -14,6 +14,7 @@ integrals of the panel polynomial on near ones (:func:`_panels.cauchy_matrix`).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -125,8 +126,18 @@ def _levels(angle: float) -> int:
     return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
 
 
+_CORNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def corners(shape: Shape) -> list[Corner]:
-    """The corners of the boundary (a cusp of a periodic arc counts as one)."""
+    """The corners of the boundary (a cusp of a periodic arc counts as one); found once a
+    shape (every mesh and solver of it asks)."""
+    if shape not in _CORNERS:
+        _CORNERS[shape] = _corners(shape)
+    return _CORNERS[shape]
+
+
+def _corners(shape: Shape) -> list[Corner]:
     arcs = shape.arcs  # built once: a property that makes them
     out = []
     if shape.periodic:
@@ -443,6 +454,7 @@ class BoundarySolver:
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
+        shared: dict[int, tuple[np.ndarray, list]] = {}
         for blk, sec, (_, m_own, _, rest, interp) in zip(
             self.blocks, sections[1:], self._corner_parts, strict=True
         ):
@@ -451,8 +463,15 @@ class BoundarySolver:
             # coarse nodes, interpolated to its graded ones as the compression does
             out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
                 [hat[rest], np.ones(rest.sum())]))  # fmt: skip
-            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + out[:, :-1].real - (
-                out[:, -1].real[:, None] * mu[rows])  # fmt: skip
+            phi[rows] = out[:, :-1].real - out[:, -1].real[:, None] * mu[rows]
+            shared.setdefault(id(m_own), (m_own, []))[1].append(rows)
+        # the graded panels on themselves: the corners of one straight-sided geometry share
+        # their matrix (fine_cauchy), so one product (one pass over it) serves them all
+        for m_own, group in shared.values():
+            both = np.hstack([mu[rows] for rows in group])
+            parts = np.split(_phi(m_own, both, both), len(group), axis=1)
+            for rows, part in zip(group, parts, strict=True):
+                phi[rows] += part
         phi += f.weight[:, None] * f.derivative(mu)
         phi *= -1.0 / TWO_PI
         constant = -(p.arclength @ hat)
