@@ -279,7 +279,8 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
     before = left_on_disk(tmp_path)
     result = runner.invoke(app, command_line(command, tmp_path / "c.toml", tmp_path))
     line = error_line(result)
-    assert result.exit_code == 1 and "[body] tolerance" in line and "[body] nodes" in line, line
+    assert result.exit_code == 1 and all(
+        f"[body] {key}" in line for key in ("tolerance", "max_nodes", "nodes")), line  # fmt: skip
     assert left_on_disk(tmp_path) == before
 
 
@@ -294,8 +295,11 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
                      "[body] tolerance must be in [1e-14, 1)", id="tol-1e-16"),
         pytest.param('shape = "naca"\ndigits = "0012"\nchord = 1e-300', 2,
                      "[body] chord must be in [1e-50, 1e+50]", id="chord-1e-300"),
-        pytest.param('shape = "naca"\ndigits = "9901"', 1, "[body] tolerance", id="naca-9901",
-                     marks=pytest.mark.slow),
+        # the budget runs out before the tolerance is met: a failed run naming the options
+        pytest.param('shape = "naca"\ndigits = "0012"\ntolerance = 1e-14\nmax_nodes = 512', 1,
+                     "[body] max_nodes", id="budget"),
+        pytest.param('shape = "naca"\ndigits = "0012"\nmax_nodes = 16', 2,
+                     "[body] max_nodes must be >= 32, got 16", id="max-nodes-16"),
         pytest.param(f'shape = "polygon"\nvertices = {UNSOLVABLE}', 1, "[body] tolerance",
                      id="many-vertices"),
         # solved by the graded solver at 1e-7 (6944 nodes), not by the compressed one at the
@@ -540,7 +544,8 @@ def body_edits(draw):
     and the name the refusal must carry."""
     shape = draw(st.sampled_from(sorted(SHAPE_KEYS)))
     doc = body_doc()
-    doc["body"] = {"shape": shape, **copy.deepcopy(SHAPE_KEYS[shape]), "density": 1.0}
+    doc["body"] = {"shape": shape, **copy.deepcopy(SHAPE_KEYS[shape]), "density": 1.0,
+                   "tolerance": 1e-10, "max_nodes": 4096}  # fmt: skip
     table = draw(st.sampled_from(["body", "body", "body", "fin", "fluid"]))
     key = draw(st.sampled_from(sorted(k for k in doc[table] if k != "shape")))
     value = draw(st.one_of(st.text(max_size=3), st.booleans(), values).filter(_in_toml))

@@ -390,6 +390,7 @@ _BODY: _Schema = {
     "centre_of_mass": (check.point, False),
     "nodes": (check.nodes, False),
     "tolerance": (check.tolerance, False),
+    "max_nodes": (check.nodes, False),
 }
 _FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True),
                  "constraint": (_flag, False)}  # fmt: skip
@@ -512,7 +513,7 @@ def _shape_and_flow(name: str, table: dict, base: Path | None, kutta: bool, solv
         except ConvergenceError as exc:
             raise ConvergenceError(
                 f"[body] {exc} (in the configuration: raise [body] tolerance, now "
-                f"{solver['tol']:g}, or set [body] nodes)"
+                f"{solver['tol']:g}, or [body] max_nodes, or set [body] nodes)"
             ) from None
     _SOLVED[key] = (shape, flow)
     while len(_SOLVED) > _SOLVED_MAX:
@@ -525,7 +526,8 @@ def _body_sleigh(doc: dict, initial: State, base: Path | None):
     name, schema = _body_schema(doc)
     table = _table(doc, "body", schema)
     fin, fluid = _table(doc, "fin"), _table(doc, "fluid")
-    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-10)}
+    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-10),
+              "max_nodes": table.get("max_nodes")}  # fmt: skip
     shape, flow = _shape_and_flow(name, table, base, fluid["kappa"] == "kutta", solver)
     mass = {k: table[k] for k in ("density", "mass", "inertia", "centre_of_mass") if k in table}
     body = _build("body", Body.from_mass, shape, **mass, contact=fin["contact"],
