@@ -279,7 +279,8 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
     before = left_on_disk(tmp_path)
     result = runner.invoke(app, command_line(command, tmp_path / "c.toml", tmp_path))
     line = error_line(result)
-    assert result.exit_code == 1 and "[body] tolerance" in line and "[body] nodes" in line, line
+    assert result.exit_code == 1 and all(
+        f"[body] {key}" in line for key in ("tolerance", "max_nodes", "nodes")), line  # fmt: skip
     assert left_on_disk(tmp_path) == before
 
 
@@ -294,6 +295,11 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
                      "[body] tolerance must be in [1e-14, 1)", id="tol-1e-16"),
         pytest.param('shape = "naca"\ndigits = "0012"\nchord = 1e-300', 2,
                      "[body] chord must be in [1e-50, 1e+50]", id="chord-1e-300"),
+        # the budget runs out before the tolerance is met: a failed run naming the options
+        pytest.param('shape = "naca"\ndigits = "0012"\ntolerance = 1e-14\nmax_nodes = 512', 1,
+                     "[body] max_nodes", id="budget"),
+        pytest.param('shape = "naca"\ndigits = "0012"\nmax_nodes = 16', 2,
+                     "[body] max_nodes must be >= 32, got 16", id="max-nodes-16"),
         pytest.param(f'shape = "polygon"\nvertices = {UNSOLVABLE}', 1, "[body] tolerance",
                      id="many-vertices"),
         pytest.param('shape = "fourier"\nmodes = [["1", "1.0", "0.0"]]', 2,
@@ -310,8 +316,8 @@ def test_the_reported_shapes_are_named_errors(tmp_path, shape, code, needle):
 @pytest.mark.slow
 def test_a_thin_naca_section_solves_at_the_defaults(tmp_path):
     """NACA 0001 (1% thick, a trailing edge of 0.024 rad) was a failed run at the default
-    tolerance (issue 14); the NACA 9901 that was here converges too (3360 nodes), and the
-    refusal keeps its case above (``many-vertices``)."""
+    tolerance (issue 14); the failed runs keep their cases above (``budget``,
+    ``many-vertices``)."""
     (tmp_path / "c.toml").write_text(body('shape = "naca"\ndigits = "0001"'))
     result = runner.invoke(app, ["added-mass", str(tmp_path / "c.toml")])
     assert result.exit_code == 0, result.output
@@ -545,7 +551,8 @@ def body_edits(draw):
     and the name the refusal must carry."""
     shape = draw(st.sampled_from(sorted(SHAPE_KEYS)))
     doc = body_doc()
-    doc["body"] = {"shape": shape, **copy.deepcopy(SHAPE_KEYS[shape]), "density": 1.0}
+    doc["body"] = {"shape": shape, **copy.deepcopy(SHAPE_KEYS[shape]), "density": 1.0,
+                   "tolerance": 1e-10, "max_nodes": 4096}  # fmt: skip
     table = draw(st.sampled_from(["body", "body", "body", "fin", "fluid"]))
     key = draw(st.sampled_from(sorted(k for k in doc[table] if k != "shape")))
     value = draw(st.one_of(st.text(max_size=3), st.booleans(), values).filter(_in_toml))

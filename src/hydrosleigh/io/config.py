@@ -390,6 +390,7 @@ _BODY: _Schema = {
     "centre_of_mass": (check.point, False),
     "nodes": (check.nodes, False),
     "tolerance": (check.tolerance, False),
+    "max_nodes": (check.nodes, False),
 }
 _FIN: _Schema = {"contact": (check.point, True), "angle": (check.real, True),
                  "constraint": (_flag, False)}  # fmt: skip
@@ -512,7 +513,7 @@ def _shape_and_flow(name: str, table: dict, base: Path | None, kutta: bool, solv
         except ConvergenceError as exc:
             raise ConvergenceError(
                 f"[body] {exc} (in the configuration: raise [body] tolerance, now "
-                f"{solver['tol']:g}, or set [body] nodes)"
+                f"{solver['tol']:g}, or [body] max_nodes, or set [body] nodes)"
             ) from None
     _SOLVED[key] = (shape, flow)
     while len(_SOLVED) > _SOLVED_MAX:
@@ -525,7 +526,8 @@ def _body_sleigh(doc: dict, initial: State, base: Path | None):
     name, schema = _body_schema(doc)
     table = _table(doc, "body", schema)
     fin, fluid = _table(doc, "fin"), _table(doc, "fluid")
-    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-10)}
+    solver = {"nodes": table.get("nodes"), "tol": table.get("tolerance", 1e-10),
+              "max_nodes": table.get("max_nodes")}  # fmt: skip
     shape, flow = _shape_and_flow(name, table, base, fluid["kappa"] == "kutta", solver)
     mass = {k: table[k] for k in ("density", "mass", "inertia", "centre_of_mass") if k in table}
     body = _build("body", Body.from_mass, shape, **mass, contact=fin["contact"],
@@ -611,9 +613,14 @@ def load_config_document(
             raise ConfigError(f"missing table [{name}]: [body] needs [fin] and [fluid]")
     body, flow, sleigh, notes = _body_sleigh(doc, initial, base)
     fin = _table(doc, "fin").get("constraint", True)
+    vortices = _vortices(doc, body, initial)
+    if vortices is not None and getattr(terms.get("actuation"), "moving_mass", None):
+        raise ConfigError("[actuation] mass does not go with [[vortex]]: the moving mass "
+                          "changes the body's inertia tensor, which the vortex system holds "
+                          "fixed")  # fmt: skip
     return Config(sleigh=sleigh, initial=initial, run=run, body=body, flow=flow, notes=notes,
-                  vortices=_vortices(doc, body, initial), fin=fin,
-                  shedding=_shedding(doc, body, terms), **terms)  # fmt: skip
+                  vortices=vortices, fin=fin, shedding=_shedding(doc, body, terms),
+                  **terms)  # fmt: skip
 
 
 def _shedding(doc: dict, body: Body, terms: dict) -> dict[str, float] | None:
@@ -738,10 +745,13 @@ def _relative_drift(q: np.ndarray) -> float | None:
 
 def _vortex_summary(trajectory: Trajectory) -> dict[str, Any]:
     """The ``vortices`` table of ``summary.json``: the total energy's drift and, without the
-    fin, the larger of the linear and the angular impulse's drifts."""
+    fin, the larger of the linear and the angular impulse's drifts; none for an actuated or
+    dissipative run, whose energy and impulses change (``energy_balance`` checks it)."""
     extra = trajectory.extra
-    out = {"count": int(extra["vortex_x"].shape[0]), "energy_initial": float(extra["energy"][0]),
-           "energy_max_relative_drift": _relative_drift(extra["energy"])}  # fmt: skip
+    out = {"count": int(extra["vortex_x"].shape[0]), "energy_initial": float(extra["energy"][0])}
+    if "energy_residual" in extra:
+        return out
+    out["energy_max_relative_drift"] = _relative_drift(extra["energy"])
     if "impulse_x" in extra:
         drifts = (_relative_drift(np.vstack([extra["impulse_x"], extra["impulse_y"]])),
                   _relative_drift(extra["angular_impulse"]))  # fmt: skip
