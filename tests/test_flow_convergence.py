@@ -129,7 +129,7 @@ def test_a_refined_mesh_reuses_the_corner_recursion(monkeypatch):
     rcip._LEVELS.clear()
     f = PotentialFlow(shape)
     assert len(calls) == len(corners(shape))  # the first mesh's corners only
-    refined = f._res.solver.panels
+    refined = f._density.solver.panels
     kept = [b.R for b in BoundarySolver(refined).blocks]
     rcip._LEVELS.clear()
     fresh = [b.R for b in BoundarySolver(refined).blocks]
