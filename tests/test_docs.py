@@ -74,3 +74,13 @@ def update() -> None:
 if __name__ == "__main__":
     if sys.argv[1:] == ["--update"]:
         update()
+
+
+@pytest.mark.parametrize("page", [*PAGES, *sorted((ROOT / "docs" / "commands").glob("*.md"))],
+                         ids=lambda p: p.name)  # fmt: skip
+def test_pages_hold_no_control_characters(page):
+    """A formula written from a Python string without ``r""`` turns ``\\frac`` into a form
+    feed and ``\\bar`` into a backspace: the page then renders garbage."""
+    bad = [(n, line) for n, line in enumerate(page.read_text().splitlines(), 1)
+           if any(ord(c) < 32 and c != "\t" for c in line)]  # fmt: skip
+    assert not bad, bad
