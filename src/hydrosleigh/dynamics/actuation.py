@@ -44,7 +44,9 @@ __all__ = [
     "actuated_rhs",
     "heading_error",
     "read_samples",
+    "rotor_energy",
     "rotor_law",
+    "rotor_torque",
 ]
 
 LAWS = ("none", "sine", "square", "samples", "feedback-heading", "waypoints")
@@ -328,7 +330,7 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
     D = J * M - L2 * L2
     d_omega = (M * r1 + L2 * r2) / D
     d_v1 = (L2 * r1 + J * r2) / D
-    torque = jr * (d_omega + acc) + drag.c_rotor * rotor_rate
+    torque = rotor_torque(d_omega, acc, rotor_rate, actuation, drag)
     power = torque * rotor_rate + actuation.thrust * v1
     if m:  # the force that moves the mass, m (d/dt v_p + omega x v_p), times its velocity
         px, py = v1 - omega * b + da, omega * a + db
@@ -340,7 +342,9 @@ def actuated_rhs(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: D
                      drag.power(omega, v1, rotor_rate)])  # fmt: skip
 
 
-def rotor_law(t, pose, psi_rate, z, actuation: Actuation, target=None):
+def rotor_law(t: float | np.ndarray, pose, psi_rate: float | np.ndarray,
+              z: float | np.ndarray, actuation: Actuation,
+              target: tuple[float, float] | None = None) -> tuple:  # fmt: skip
     """``(phi', phi'', psi'', e)``: the rotor's rate and acceleration, the servo's part
     ``psi''`` of it and the heading error ``e`` (0 for a law of time), at the sleigh's
     ``pose = (theta, x, y)`` and the controller's states ``psi'``, ``z`` (:data:`STATE`)."""
@@ -351,6 +355,17 @@ def rotor_law(t, pose, psi_rate, z, actuation: Actuation, target=None):
         command = -(actuation.kp * e + actuation.ki * z)
         psi_acc = actuation.servo * (command - psi_rate)
     return rate + psi_rate, acc + psi_acc, psi_acc, e
+
+
+def rotor_torque(d_omega, acc, rate, actuation: Actuation, drag: Drag):
+    """The motor's torque ``tau = J_r (omega' + phi'') + c_rotor phi'`` at the body's
+    ``omega' = d_omega`` and the rotor's ``phi'' = acc``, ``phi' = rate``."""
+    return actuation.rotor_inertia * (d_omega + acc) + drag.c_rotor * rate
+
+
+def rotor_energy(omega, rate, actuation: Actuation):
+    """The rotor's share ``J_r phi' (omega + phi' / 2)`` of the kinetic energy ``T``."""
+    return actuation.rotor_inertia * rate * (omega + 0.5 * rate)
 
 
 def actuated_jacobian(t, y, J, M, L1, L2, Z, rho_alpha, actuation: Actuation, drag: Drag):

@@ -17,10 +17,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from hydrosleigh import _validate as check
-from hydrosleigh.dynamics.actuation import rotor_law
+from hydrosleigh.dynamics.actuation import Actuation, Drag, rotor_law, rotor_torque
 from hydrosleigh.flow.conformal import ConformalMap, ExteriorMap
 
-__all__ = ["PointVortices", "fin_frame_map"]
+__all__ = ["PointVortices", "actuated_vortex_rhs", "fin_frame_map", "forced_field"]
 
 EVENTS = ("vortex_near_boundary", "vortex_collision")
 """The terminal events of a run with vortices."""
@@ -195,8 +195,10 @@ class PointVortices:
         return out | {"fin_force": rows[4]}
 
 
-def actuated_vortex_rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, actuation, drag,
-                        target=None) -> np.ndarray:  # fmt: skip
+def actuated_vortex_rhs(t: float, y: np.ndarray, Iinv: np.ndarray, rho: float, kappa: float,
+                        alpha: float, beta: float, gam: np.ndarray, b: np.ndarray, h: np.ndarray,
+                        fin: bool, actuation: Actuation, drag: Drag,
+                        target: tuple[float, float] | None = None) -> np.ndarray:  # fmt: skip
     """The body-vortex field with a rotor, drag and thrust
     (:class:`~hydrosleigh.dynamics.actuation.Actuation`, ``Drag``) as terms of the body's
     equations; the state is the vortex system's followed by the rotor's entries
@@ -207,7 +209,8 @@ def actuated_vortex_rhs(t, y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, act
     return dy
 
 
-def forced_field(t, y, args: tuple, actuation, drag, target, dy: np.ndarray) -> float:
+def forced_field(t: float, y: np.ndarray, args: tuple, actuation: Actuation, drag: Drag,
+                 target: tuple[float, float] | None, dy: np.ndarray) -> float:  # fmt: skip
     """Write :func:`actuated_vortex_rhs` into ``dy``; return the fin's multiplier. The rotor's
     acceleration ``phi''`` enters the angular momentum's equation as the torque ``-J_r phi''``
     beside the drag's; thrust and drag enter the impulse along the fin; the motor's power
@@ -217,10 +220,9 @@ def forced_field(t, y, args: tuple, actuation, drag, target, dy: np.ndarray) -> 
     Iinv, n = args[0], y.size - 5
     omega, v1 = Iinv[0] @ y[:3], Iinv[1] @ y[:3]
     rate, acc, psi_acc, e = rotor_law(t, y[3:6], y[n + 1], y[n + 2], actuation, target)
-    jr = actuation.rotor_inertia
-    lam = field(y[:n], *args, drag.torque(omega) - jr * acc,
+    lam = field(y[:n], *args, drag.torque(omega) - actuation.rotor_inertia * acc,
                 drag.force(v1) + actuation.thrust, dy[:n])  # fmt: skip
-    torque = jr * (Iinv[0] @ dy[:3] + acc) + drag.c_rotor * rate
+    torque = rotor_torque(Iinv[0] @ dy[:3], acc, rate, actuation, drag)
     dy[n:] = (y[n + 1], psi_acc, e, torque * rate + actuation.thrust * v1,
               drag.power(omega, v1, rate))  # fmt: skip
     return lam

@@ -6,7 +6,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrosleigh.dynamics.actuation import Actuation, Drag, actuated_rhs
+from hydrosleigh.dynamics.actuation import (
+    Actuation,
+    Drag,
+    actuated_rhs,
+    rotor_energy,
+    rotor_law,
+    rotor_torque,
+)
 from hydrosleigh.dynamics.reduced import energy
 from hydrosleigh.integrate.state import State
 from hydrosleigh.integrate.trajectory import Trajectory
@@ -36,9 +43,8 @@ def check_actuation(sleigh: Sleigh, actuation, drag) -> tuple[Actuation, Drag]:
 def kinetic_energy(sleigh: Sleigh, actuation: Actuation, omega, v1, rotor_rate, t):
     """``T = H + J_r omega phi' + J_r phi'^2 / 2 + m |v_p|^2 / 2``: the sleigh's, fluid's,
     rotor's and moving mass's (``v_p = (v1 - omega b + a', omega a + b')``)."""
-    jr = actuation.rotor_inertia
     h = energy(omega, v1, sleigh.J, sleigh.M, sleigh.L2)
-    h = h + jr * rotor_rate * (omega + 0.5 * rotor_rate)
+    h = h + rotor_energy(omega, rotor_rate, actuation)
     mover = actuation.moving_mass
     if mover is not None:
         a, b, da, db = mover.path(t)[:4]
@@ -70,7 +76,7 @@ def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuati
         last = i == len(targets) - 1
         fns = list(events) + terms.events
         if target is not None:  # the last is the target to the end: its arrival is noted
-            fns.append(_arrival(target, actuation.radius, terms.at, terminal=not last))
+            fns.append(_arrival(target, actuation.radius, terms.pose, terminal=not last))
         times = None if t_eval is None else t_eval[(t_eval - start) * (t1 - t0) >= 0]
         if times is not None and i > 0:
             times = times[times != start]
@@ -104,9 +110,10 @@ def actuated_trajectory(sleigh: Sleigh, state: State, t_span, actuation: Actuati
 
 
 class _Reduced:
-    """The reduced system's terms: state :data:`STATE`."""
+    """The reduced system's terms: state :data:`STATE`, the pose ``(theta, x, y)`` at
+    ``pose``."""
 
-    system, at, events = "reduced", 3, []
+    system, pose, events = "reduced", slice(2, 5), []
 
     def __init__(self, sleigh: Sleigh, actuation: Actuation, drag: Drag) -> None:
         self.sleigh, self.actuation, self.drag = sleigh, actuation, drag
@@ -120,10 +127,10 @@ class _Reduced:
         return dict(zip(("omega", "v1", "theta", "x", "y"), rows[:5], strict=True))
 
     def rates(self, t, rows, target) -> tuple:
-        """``omega'``, ``psi''``, the actuator's power at the samples and the fin's force
-        (not kept: 0)."""
+        """``omega'`` and the actuator's power at the samples, and the fin's force (not
+        kept: 0)."""
         d = actuated_rhs(t, rows, *self.args, self.actuation, self.drag, target)
-        return d[0], d[6], d[8], 0.0
+        return d[0], d[8], 0.0
 
     def energy(self, t, rows, rate) -> tuple[np.ndarray, dict]:
         """The energy ``T`` and the further series (none)."""
@@ -134,7 +141,7 @@ class _Vortices:
     """The body-vortex system's terms (:func:`~hydrosleigh.dynamics.vortices.forced_field`):
     its state, then ``psi, psi', z, W, Q``."""
 
-    at = 4
+    pose = slice(3, 6)
 
     def __init__(self, sleigh, actuation, drag, vortices, fin: bool) -> None:
         from hydrosleigh.dynamics.vortices import actuated_vortex_rhs
@@ -147,7 +154,7 @@ class _Vortices:
         self.system = "constrained" if fin else "chaplygin-lamb"
         self.rhs, self.args = actuated_vortex_rhs, vortices.arguments(sleigh, fin)
         self.events = vortices.events(self.args)
-        self.Iinv = np.linalg.inv(sleigh.tensor)
+        self.Iinv = self.args[0]  # the field's own inverse of the tensor
 
     def initial(self, state: State) -> np.ndarray:
         zeta = self.vortices.circle_plane(state.pose)
@@ -160,15 +167,15 @@ class _Vortices:
                 "v2": xi[2]}  # fmt: skip
 
     def rates(self, t, rows, target) -> tuple:
-        """``omega'``, ``psi''``, the actuator's power and the fin's multiplier."""
+        """``omega'``, the actuator's power and the fin's multiplier."""
         from hydrosleigh.dynamics.vortices import forced_field
 
-        out = np.empty((4, t.size))
+        out = np.empty((3, t.size))
         d = np.empty(rows.shape[0])
         for k in range(t.size):
             y = np.ascontiguousarray(rows[:, k])
-            out[3, k] = forced_field(t[k], y, self.args, self.actuation, self.drag, target, d)
-            out[0, k], out[1, k], out[2, k] = self.Iinv[0] @ d[:3], d[-4], d[-2]
+            out[2, k] = forced_field(t[k], y, self.args, self.actuation, self.drag, target, d)
+            out[0, k], out[1, k] = self.Iinv[0] @ d[:3], d[-2]
         return tuple(out)
 
     def energy(self, t, rows, rate) -> tuple[np.ndarray, dict]:
@@ -177,8 +184,7 @@ class _Vortices:
         series = self.vortices.series(rows, self.args)
         del series["fin_force"]  # without the actuation's terms: rates() has it
         omega = self.Iinv[0] @ rows[:3]
-        jr = self.actuation.rotor_inertia
-        return series.pop("energy") + jr * rate * (omega + 0.5 * rate), series
+        return series.pop("energy") + rotor_energy(omega, rate, self.actuation), series
 
 
 def _series(terms, t, rows, aims, targets) -> tuple[dict, dict]:
@@ -190,12 +196,10 @@ def _series(terms, t, rows, aims, targets) -> tuple[dict, dict]:
     rate, power, torque, force = (np.empty_like(t) for _ in range(4))
     for j in np.unique(aims):
         where = aims == j
-        rates = terms.rates(t[where], rows[:, where], targets[j])
-        d_omega, psi_acc, power[where], force[where] = rates
-        _, r, acc = actuation.time_law(t[where])
-        rate[where] = r + rows[n + 1, where]
-        torque[where] = (actuation.rotor_inertia * (d_omega + acc + psi_acc)
-                         + drag.c_rotor * rate[where])  # fmt: skip
+        d_omega, power[where], force[where] = terms.rates(t[where], rows[:, where], targets[j])
+        rate[where], acc, _, _ = rotor_law(t[where], rows[terms.pose, where], rows[n + 1, where],
+                                           rows[n + 2, where], actuation, targets[j])  # fmt: skip
+        torque[where] = rotor_torque(d_omega, acc, rate[where], actuation, drag)
     motion = terms.motion(rows)
     if terms.system == "constrained":
         motion["fin_force"] = force
@@ -213,8 +217,9 @@ def _series(terms, t, rows, aims, targets) -> tuple[dict, dict]:
     }
 
 
-def _arrival(target, radius: float, at: int, terminal: bool):
-    """The event of reaching ``target``: ``y[at], y[at + 1]`` are the contact point's."""
+def _arrival(target, radius: float, pose: slice, terminal: bool):
+    """The event of reaching ``target``: ``y[pose]`` is ``(theta, x, y)``."""
+    at = pose.start + 1  # the contact point's x
 
     def waypoint(t, y):
         return np.hypot(y[at] - target[0], y[at + 1] - target[1]) - radius
