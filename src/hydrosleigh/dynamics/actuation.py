@@ -68,7 +68,10 @@ class Drag:
     """Viscous drag in the directions the fin allows, and the rotor's bearing friction.
 
     The torque is ``-(c_omega omega + c_omega2 omega |omega|)`` and the force along the fin
-    ``-(c_v v1 + c_v2 v1 |v1|)``. The bearing's torque ``-c_rotor phi'`` on the rotor (its
+    ``-(c_v v1 + c_v2 v1 |v1|)``: ``c_v2`` is the quadratic coefficient in ``v1``, as
+    ``c_omega2`` is in ``omega``, not a drag on ``v2``. Nothing damps the sideways velocity
+    ``v2``: the fin holds it at 0, but the free body among vortices (``"chaplygin-lamb"``)
+    slides sideways without drag. The bearing's torque ``-c_rotor phi'`` on the rotor (its
     reaction on the body: internal, the motion is unchanged) is the motor's to overcome: it
     costs ``c_rotor phi'^2``. Every coefficient is ``>= 0``.
     """
