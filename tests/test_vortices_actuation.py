@@ -4,14 +4,21 @@ and the energy balance closes."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
+from hypothesis import event, example, given
+from hypothesis import strategies as st
+from test_contract import FUZZ, values
 
 from hydrosleigh import Sleigh, State, simulate
 from hydrosleigh.analysis.swimming import energy_balance
 from hydrosleigh.dynamics import Actuation, Drag, MovingMass, PointVortices
 from hydrosleigh.dynamics._vortex_kernels import rhs
+from hydrosleigh.dynamics.actuation import LAWS
 from hydrosleigh.dynamics.vortices import actuated_vortex_rhs
+from hydrosleigh.integrate import IntegrationError, Trajectory
 from hydrosleigh.model import Body
 from hydrosleigh.shapes import Ellipse
 
@@ -107,3 +114,74 @@ def test_a_moving_mass_with_vortices_is_refused():
     with pytest.raises(ValueError, match="with vortices on the constrained or chaplygin-lamb"):
         simulate(SLEIGH, START["constrained"], (0.0, 1.0), system="reduced", vortices=VORTICES,
                  actuation=GAIT)  # fmt: skip
+
+
+NAMES = ("actuation", "drag", "vortices", "max_steps", "law", "moving_mass", "rotor_inertia",
+         "amplitude", "frequency", "thrust", "heading", "kp", "ki", "servo", "samples",
+         "waypoints")  # fmt: skip
+SAMPLES = np.column_stack([np.linspace(0.0, 2.0, 9), np.sin(np.linspace(0.0, 2.0, 9) * np.pi)])
+WAYPOINTS = [[1.0, 0.5]]
+MOVER = MovingMass(0.3, stroke=(0.1, 0.0), frequency=0.5)
+
+
+def _or_hostile(good):
+    """``good``, or one time in eight a hostile value (``st.one_of`` would flatten ``values``'
+    many branches and draw it most of the time)."""
+    return st.integers(0, 7).flatmap(lambda k: values if k == 0 else good)
+
+
+def _named(exc: Exception) -> bool:
+    return any(re.search(rf"(?<![A-Za-z_]){n}(?![A-Za-z_])", str(exc)) for n in NAMES)
+
+
+@FUZZ
+@given(
+    system=st.sampled_from(["constrained", "chaplygin-lamb"] * 4 + ["reduced", "kirchhoff"]),
+    method=st.sampled_from(["DOP853"] * 5 + ["RK45", "compiled", "exact"]),
+    law=_or_hostile(st.sampled_from(LAWS)),
+    rotor_inertia=_or_hostile(st.one_of(st.floats(0.0, 1.0), st.floats(0.0, 6.0))),  # D/M 4.8
+    gait=st.dictionaries(
+        st.sampled_from(["amplitude", "frequency", "thrust", "heading", "kp",
+                         "ki", "servo", "samples", "waypoints"]),
+        _or_hostile(st.one_of(st.floats(0.0, 0.5), st.floats(-1.0, 6.0), st.just(SAMPLES),
+                              st.just(WAYPOINTS))),
+        max_size=3,
+    ),
+    mover=st.sampled_from([None, None, MOVER]),
+    drag=_or_hostile(st.one_of(st.none(), st.just(DRAG), st.builds(Drag, c_v2=st.floats(0, 1)))),
+    vortices=st.sampled_from([VORTICES] * 3 + [None, "vortices"]),
+)  # fmt: skip
+@example("chaplygin-lamb", "DOP853", "sine", 0.2, {"thrust": 0.05}, None, DRAG, VORTICES)  # runs
+@example("constrained", "DOP853", "sine", 0.2, {}, MOVER, None, VORTICES)  # refused
+@example("reduced", "DOP853", "sine", 0.2, {}, None, None, VORTICES)  # refused
+def test_generated_actuation_among_vortices_runs_or_is_refused_by_name(
+    system, method, law, rotor_inertia, gait, mover, drag, vortices
+):
+    """``simulate(..., vortices=, actuation=, drag=)`` on generated laws, values, systems and
+    methods, with or without a moving mass: a finite trajectory whose energy balance closes,
+    or a ValueError/TypeError naming the parameter (IntegrationError if the solver stops)."""
+    try:
+        given = {"samples": SAMPLES if law == "samples" else None,
+                 "waypoints": WAYPOINTS if law == "waypoints" else None,
+                 "frequency": 0.5, "moving_mass": mover}  # fmt: skip
+        actuation = Actuation(law=law, rotor_inertia=rotor_inertia, **{**given, **gait})
+        run = simulate(SLEIGH, START.get(system, START["constrained"]), (0.0, 0.2),
+                       system=system, method=method, vortices=vortices, actuation=actuation,
+                       drag=drag, max_steps=2000, rtol=1e-9, atol=1e-12)  # fmt: skip
+    except (ValueError, TypeError) as exc:
+        event(f"{type(exc).__name__} {str(exc)[:30]}")
+        assert _named(exc), exc
+        return
+    except IntegrationError as exc:
+        event("IntegrationError")
+        assert str(exc).startswith("integration failed"), exc
+        return
+    event(f"ran {system} {actuation.law}")
+    assert isinstance(run, Trajectory) and run.system == system
+    for name in MOTION:
+        assert np.all(np.isfinite(getattr(run, name))), name
+    for name in ("rotor_rate", "rotor_torque", "actuator_work", "energy", "energy_residual"):
+        assert np.all(np.isfinite(run.extra[name])), name
+    # the balance closes to about rtol = 1e-9 of its scale; 1e-6 leaves room for large values
+    scale = np.abs(run.extra["energy"]).max() + np.abs(run.extra["actuator_work"]).max() + 1.0
+    assert np.abs(run.extra["energy_residual"]).max() <= 1e-6 * scale
