@@ -10,6 +10,7 @@ import pytest
 from test_flow import rel
 
 from hydrosleigh.flow import PotentialFlow
+from hydrosleigh.flow._trapezoid import interpolate
 from hydrosleigh.flow.potential import _PERIODIC, _hopeless
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, FourierCurve
@@ -23,7 +24,7 @@ _ROUNDING = 1e-14  # of the tensor's entries, relative to the largest
 def test_the_estimate_bounds_the_error_against_the_closed_form(axes, tol):
     """Pessimistic at every tolerance: the estimate measures the coarser grid's error."""
     f = PotentialFlow(Ellipse(*axes), tol=tol)
-    assert f.nodes <= _PERIODIC and f.nodes & (f.nodes - 1) == 0  # the trapezoidal grid
+    assert f.method == "trapezoidal" and f.nodes <= _PERIODIC
     err = rel(f.added_inertia(), ellipse_added_inertia(*axes, 1.0))
     assert f.error < tol
     assert err <= f.error + _ROUNDING, (f.nodes, err, f.error)
@@ -35,6 +36,7 @@ def test_a_fourier_curve_against_the_panel_solver():
     discretisation, its own estimate below 1e-13), within the trapezoidal estimate."""
     f, ref = PotentialFlow(FOURIER, tol=1e-8), PotentialFlow(FOURIER, nodes=2048)
     assert ref.error < 1e-13 and f.error < 1e-8
+    assert f.method == "trapezoidal" and ref.method == "panels"
     assert rel(f.added_inertia(), ref.added_inertia()) <= f.error + ref.error + _ROUNDING
     size = FOURIER.size
     assert abs(f.centre_of_circulation - ref.centre_of_circulation) / size <= f.error + 1e-14
@@ -66,7 +68,7 @@ def test_a_thin_ellipse_falls_back_to_panels():
     """Ellipse(1, 0.01) would need thousands of trapezoidal nodes: the estimates do not fall
     yet at 128, and the panels, which grade towards the tips, take over."""
     f = PotentialFlow(Ellipse(1.0, 0.01))
-    assert f.nodes % 16 == 0 and f.nodes > _PERIODIC
+    assert f.method == "panels" and f.nodes > _PERIODIC
     assert rel(f.added_inertia(), ellipse_added_inertia(1.0, 0.01, 1.0)) <= f.error + 1e-13
 
 
@@ -77,3 +79,38 @@ def test_the_extrapolation_gives_up_only_where_the_estimates_cannot_reach_tol():
     assert not _hopeless([2.2e-2, 3.6e-5], 1e-12, 2)
     assert _hopeless([0.38, 0.7], 1e-10, 3)  # not falling yet
     assert not _hopeless([0.38], 1e-10, 3)  # one estimate: no trend
+
+
+def test_the_carrying_panels_stop_at_rounding_and_within_max_nodes():
+    """At tol 1e-12 the Legendre tails of the panels that carry the density floor at rounding
+    (1.5e-11 at 256 nodes, 4e-15 at 512, 1e-15 beyond): they stop there, not at the memory
+    budget (4096), and ``max_nodes`` bounds them; the fields agree within the 256 panels'
+    tail."""
+    shape = Ellipse(2.0, 1.0)
+    f, capped = PotentialFlow(shape, tol=1e-12), PotentialFlow(shape, tol=1e-12, max_nodes=256)
+    assert f._density.solver.panels.size <= 1024
+    assert capped._density.solver.panels.size <= 256
+    z = shape.outline(32) * 1.5
+    (w, u), (w_cap, u_cap) = f.vortex_flow(z, 2.5 + 0.5j), capped.vortex_flow(z, 2.5 + 0.5j)
+    assert np.abs(w - w_cap).max() < 1e-9 and np.abs(u - u_cap).max() < 1e-9
+
+
+def test_interpolate_splits_the_nyquist_mode_of_complex_values():
+    """``(-1)^j`` is ``cos(pi N s)``: 1 at the nodes, 0 half way; a complex trigonometric
+    polynomial with a Nyquist term, between the nodes (one column and two)."""
+    n = 16
+    s = np.arange(n) / n
+    nyquist = interpolate((-1.0 + 0j) ** np.arange(n), np.array([0.0, 0.5 / n, 1.5 / n]))
+    assert np.abs(nyquist - [1.0, 0.0, 0.0]).max() < 1e-14
+
+    def f(s):
+        return (
+            np.exp(6j * np.pi * s)
+            + 0.5j * np.exp(-10j * np.pi * s)
+            + (0.3 - 0.4j) * np.cos(np.pi * n * s)
+        )
+
+    t = np.linspace(0.0, 1.0, 41) + 0.3 / n
+    assert np.abs(interpolate(f(s), t) - f(t)).max() < 1e-13
+    both = interpolate(np.column_stack([f(s), np.conj(f(s))]), t)
+    assert np.abs(both - np.column_stack([f(t), np.conj(f(t))])).max() < 1e-13

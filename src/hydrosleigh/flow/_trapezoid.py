@@ -37,7 +37,8 @@ def interpolate(values: np.ndarray, s: np.ndarray) -> np.ndarray:
     k = _frequencies(n)
     coef[n // 2] *= 0.5
     basis = np.exp(TWO_PI * 1j * np.multiply.outer(s, k))
-    out = basis @ coef + np.exp(-TWO_PI * 1j * (n // 2) * s)[:, None] * coef[n // 2]
+    # fftfreq puts the Nyquist mode at -N/2: its other half at +N/2
+    out = basis @ coef + np.multiply.outer(np.exp(TWO_PI * 1j * (n // 2) * s), coef[n // 2])
     return out.real if np.isrealobj(values) else out
 
 

@@ -35,6 +35,9 @@ _MEMORY = 2 * 1024**3  # bytes the solver may hold by default
 # _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
 _PERIODIC_START = 32
 _PERIODIC = 512
+# Legendre coefficients of the carrying panels below this (relative to the largest) are
+# rounding: on smooth shapes they floor at 1e-15 to 4e-15 (measured)
+_ROUNDING = 32 * np.finfo(float).eps
 
 
 class ConvergenceError(RuntimeError):
@@ -145,14 +148,15 @@ def _smooth(shape: Shape) -> bool:
     return shape.periodic and shape.trailing_edge is None and not shape.arcs[0].breaks
 
 
-def _resolved(panels, values: np.ndarray, tol: float) -> bool:
-    """Whether the polynomials of the panels hold ``values`` (nodal, columns) and the curve to
-    ``tol``: their last two Legendre coefficients on every panel, relative to the largest
-    value (and to the size of the shape, 1 in the scaled frame)."""
+def _tail(panels, values: np.ndarray) -> tuple[float, float]:
+    """How well the polynomials of the panels hold ``values`` (nodal, columns) and the curve:
+    the largest of their last two Legendre coefficients on every panel and the largest of
+    all, relative to the largest value (and to the size of the shape, 1 in the scaled
+    frame)."""
     both = np.column_stack([values / np.abs(values).max(), panels.z])
-    coef = np.einsum("kj,pjc->pkc", _projection(panels.order),
-                     both.reshape(panels.count, panels.order, -1))  # fmt: skip
-    return bool(np.abs(coef[:, -2:]).max() <= tol)
+    coef = np.abs(np.einsum("kj,pjc->pkc", _projection(panels.order),
+                            both.reshape(panels.count, panels.order, -1)))  # fmt: skip
+    return float(coef[:, -2:].max()), float(coef.max())
 
 
 def _difference(a: _Resolution, b: _Resolution, size: float) -> float:
@@ -268,12 +272,15 @@ class PotentialFlow:
     max_nodes
         Largest number of coarse nodes tried; ``None``: as many as a memory budget of 2 GiB
         allows (the solver holds about ``40 N^2`` bytes). A ``nodes`` beyond the budget is
-        refused before anything is allocated.
+        refused before anything is allocated; the panels that carry a trapezoidal density
+        to the fields stay within it too.
 
     Attributes
     ----------
     nodes
         Number of coarse boundary nodes (the unknowns) of the returned solution.
+    method
+        The solver of the returned solution: ``"trapezoidal"`` or ``"panels"``.
     error
         Error estimate: the largest of the change of the added-inertia tensor (entries scaled
         by ``diag(L^2, L, L)``, ``L = shape.size``, relative to its largest entry), of the
@@ -310,6 +317,7 @@ class PotentialFlow:
         smallest = minimum_nodes(shape)
         if max_nodes is not None:
             budget = check.count("max_nodes", max_nodes, minimum=smallest)
+        self._budget = budget
         size, centre = shape.size, shape.interior_point
         if nodes is not None:
             nodes = check.count("nodes", nodes, minimum=smallest)
@@ -356,23 +364,30 @@ class PotentialFlow:
         carried to panels when a field is first asked for)."""
         self._res, self.error, self.nodes = step[0], estimate, step[0].nodes
         if isinstance(step[1], _Density):
+            self.method = "panels"
             self.__dict__["_density"] = step[1]
         else:
+            self.method = "trapezoidal"
             self._trapezoidal = step[1]
 
     @cached_property
     def _density(self) -> _Density:
-        """The trapezoidal density on panels that hold it and the curve to ``1e-3 tol``
-        (every field is summed on panels; a smooth shape has no graded ones)."""
+        """The trapezoidal density on panels that hold it and the curve to ``1e-3 tol`` or to
+        rounding (their Legendre coefficients below ``_ROUNDING`` or no longer falling), within
+        the budget of nodes (a point vortex factors the panels' system); every field is
+        summed on panels, a smooth shape has no graded ones."""
         sol = self._trapezoidal
         size, centre = self.shape.size, self.shape.interior_point
-        for depth in count():
-            panels = mesh(self.shape, centre, size, refine=depth)
+        panels, previous = mesh(self.shape, centre, size), math.inf
+        if panels.size > self._budget:
+            panels = mesh(self.shape, centre, size, ORDER * (self._budget // ORDER))
+        for depth in count(1):
             hat = trapezoid.interpolate(sol.mu, panels.s)
-            # at most the memory budget's nodes: a point vortex factors the panels' system
-            budget = math.sqrt(_MEMORY / memory(1))
-            if _resolved(panels, hat, 1e-3 * self.tol) or 2 * panels.size > budget:
+            tail, largest = _tail(panels, hat)
+            if (tail <= max(1e-3 * self.tol, _ROUNDING * largest) or tail > 0.5 * previous
+                    or 2 * panels.size > self._budget):  # fmt: skip
                 break
+            panels, previous = mesh(self.shape, centre, size, refine=depth), tail
         solver = BoundarySolver(panels)
         fine = solver.fine.s
         return _Density(solver, hat, trapezoid.interpolate(sol.mu, fine),
