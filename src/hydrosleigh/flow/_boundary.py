@@ -28,7 +28,7 @@ from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
-__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
+__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes", "system"]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
@@ -295,6 +295,22 @@ def memory(nodes: int) -> int:
     return 40 * nodes * nodes
 
 
+def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
+    """``1 - 2K + 2E`` on ``nodes`` (:class:`Panels`, or any nodes with ``weight``, ``dz``,
+    ``d2z`` and ``arclength``) from their Cauchy matrix (``Im``: ``2 pi K`` off the
+    diagonal), compressed by the RCIP ``blocks``."""
+    a = np.multiply(cauchy.imag, -2.0 / TWO_PI)  # -2 K
+    diagonal = np.einsum("ii->i", a)  # a view
+    diagonal[:] = -2.0 * self_weights(nodes)
+    for blk in blocks:
+        a[np.ix_(blk.nodes, blk.nodes)] = 0.0
+    a += 2.0 * nodes.arclength[None, :]
+    for blk in blocks:
+        a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
+    diagonal += 1.0
+    return a
+
+
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
     """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
     products: BLAS on the contiguous matrix, no copy of its real part)."""
@@ -331,15 +347,7 @@ class BoundarySolver:
     def _operator(self):
         """The system: up to ``_DIRECT`` unknowns LU factors of its transpose (Fortran order
         as LAPACK wants it: no copy), beyond it the matrix itself for GMRES."""
-        p = self.panels
-        a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
-        a[np.diag_indices_from(a)] = -2.0 * self_weights(p)
-        for blk in self.blocks:
-            a[np.ix_(blk.nodes, blk.nodes)] = 0.0
-        a += 2.0 * p.arclength[None, :]
-        for blk in self.blocks:
-            a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
-        a[np.diag_indices_from(a)] += 1.0
+        a = system(self.panels, self.cauchy, self.blocks)
         if a.shape[0] > _DIRECT:
             return a
         return lu_factor(a.T, overwrite_a=True, check_finite=False)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
+from hydrosleigh.flow._boundary import _phi, system
 from hydrosleigh.flow._kernels import far
 from hydrosleigh.shapes import Shape
 
@@ -51,17 +52,13 @@ def _derivative(values: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class Periodic:
-    """The solution on ``N`` nodes (scaled frame ``zeta = (z - centre)/scale``): ``zeta``,
-    ``dzeta/ds``, the density ``mu`` and ``w = phi + i psi`` at the nodes (four columns:
-    the data ``psi``), and ``defect``: the largest Fourier coefficient of the curve and of
-    the density (relative to its largest value) in the top eighth of the band."""
+class Grid:
+    """The ``N`` nodes ``j/N`` (scaled frame ``zeta = (z - centre)/scale``): ``zeta`` and its
+    first two derivatives in ``s``."""
 
     z: np.ndarray
     dz: np.ndarray
-    mu: np.ndarray
-    w: np.ndarray
-    defect: float
+    d2z: np.ndarray
 
     @property
     def size(self) -> int:
@@ -71,28 +68,38 @@ class Periodic:
     def weight(self) -> np.ndarray:
         return np.full(self.size, 1.0 / self.size)
 
+    @property
+    def arclength(self) -> np.ndarray:
+        return np.abs(self.dz) / self.size
+
+
+@dataclass(frozen=True, eq=False)
+class Periodic(Grid):
+    """The solution on a :class:`Grid`: the density ``mu`` and ``w = phi + i psi`` at the
+    nodes (four columns: the data ``psi``), and ``defect``: the largest Fourier coefficient
+    of the curve and of the density (relative to its largest value) in the top eighth of
+    the band."""
+
+    mu: np.ndarray
+    w: np.ndarray
+    defect: float
+
 
 def solve(shape: Shape, centre: complex, scale: float, n: int, data) -> Periodic:
     """The trapezoidal Nystrom solution on ``n`` nodes (even) of the one arc of ``shape`` for
     the stream functions ``data(zeta)`` (columns) on the body."""
     z, dz, d2z = shape.arcs[0].evaluate(np.arange(n) / n)
-    z, dz, d2z = (z - centre) / scale, dz / scale, d2z / scale
-    zero = np.zeros(n, complex)
-    cauchy = far(z, zero, z, zero, dz / n, True, False)[0]  # Re: phi's kernel, Im: 2 pi K
-    a = np.multiply(cauchy.imag, -2.0 / TWO_PI)
-    np.fill_diagonal(a, -2.0 * (d2z / (2.0 * dz)).imag / (TWO_PI * n))
-    arclength = np.abs(dz) / n
-    a += 2.0 * arclength[None, :]
-    a[np.diag_indices_from(a)] += 1.0
+    grid = Grid((z - centre) / scale, dz / scale, d2z / scale)
+    z, zero = grid.z, np.zeros(n, complex)
+    cauchy = far(z, zero, z, zero, grid.dz / n, True, False)[0]
     psi = data(z)
-    mu = lu_solve(lu_factor(a, overwrite_a=True, check_finite=False), 2.0 * psi,
-                  check_finite=False)  # fmt: skip
-    m = cauchy.real
-    phi = m @ mu - m.sum(axis=1)[:, None] * mu + _derivative(mu) / n
-    phi *= -1.0 / TWO_PI
-    constant = -(arclength @ mu)
+    # the transpose: Fortran order, as LAPACK wants it (no copy)
+    lu = lu_factor(system(grid, cauchy).T, overwrite_a=True, check_finite=False)
+    mu = lu_solve(lu, 2.0 * psi, trans=1, check_finite=False)
+    phi = (_phi(cauchy, mu, mu) + _derivative(mu) / n) * (-1.0 / TWO_PI)
+    constant = -(grid.arclength @ mu)
     defect = max(_tail(z), _tail(mu / np.abs(mu).max()))
-    return Periodic(z, dz, mu, phi + 1j * (psi + constant[None, :]), defect)
+    return Periodic(z, grid.dz, grid.d2z, mu, phi + 1j * (psi + constant[None, :]), defect)
 
 
 def _tail(values: np.ndarray) -> float:
