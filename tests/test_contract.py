@@ -300,7 +300,8 @@ def test_load_config_text_refuses_garbage_by_kind(text):
     [
         (lambda: Sleigh(J=10**400, M=1.0, L1=0.0, L2=0.0, Z=1.0, rho=1.0, alpha=1.0),
          ValueError, "J must be finite"),
-        (lambda: Sleigh.ellipse(1e150, 1.0, density=1.0), ValueError, "A, B"),
+        (lambda: Sleigh.ellipse(1e150, 1.0, density=1.0), ValueError,
+         "A must be in [1e-50, 1e+50]"),
         (lambda: simulate(None, (0.0, 0.8), (0, 1)), TypeError, "sleigh must be a Sleigh"),
         (lambda: simulate(Sleigh(**REFERENCE), (0.0, 0.8), (0, 1), t_eval=[]), ValueError,
          "t_eval must hold at least one time"),

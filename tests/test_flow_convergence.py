@@ -13,7 +13,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import corners, mesh
+from hydrosleigh.flow._boundary import corners, mesh, minimum_nodes
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -149,6 +149,23 @@ def test_given_nodes_are_spread_by_arc_length():
     plain = np.array([np.sum((p.arc == k) & (p.b - p.a > 1e-3)) for k in range(4)])
     share = shape._arc_lengths / shape.perimeter
     assert np.abs(plain / plain.sum() - share).max() < 0.05
+
+
+@pytest.mark.parametrize(
+    "shape",
+    [Ellipse(2.0, 1.0), Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)]), Naca4("2412"),
+     Naca4("0002"), JoukowskiFoil(-0.1 + 0.05j, 1.0), KarmanTrefftzFoil(-0.08 + 0.1j, 1.0, 0.3)],
+    ids=["ellipse", "quadrilateral", "naca2412", "naca0002", "joukowski", "karman-trefftz"],
+)  # fmt: skip
+def test_given_nodes_are_the_nodes_of_the_mesh(shape):
+    """``nodes=N`` is a mesh of N nodes, or of the nearest count the corners allow: their own
+    panels follow the panels next to them, two at a time at a thin corner (a Joukowski foil
+    at 1024 got 1040 once the panels near the interior point were split)."""
+    least = -(-minimum_nodes(shape) // 16) * 16
+    sizes = {n: mesh(shape, shape.interior_point, shape.size, n).size
+             for n in range(least, 2600, 48)}  # fmt: skip
+    assert all(abs(size - n) <= 32 for n, size in sizes.items()), sizes
+    assert sum(size == n for n, size in sizes.items()) >= 0.8 * len(sizes), sizes
 
 
 # ---- 3. the estimate bounds the error ------------------------------------------------------------

@@ -218,15 +218,27 @@ def mesh(
         order, refine = _LOW + raised, refine - raised
     elif nodes is None and len(shape.arcs) > _MANY:
         order = ORDER // 2
-    if nodes is not None:
-        total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
+    if nodes is None:
+        return _mesh(shape, centre, scale, base, refine, order)
+    # the corners' own panels follow their neighbours (two at a time at a thin corner):
+    # correct the count of plain panels, and keep the closest mesh if none is exact
+    shares = shape._arc_lengths / shape._arc_lengths.sum()
+    total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
+    tried: dict[int, Panels] = {}
+    for _ in range(6):
         if sum(e.size - 1 for e in base) <= total:
-            base = _grow(shape, base, total)
+            ends = _grow(shape, base, total)
         else:
-            shares = shape._arc_lengths / shape._arc_lengths.sum()
-            counts = _largest_remainder(total, shares, 2)
-            base = [np.linspace(0.0, 1.0, n + 1) for n in counts]
-    return _mesh(shape, centre, scale, base, refine, order)
+            ends = [np.linspace(0.0, 1.0, n + 1) for n in _largest_remainder(total, shares, 2)]
+        tried[total] = _mesh(shape, centre, scale, ends, refine, order)
+        miss = (nodes - tried[total].size) // ORDER
+        if miss == 0:
+            break
+        step = miss if total + miss not in tried else (1 if miss > 0 else -1)
+        if total + step in tried or total + step < 2 * len(base):
+            break
+        total += step
+    return min(tried.values(), key=lambda m: abs(m.size - nodes))
 
 
 def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:

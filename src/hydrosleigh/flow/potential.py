@@ -263,7 +263,9 @@ class PotentialFlow:
         A :class:`hydrosleigh.shapes.Shape`.
     nodes
         Number of coarse boundary nodes (a multiple of 16, at least the corners' own): the
-        panels away from the corners are spread by arc length. ``None`` starts from panels
+        panels away from the corners are spread by arc length (where the corners' own panels,
+        which follow their neighbours, allow no mesh of exactly that many, the nearest: at
+        most 32 nodes off). ``None`` starts from panels
         that follow the arc length and the turning of the tangent and splits every panel
         until the error estimate is below ``tol`` (or, on a smooth periodic shape, doubles
         the trapezoidal nodes).

@@ -32,14 +32,14 @@ class Ellipse(Shape):
     reoriented: bool = field(default=False, init=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "A", check.positive("A", self.A))
+        object.__setattr__(self, "A", check.length("A", self.A))  # the size: no underflow
         object.__setattr__(self, "B", check.positive("B", self.B))
         if self.A < self.B:
             raise ValueError(
                 f"A must be >= B (A is the major semi-axis), got A={self.A}, B={self.B}"
             )
-        if self.A > 1e50 or self.B < 1e-100 * self.A:
-            raise ValueError("A, B: need B >= 1e-100 A and A <= 1e50")
+        if self.B < 1e-100 * self.A:
+            raise ValueError("A, B: need B >= 1e-100 A")
 
     @property
     def periodic(self) -> bool:
