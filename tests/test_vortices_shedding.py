@@ -65,3 +65,47 @@ def test_unknown_system_is_refused(sleigh):
     v = PointVortices.around(FOIL, np.empty((0, 2)), [])
     with pytest.raises(ValueError, match="system must be"):
         shed(sleigh, State(0.0, 1.0), (0.0, 1.0), v, 0.2, system="reduced")
+
+
+def test_the_trajectory_figure_draws_the_shed_vortices_from_their_release(tmp_path, monkeypatch):
+    """``simulate`` with ``[shedding]``: trajectory.png draws every vortex, the free one from
+    the start and each shed one from its release (its path the rows of vortices.csv)."""
+    import importlib
+
+    from typer.testing import CliRunner
+
+    cli = importlib.import_module("hydrosleigh.cli.app")  # the module, not the Typer app
+
+    config = tmp_path / "shed.toml"
+    config.write_text('[body]\nshape = "joukowski"\ncentre = [-0.1, 0.05]\ndensity = 1.0\n'
+                      "[fin]\ncontact = [0.0, 0.0]\nangle = 3.141592653589793\n"
+                      "[fluid]\nrho = 1.0\nkappa = 0.3\n"
+                      "[initial]\nomega = 0.2\nv1 = 1.0\n[run]\nt_final = 0.6\nsamples = 13\nrtol = 1e-10\n"
+                      "[shedding]\ninterval = 0.2\n"
+                      "[[vortex]]\nposition = [-3.0, 1.5]\nstrength = 0.4\n")  # fmt: skip
+    figures = []
+    monkeypatch.setattr(cli, "write_png", lambda path, fig: figures.append(fig))
+    result = CliRunner().invoke(cli.app, ["simulate", str(config), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    lines = [a for a in figures[0].axes[0].lines if a.get_gid() == "vortex"]
+    assert len(lines) == 3 * 3  # the free vortex and two shed: path, start, end each
+    rows = np.loadtxt(tmp_path / "o" / "vortices.csv", delimiter=",", skiprows=1)
+    for k, (path, born) in enumerate(zip(lines[::3], lines[1::3], strict=True)):
+        mine = rows[rows[:, 1] == k]
+        np.testing.assert_allclose(path.get_xdata(), mine[:, 2], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(path.get_ydata(), mine[:, 3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose([born.get_xdata()[0], born.get_ydata()[0]], mine[0, 2:],
+                                   rtol=0, atol=1e-12)  # fmt: skip
+    assert lines[3].get_linewidth() != lines[6].get_linewidth()  # sized by strength
+
+
+def test_releases_are_at_multiples_of_the_interval(sleigh):
+    """Ten intervals of 0.1 do not sum to 1.0: the releases are still 0.1, ..., 0.9 (none at
+    the end of the run) and the run ends at 1.0; a backward ``t_span`` is refused."""
+    v = PointVortices.around(FOIL, np.empty((0, 2)), [])
+    run = shed(sleigh, State(0.2, 1.0), (0.0, 1.0), v, 0.1, rtol=1e-8, atol=1e-10)
+    release = run.trajectory().events["release"]
+    np.testing.assert_allclose(release, 0.1 * np.arange(1, 10), rtol=0, atol=1e-14)
+    assert run.strengths.size == 9 and run.segments[-1].t[-1] == 1.0
+    with pytest.raises(ValueError, match="t_span must run forward"):
+        shed(sleigh, State(0.2, 1.0), (1.0, 0.0), v, 0.1)

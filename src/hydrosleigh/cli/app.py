@@ -151,7 +151,7 @@ def simulate(
 
             t0, t1 = float(trajectory.t[0]), float(trajectory.t[-1])
             instants = [t0 + (t1 - t0) * k / max(streamlines - 1, 1) for k in range(streamlines)]
-            drawn = cfg.vortices if run is None else None  # shed paths start late: not drawn
+            drawn = cfg.vortices if run is None else run.vortices  # shed: from their release
             figure = trajectory_figure(trajectory, cfg.body, drawn, instants)
             write_png(folder / "trajectory.png", figure)
             if netcdf:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import cmath
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -79,18 +80,32 @@ class Shedding:
 
 def edge_preimage(vortices: PointVortices, samples: int = 1 << 14) -> complex:
     """``sigma_te``, ``|sigma_te| = 1``: the point of the circle where the map's ``|F'|`` is
-    least (the trailing edge's preimage, where ``F' = 0``), refined by golden section."""
-    phi = 2.0 * math.pi * np.arange(samples) / samples
-    k = int(np.argmin(np.abs(vortices.boundary.derivative(np.exp(1j * phi)))))
-    lo, hi = phi[k] - 2.0 * math.pi / samples, phi[k] + 2.0 * math.pi / samples
+    least (the trailing edge's preimage, where ``F' = 0``): ``F'`` at ``samples`` equispaced
+    points by one FFT (the coefficients folded onto them), refined by golden section."""
+    coefficients = np.asarray(vortices.boundary.coefficients)
+    n = np.arange(coefficients.size)
+    slope = coefficients * (1 - n)  # F'(sigma) = sum_n slope_n sigma^-n
+    folded = np.bincount(n % samples, slope.real, samples) + 1j * np.bincount(
+        n % samples, slope.imag, samples)  # fmt: skip
+    k = int(np.argmin(np.abs(np.fft.fft(folded))))  # F' at exp(2 pi i k / samples)
+    phi = 2.0 * math.pi * k / samples
+    lo, hi = phi - 2.0 * math.pi / samples, phi + 2.0 * math.pi / samples
     g = (math.sqrt(5.0) - 1.0) / 2.0
 
     def size(p: float) -> float:
-        return float(abs(vortices.boundary.derivative(cmath.exp(1j * p))))
+        return float(abs(np.dot(slope, np.exp(-1j * p * n))))
 
-    for _ in range(60):
-        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-        lo, hi = (lo, b) if size(a) < size(b) else (a, hi)
+    a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+    size_a, size_b = size(a), size(b)
+    for _ in range(60):  # each step keeps one of the two inner points
+        if size_a < size_b:
+            hi, b, size_b = b, a, size_a
+            a = hi - g * (hi - lo)
+            size_a = size(a)
+        else:
+            lo, a, size_a = a, b, size_b
+            b = lo + g * (hi - lo)
+            size_b = size(b)
     return cmath.exp(0.5j * (lo + hi))
 
 
@@ -103,10 +118,10 @@ def edge_velocity(sigma: complex, xi, kappa: float, vortices: PointVortices,
     b = np.asarray(vortices.boundary.coefficients)
     h = np.asarray(vortices._h)
     omega, vel = float(xi[0]), complex(xi[1], xi[2])
-    n = np.arange(b.size)
-    f1 = np.sum(b * (1 - n) * sigma ** (-n.astype(float)))
-    m = np.arange(1, h.size + 1)
-    s1 = np.sum(-m * h * sigma ** (-(m + 1.0)))
+    n = np.arange(max(b.size, h.size + 2))
+    powers = np.exp(-cmath.log(sigma) * n)  # sigma^-n (4 times faster than **)
+    f1 = np.dot(b * (1 - n[: b.size]), powers[: b.size])
+    s1 = -np.dot(n[1 : h.size + 1] * h, powers[2 : h.size + 2])
     gam = np.asarray(vortices.strengths if strengths is None else strengths, dtype=float)
     total = kappa + gam.sum()
     pairs = np.sum(gam * (1.0 / (sigma - zeta) - 1.0 / (sigma - 1.0 / np.conj(zeta))))
@@ -160,6 +175,8 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
     interval = check.positive("interval", interval)
     offset = check.positive("offset", offset)
     t0, t1 = (check.real("t_span", t) for t in t_span)
+    if not t1 > t0:
+        raise ValueError(f"t_span must run forward, t_span[1] > t_span[0], got {t_span!r}")
     sigma = edge_preimage(vortices)
     scale = abs(vortices.boundary.coefficients[0])
     if abs(vortices.boundary.derivative(sigma)) > 1e-3 * scale:
@@ -171,14 +188,17 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
     fin = system == "constrained"
     Iinv = np.linalg.inv(sleigh.tensor)
     born = sigma * (1.0 + offset)
+    born_z = complex(vortices.boundary(born))  # in the fin frame
     unit_k, unit_p = _impulse_parts(vortices, born, sleigh.rho)
     unit = np.array([-unit_k, -unit_p.real, -unit_p.imag])  # d mu / d Gamma
     if fin:
         unit[2] -= (Iinv[2] @ unit) / Iinv[2, 2]  # the fin's impulse keeps v2 = 0
     segments, strengths, kappas, residuals, before = [], [], [], [], []
     t, zeta = t0, vortices.circle_plane(state.pose)
-    while t < t1 - 1e-12 * max(1.0, abs(t1)):
-        stop = min(t + interval, t1)
+    slack = 1e-12 * max(1.0, abs(t0), abs(t1))  # a release this close to t1 is none
+    for k in itertools.count(1):
+        stop = t0 + k * interval  # not a sum of intervals: its rounding would add a release
+        stop = t1 if stop > t1 - slack else stop
         tr = simulate(sleigh, state, (t, stop), system=system, vortices=vortices,
                       t_eval=np.linspace(t, stop, samples), **options)  # fmt: skip
         segments.append(tr)
@@ -201,7 +221,7 @@ def shed(sleigh, state, t_span, vortices: PointVortices, interval: float, *,
         xi = Iinv @ mu
         kappa -= gamma
         turn = cmath.exp(1j * pose[0])
-        at = complex(pose[1], pose[2]) + turn * complex(vortices.boundary(born))
+        at = complex(pose[1], pose[2]) + turn * born_z
         vortices = PointVortices(
             vortices.boundary,
             np.r_[vortices.positions, [[at.real, at.imag]]],

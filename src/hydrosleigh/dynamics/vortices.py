@@ -95,7 +95,8 @@ class PointVortices:
                 f"of each other ({pos[j].tolist()}, {pos[k].tolist()})"
             )
         b = self.boundary.coefficients
-        h = np.correlate(b, b, "full")[b.size :]  # h_m = sum_n conj(b_n) b_(n+m), m >= 1
+        size = 1 << (2 * b.size).bit_length()  # h_m = sum_n conj(b_n) b_(n+m), m >= 1, by FFT
+        h = np.fft.ifft(np.abs(np.fft.fft(b, size)) ** 2)[1 : b.size]
         for name, value in (("positions", pos), ("strengths", gam), ("min_distance", distance),
                             ("_h", h.astype(complex))):  # fmt: skip
             if isinstance(value, np.ndarray):
@@ -194,6 +195,15 @@ class PointVortices:
         return out | {"fin_force": rows[4]}
 
 
+def _map_at(a: np.ndarray, zeta: complex) -> tuple[complex, complex]:
+    """``F(zeta)`` and ``F'(zeta)`` of the Laurent coefficients ``a`` by dot products with the
+    powers of ``1 / zeta``: one vectorised pass (Horner's rule, a Python loop, takes 30 ms
+    over a foil's 32769 terms)."""
+    powers = np.exp(-cmath.log(zeta) * np.arange(a.size))  # 4 times faster than **
+    f = a[0] * zeta + np.dot(a[1:], powers[:-1])
+    return complex(f), complex(a[0] - np.dot(a[2:] * np.arange(1.0, a.size - 1), powers[2:]))
+
+
 def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) -> complex:
     """``zeta`` with ``|zeta| > 1`` and ``F(zeta) = z`` by Newton's method, its steps halved
     while they would leave ``|zeta| > 1``, from ``seed`` and then from the root of the first
@@ -207,7 +217,8 @@ def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) ->
         for _ in range(200):
             if not abs(zeta) > 1.0 + 1e-15:
                 break
-            step = (boundary(zeta) - z) / boundary.derivative(zeta)
+            f, df = _map_at(a, zeta)
+            step = (f - z) / df
             for _ in range(60):
                 if abs(zeta - step) > 1.0 + 1e-15:
                     break

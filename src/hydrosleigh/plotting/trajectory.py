@@ -116,32 +116,40 @@ def plot_vortices(trajectory: Trajectory, vortices: PointVortices,
                   ax: Axes | None = None) -> Axes:  # fmt: skip
     """The vortices' paths (``trajectory.extra["vortex_x"]``, ``["vortex_y"]``), each drawn
     in the colour of its strength (``coolwarm``: counter-clockwise red, clockwise blue), its
-    width and its end marker sized by ``|strength|``; the start is a hollow circle. Every
+    width and its end marker sized by ``|strength|``; the start (the first sample, or for a
+    shed vortex its release: the first that is not ``NaN``) is a hollow circle. Every
     artist has ``gid="vortex"``."""
-    check_drawable(trajectory, vortices)
+    born = check_drawable(trajectory, vortices)
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
     gam = np.asarray(vortices.strengths, dtype=float)
     ax = axes_or_current(ax)
     colour, width, marker = vortex_style(gam)
-    for k in range(gam.size):
-        ax.plot(x[k], y[k], color=colour[k], lw=width[k], alpha=0.8, gid="vortex")
-        ax.plot(x[k, 0], y[k, 0], "o", mfc="none", mec=colour[k], ms=marker[k], gid="vortex")
+    for k, i in enumerate(born.tolist()):
+        ax.plot(x[k, i:], y[k, i:], color=colour[k], lw=width[k], alpha=0.8, gid="vortex")
+        ax.plot(x[k, i], y[k, i], "o", mfc="none", mec=colour[k], ms=marker[k], gid="vortex")
         ax.plot(x[k, -1], y[k, -1], "o", color=colour[k], ms=marker[k], gid="vortex")
     return ax
 
 
-def check_drawable(trajectory: Trajectory, vortices: PointVortices) -> None:
-    """A ``ValueError`` unless ``trajectory`` carries the finite, drawable paths of
-    ``vortices``."""
+def check_drawable(trajectory: Trajectory, vortices: PointVortices) -> np.ndarray:
+    """The sample at which each path of ``vortices`` starts (``0``, or a shed vortex's
+    release: its samples before are ``NaN``); a ``ValueError`` unless ``trajectory``
+    carries their paths, finite and drawable from there on."""
     if "vortex_x" not in trajectory.extra:
         raise ValueError("the trajectory has no vortices: simulate(..., vortices=...)")
     x, y = trajectory.extra["vortex_x"], trajectory.extra["vortex_y"]
     count = np.asarray(vortices.strengths).size
     if count != x.shape[0]:
         raise ValueError(f"vortices has {count} strengths for {x.shape[0]} paths")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))) or max(
-        np.abs(x).max(initial=0.0), np.abs(y).max(initial=0.0)) > DRAWABLE:  # fmt: skip
+    unborn = np.isnan(x) & np.isnan(y)
+    born = np.argmin(unborn, axis=1) if x.shape[1] else np.zeros(count, int)
+    after = np.arange(x.shape[1]) >= born[:, None]
+    if np.any(unborn & after) or np.any(unborn.all(axis=1)):
+        raise ValueError("cannot draw the vortices: a path has NaN after its start")
+    if not (np.all(np.isfinite(x[after])) and np.all(np.isfinite(y[after]))) or max(
+        np.abs(x[after]).max(initial=0.0), np.abs(y[after]).max(initial=0.0)) > DRAWABLE:  # fmt: skip
         raise ValueError(f"cannot draw the vortices: a path goes beyond {DRAWABLE:g}")
+    return born
 
 
 def vortex_style(strengths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
