@@ -93,7 +93,7 @@ def edge_preimage(vortices: PointVortices, samples: int = 1 << 14) -> complex:
     g = (math.sqrt(5.0) - 1.0) / 2.0
 
     def size(p: float) -> float:
-        return float(abs(np.dot(slope, np.exp(-1j * p * n))))
+        return float(abs(np.sum(slope * np.exp(-1j * p * n))))
 
     a, b = hi - g * (hi - lo), lo + g * (hi - lo)
     size_a, size_b = size(a), size(b)
@@ -120,8 +120,8 @@ def edge_velocity(sigma: complex, xi, kappa: float, vortices: PointVortices,
     omega, vel = float(xi[0]), complex(xi[1], xi[2])
     n = np.arange(max(b.size, h.size + 2))
     powers = np.exp(-cmath.log(sigma) * n)  # sigma^-n (4 times faster than **)
-    f1 = np.dot(b * (1 - n[: b.size]), powers[: b.size])
-    s1 = -np.dot(n[1 : h.size + 1] * h, powers[2 : h.size + 2])
+    f1 = np.sum(b * (1 - n[: b.size]) * powers[: b.size])
+    s1 = -np.sum(n[1 : h.size + 1] * h * powers[2 : h.size + 2])
     gam = np.asarray(vortices.strengths if strengths is None else strengths, dtype=float)
     total = kappa + gam.sum()
     pairs = np.sum(gam * (1.0 / (sigma - zeta) - 1.0 / (sigma - 1.0 / np.conj(zeta))))

@@ -196,12 +196,12 @@ class PointVortices:
 
 
 def _map_at(a: np.ndarray, zeta: complex) -> tuple[complex, complex]:
-    """``F(zeta)`` and ``F'(zeta)`` of the Laurent coefficients ``a`` by dot products with the
+    """``F(zeta)`` and ``F'(zeta)`` of the Laurent coefficients ``a`` by sums against the
     powers of ``1 / zeta``: one vectorised pass (Horner's rule, a Python loop, takes 30 ms
-    over a foil's 32769 terms)."""
+    over a foil's 32769 terms; no BLAS dot, whose threads stall on a loaded machine)."""
     powers = np.exp(-cmath.log(zeta) * np.arange(a.size))  # 4 times faster than **
-    f = a[0] * zeta + np.dot(a[1:], powers[:-1])
-    return complex(f), complex(a[0] - np.dot(a[2:] * np.arange(1.0, a.size - 1), powers[2:]))
+    f = a[0] * zeta + np.sum(a[1:] * powers[:-1])
+    return complex(f), complex(a[0] - np.sum(a[2:] * np.arange(1.0, a.size - 1) * powers[2:]))
 
 
 def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) -> complex:
