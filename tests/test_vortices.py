@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, State, simulate
 from hydrosleigh.dynamics import PointVortices
-from hydrosleigh.dynamics._vortex_kernels import rhs
+from hydrosleigh.dynamics._vortex_kernels import invariants, rhs
 from hydrosleigh.flow.conformal import ConformalMap
 from hydrosleigh.model import Body
 from hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil
@@ -246,3 +246,43 @@ def test_shapes_and_systems_are_checked():
                      vortices=v)  # fmt: skip
     with pytest.raises(TypeError, match="vortices must be PointVortices"):
         simulate(s, (0.0, 1.0, 0.0, 0.0, 0.0), (0.0, 1.0), system="constrained", vortices=[1])
+
+
+def test_the_strengths_scale_out():
+    """Every circulation times ``s`` (the vortices' and ``kappa``) and the velocities times
+    ``s``: the same motion ``s`` times faster (the field is homogeneous), the energy times
+    ``s^2``; so a map over energies and strengths is one over ``E / Gamma^2``."""
+    fields, energies = [], []
+    for scale in (1.0, 2.5):
+        s = Sleigh.from_body(ELLIPSE, kappa=0.7 * scale)
+        v = PointVortices.around(ELLIPSE, [[3.0, 1.0], [-2.0, 2.5]], [1.3 * scale, -0.8 * scale])
+        y = state_of(s, v, scale * np.array([0.3, 0.8, 0.1]), pose=(0.2, 0.5, -0.3))
+        args = v.arguments(s, True)
+        fields.append(rhs(0.0, y, *args))
+        energies.append(invariants(y[:, None], *args)[0, 0])
+    a, b = fields
+    np.testing.assert_allclose(b[:3], 2.5**2 * a[:3], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(b[3:], 2.5 * a[3:], rtol=1e-13, atol=1e-15)
+    assert abs(energies[1] - 2.5**2 * energies[0]) < 1e-13 * abs(energies[1])
+
+
+def _lorenz(t, u):
+    return np.array([10.0 * (u[1] - u[0]), u[0] * (28.0 - u[2]) - u[1],
+                     u[0] * u[1] - 8.0 / 3.0 * u[2]])  # fmt: skip
+
+
+def test_the_lyapunov_estimate_on_known_cases():
+    """Benettin's estimate: the Lorenz attractor's largest exponent 0.9056 (within the
+    finite-time spread at T = 100), the same from both separations; a pendulum's (regular,
+    exponent 0) falls below log(T) / T."""
+    from hydrosleigh.dynamics.lyapunov import largest_lyapunov
+
+    times, est = largest_lyapunov(_lorenz, [1.0, 1.0, 20.0], (), 100.0, step=1.0,
+                                  rtol=1e-10, atol=1e-10)  # fmt: skip
+    assert np.all(np.abs(est[:, -1] - 0.9056) < 0.1) and np.ptp(est[:, -1]) < 1e-3
+    pendulum = lambda t, u: np.array([u[1], -math.sin(u[0])])  # noqa: E731
+    times, est = largest_lyapunov(pendulum, [1.0, 0.0], (), 500.0)
+    assert times[-1] == 500.0 and np.all(est[:, -1] < math.log(500.0) / 500.0)
+    assert np.all(est[:, -1] < est[:, 9] / 2.5)  # T = 100 to 500: falling like log(T) / T
+    with pytest.raises(ValueError, match="t_final must be at least step"):
+        largest_lyapunov(pendulum, [1.0, 0.0], (), 5.0)
