@@ -26,6 +26,7 @@ from scipy.integrate import solve_ivp
 from hydrosleigh import Sleigh
 from hydrosleigh.dynamics import PointVortices
 from hydrosleigh.dynamics._vortex_kernels import invariants, rhs
+from hydrosleigh.dynamics.lyapunov import largest_lyapunov
 from hydrosleigh.model import Body
 from hydrosleigh.shapes import Ellipse
 
@@ -35,40 +36,101 @@ GAMMA = 6.0
 ESCAPE = 20.0  # an orbit whose vortex goes beyond |zeta| = 20 has escaped: it stops there
 
 
-def start(r: float, energy: float):
-    """The solver's state with the vortex at ``(r, 0.2)``, ``omega = 0``, ``v1 > 0`` on the
-    level ``energy`` (``None`` if the level is below the vortex's energy there) and the
-    compiled terms' parameters."""
-    v = PointVortices.around(BODY, [[r, 0.2]], [GAMMA])
-    args = v.arguments(SLEIGH, True)
+def start(r: float, energy: float, contact=BODY.contact, gamma: float = GAMMA):
+    """The solver's state with the vortex of strength ``gamma`` at ``(r, 0.2)`` in the fin
+    frame, ``omega = 0``, ``v1 > 0`` on the level ``energy`` (``None`` if the level is below
+    the vortex's energy there), for the fin at ``contact`` (shape frame, along the x-axis),
+    and the compiled terms' parameters."""
+    body = Body.from_mass(BODY.shape, density=1.0, contact=contact)
+    sleigh = Sleigh.from_body(body)
+    v = PointVortices.around(body, [[r, 0.2]], [gamma])
+    args = v.arguments(sleigh, True)
     zeta = v.circle_plane((0.0, 0.0, 0.0))
     y = np.concatenate([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [zeta[0].real, zeta[0].imag]])
     kinetic = energy - invariants(y[:, None], *args)[0, 0]
     if kinetic <= 0.0:
         return None, args
-    y[:3] = SLEIGH.tensor @ np.array([0.0, math.sqrt(2.0 * kinetic / SLEIGH.tensor[1, 1]), 0.0])
+    y[:3] = sleigh.tensor @ np.array([0.0, math.sqrt(2.0 * kinetic / sleigh.tensor[1, 1]), 0.0])
     return y, args
 
 
-def lyapunov(r: float, energy: float, t_final: float, step: float = 10.0) -> float:
-    """The largest Lyapunov exponent of the reduced motion (impulses and the vortex's
-    ``zeta``; the pose is left out) by Benettin's renormalisation of a neighbour at ``1e-8``
-    every ``step``."""
-    y, args = start(r, energy)
-    reduced = np.r_[0:3, 6:8]
-    other = y.copy()
-    other[6] += 1e-8
-    total = 0.0
-    for k in range(int(t_final / step)):
-        span = (k * step, (k + 1) * step)
-        y, other = (solve_ivp(rhs, span, u, method="DOP853", rtol=1e-11, atol=1e-13,
-                              args=args).y[:, -1] for u in (y, other))  # fmt: skip
-        gap = other[reduced] - y[reduced]
-        size = float(np.linalg.norm(gap))
-        total += math.log(size / 1e-8)
-        other = y.copy()
-        other[reduced] += gap * (1e-8 / size)
-    return total / (int(t_final / step) * step)
+REDUCED = (0, 1, 2, 6, 7)  # the impulses and the vortex's zeta: the pose is left out
+FINS = (0.0, 0.25, 0.5, 0.75)  # the map's fin positions (0: the integrable control)
+LEVELS = (-0.8, -0.6, -0.4, -0.25, -0.1)  # the map's energies for GAMMA = 6
+RADII = (1.3, 1.6, 1.9)  # the map's starts: the vortex at (R, 0.2) from the circle's centre
+T_MAP = 10000.0  # the length of the map's orbits
+
+
+def lyapunov(r: float, energy: float, t_final: float, contact=BODY.contact,
+             gamma: float = GAMMA) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The running estimate of the largest Lyapunov exponent of the reduced motion from
+    :func:`start` (:func:`~hydrosleigh.dynamics.lyapunov.largest_lyapunov`: neighbours at
+    ``1e-8`` and ``1e-6`` renormalised every 10 time units): ``(times, estimates)``."""
+    y, args = start(r, energy, contact, gamma)
+    return largest_lyapunov(rhs, y, args, t_final, coordinates=REDUCED)
+
+
+def verdict(times: np.ndarray, estimates: np.ndarray) -> tuple[str, np.ndarray]:
+    """The orbit's kind and its exponent over the last half ``[T/2, T]`` (one per
+    separation). A regular orbit's gap grows like a power of ``t``: by a factor of about 2
+    (``log`` growth 0.7) over the last half. ``"chaotic"``: it grew by more than ``e^10``
+    there for every separation; ``"regular"``: by less for every one, and by less over the
+    first half too; ``"transient"``: the first half grew more, the last did not (chaos that
+    ended on a regular orbit, as an attractor allows); else ``"undecided"``."""
+    half = times.size // 2 - 1
+    first = estimates[:, half] * times[half]
+    late = (estimates[:, -1] * times[-1] - first) / (times[-1] - times[half])
+    grew = late * (times[-1] - times[half]) > 10.0
+    if np.all(grew):
+        return "chaotic", late
+    if np.any(grew):
+        return "undecided", late
+    return ("regular" if np.all(first <= 10.0) else "transient"), late
+
+
+def _cell(job: tuple) -> tuple:
+    """One orbit of the map: ``(job, times, estimates, verdict, late exponent)``."""
+    d, energy, radius, gamma, t_final = job
+    times, est = lyapunov(radius - d, energy, t_final, (d, 0.0), gamma)
+    return (job, times, est, *verdict(times, est))
+
+
+def lyapunov_map(t_final: float, jobs: int = 1) -> None:
+    """Print the exponent over the fins ``FINS``, levels ``LEVELS`` and starts ``RADII``
+    (and the same orbits at ``GAMMA / 2`` on a quarter of the level, which the scaling makes
+    half as large) and draw the estimates against ``T`` in ``vortex-lyapunov.png``."""
+    import multiprocessing
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    grid = [(d, e, r, GAMMA, t_final) for d in FINS for e in LEVELS for r in RADII]
+    grid += [(0.5, e / 4.0, r, GAMMA / 2.0, 2.0 * t_final) for e in LEVELS[1:2] for r in RADII]
+    with multiprocessing.Pool(jobs) as pool:
+        results = pool.map(_cell, grid)
+    fig = Figure(figsize=(11.0, 4.5), layout="constrained")
+    axes = fig.subplots(1, len(FINS), sharey=True)
+    colours = {"chaotic": "C3", "regular": "C0", "transient": "C1", "undecided": "C2"}
+    for (d, energy, radius, gamma, _), times, est, fate, late in results:
+        tenth = times.size // 10 - 1
+        print(f"fin {d:g}, Gamma {gamma:g}, E {energy:g}, R {radius:g}: {fate}, "
+              f"{' / '.join(f'{v:.4f}' for v in est[:, tenth])} at T = {times[tenth]:g}, "
+              f"{' / '.join(f'{v:.4f}' for v in est[:, -1])} at T = {times[-1]:g}, "
+              f"{' / '.join(f'{v:.4f}' for v in late)} over the last half")  # fmt: skip
+        if gamma == GAMMA:
+            ax = axes[FINS.index(d)]
+            ax.loglog(times, np.abs(est[0]), color=colours[fate], lw=0.8)
+    for ax, d in zip(axes, FINS, strict=True):
+        t = np.geomspace(t_final / 100.0, t_final)
+        ax.loglog(t, np.log(t) / t, "k--", lw=0.8)
+        ax.set_title(f"fin at ({d:g}, 0)" + (" (centre)" if d == 0 else ""))
+        ax.set_xlabel("T")
+    axes[0].set_ylabel("largest Lyapunov exponent, estimate over [0, T]")
+    out = Path(__file__).resolve().parent / "images" / "vortex-lyapunov.png"
+    fig.savefig(out, dpi=130)
+    print(f"wrote {out}")
 
 
 def orbit(r: float, energy: float, t_final: float):
@@ -127,8 +189,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="short orbits (smoke run)")
     parser.add_argument("--foppl", action="store_true", help="the Foppl equilibria's spectra")
+    parser.add_argument("--lyapunov", action="store_true", help="the exponent's map")
+    parser.add_argument("--jobs", type=int, default=1, help="processes for --lyapunov")
     options = parser.parse_args()
     quick = options.quick
+    if options.lyapunov:
+        lyapunov_map(2000.0 if quick else T_MAP, options.jobs)
+        return
     if options.foppl:
         for r in (1.3, 2.0, 4.0):
             cases = {"no fin": ((0.0, 0.0), False), "fin at the centre": ((0.0, 0.0), True),

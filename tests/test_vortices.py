@@ -286,3 +286,28 @@ def test_the_lyapunov_estimate_on_known_cases():
     assert np.all(est[:, -1] < est[:, 9] / 2.5)  # T = 100 to 500: falling like log(T) / T
     with pytest.raises(ValueError, match="t_final must be at least step"):
         largest_lyapunov(pendulum, [1.0, 0.0], (), 5.0)
+
+
+def test_the_fin_off_the_centre_makes_circle_and_vortex_chaotic():
+    """docs/vortex_sections.py: the unit circle with one vortex (6 at 1.9 from the centre,
+    E = -0.6). The fin at (0.5, 0): the exponent's estimate stays near 0.05 from T = 250 to
+    500 and the gap grows by e^12 over [250, 500]; the fin at the centre (integrable): the
+    estimate falls like log(T) / T and the gap grows by about 2 there (a power of t)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "docs" / "vortex_sections.py"
+    spec = importlib.util.spec_from_file_location("vortex_sections", path)
+    sections = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sections)
+    growth = {}
+    for d in (0.5, 0.0):
+        times, est = sections.lyapunov(1.9 - d, -0.6, 500.0, (d, 0.0))
+        assert times[24] == 250.0  # both separations agree:
+        assert np.ptp(est[:, -1]) < 0.01 * est[:, -1].max()
+        growth[d] = est[0, -1] * 500.0 - est[0, 24] * 250.0  # log of the gap's growth
+        if d:
+            assert est[0, -1] > 0.03 and abs(est[0, -1] / est[0, 24] - 1.0) < 0.25
+        else:
+            assert est[0, -1] < 0.4 * est[0, 9]  # T = 100 to 500
+    assert growth[0.5] > 8.0 and growth[0.0] < 3.0

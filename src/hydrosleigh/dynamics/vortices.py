@@ -207,7 +207,8 @@ def _map_at(a: np.ndarray, zeta: complex) -> tuple[complex, complex]:
 def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) -> complex:
     """``zeta`` with ``|zeta| > 1`` and ``F(zeta) = z`` by Newton's method, its steps halved
     while they would leave ``|zeta| > 1``, from ``seed`` and then from the root of the first
-    three terms; NaN when there is none (``z`` inside the body or on it)."""
+    three terms, else :meth:`ConformalMap.inverse`; NaN when there is none (``z`` inside the
+    body or on it)."""
     a = boundary.coefficients
     a1 = a[2] if a.size > 2 else 0.0
     roots = np.roots([a[0], a[1] - z, a1]) if a1 != 0 else np.array([(z - a[1]) / a[0]])
@@ -228,4 +229,8 @@ def _inverse(boundary: ConformalMap, z: complex, seed: complex | None = None) ->
                 if abs(zeta) > 1.0:
                     return zeta
                 break
-    return complex(math.nan, math.nan)
+    try:  # near a sharp edge neither start may do: the map's own, seeded from a polar grid
+        zeta = complex(boundary.inverse(z))
+    except ValueError:
+        return complex(math.nan, math.nan)
+    return zeta if abs(zeta) > 1.0 else complex(math.nan, math.nan)
