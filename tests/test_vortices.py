@@ -311,3 +311,18 @@ def test_the_fin_off_the_centre_makes_circle_and_vortex_chaotic():
         else:
             assert est[0, -1] < 0.4 * est[0, 9]  # T = 100 to 500
     assert growth[0.5] > 8.0 and growth[0.0] < 3.0
+
+
+@given(name=st.sampled_from(["y0", "t_final", "step", "separations"]),
+       value=st.one_of(st.floats(max_value=0.0), st.sampled_from([math.inf, math.nan]),
+                       st.text(max_size=3), st.just([])))  # fmt: skip
+def test_hostile_lyapunov_input_is_refused_by_name(name, value):
+    """Non-finite, non-positive, empty or non-numeric: an error naming the parameter."""
+    from hydrosleigh.dynamics.lyapunov import largest_lyapunov
+
+    if name == "y0" and isinstance(value, float) and math.isfinite(value):
+        value = [value, math.nan]  # a finite start is valid, whatever its sign
+    kwargs = {"y0": [1.0, 0.0], "t_final": 20.0, "step": 10.0, "separations": (1e-8,)}
+    kwargs[name] = value
+    with pytest.raises((ValueError, TypeError), match=name):
+        largest_lyapunov(lambda t, u: -u, kwargs.pop("y0"), (), kwargs.pop("t_final"), **kwargs)

@@ -54,16 +54,17 @@ def largest_lyapunov(rhs: Callable, y0, args: tuple, t_final: float, *, step: fl
         ``times = step, 2 step, ...``; ``estimates[i, j]``, the exponent from neighbour ``i``
         over ``[0, times[j]]``.
     """
-    y = np.array(check.reals("y0", y0), dtype=float)
-    if y.ndim != 1 or not np.all(np.isfinite(y)):
-        raise ValueError("y0 must be a finite 1-D state")
+    y = check.reals("y0", y0)
+    if y.ndim != 1 or y.size == 0 or not np.all(np.isfinite(y)):
+        raise ValueError(f"y0 must be a finite, non-empty 1-D state, got {y0!r}")
     step = check.positive("step", step)
     count = int(check.positive("t_final", t_final) / step + 1e-9)
     if count < 1:
         raise ValueError(f"t_final must be at least step={step:g}, got {t_final:g}")
-    gaps = np.array([check.positive("separations", d) for d in separations])
-    if gaps.size == 0:
-        raise ValueError("separations must hold at least one separation")
+    gaps = check.reals("separations", separations)
+    if gaps.ndim != 1 or gaps.size == 0 or not np.all(np.isfinite(gaps) & (gaps > 0)):
+        raise ValueError(f"separations must be a sequence of finite numbers > 0, got "
+                         f"{separations!r}")  # fmt: skip
     idx = np.arange(y.size) if coordinates is None else np.asarray(coordinates, dtype=int)
     n, m = y.size, gaps.size + 1
     direction = np.zeros(n)
