@@ -6,12 +6,15 @@ circle has its centre of mass at its centre and the fin at ``(0.5, 0)`` along th
 (density 1, rho = 1, kappa = 0), the vortex has strength 6. On each energy level the orbits
 start at rest in rotation (``omega = 0``), the vortex at ``(r, 0.2)`` in the body frame, ``v1``
 from the energy; the section is the vortex crossing the fin's line ahead of the centre
-(``Im zeta = 0 < Re zeta``, either way), where ``(|zeta|, omega)`` is drawn. ``lyapunov`` is
-the largest Lyapunov exponent of an orbit over a finite time. The right-hand side is the
-library's (:func:`hydrosleigh.dynamics._vortex_kernels.rhs`), integrated by scipy's DOP853
-at rtol 1e-11 with the section as an event. ``--foppl`` prints instead the largest real part
-of the spectrum of Foppl's equilibria (``foppl_spectrum``) with the fin at the centre, behind
-and ahead of it, and without the fin.
+(``Im zeta = 0 < Re zeta``, either way), where ``(|zeta|, omega)`` is drawn. The right-hand
+side is the library's (:func:`hydrosleigh.dynamics._vortex_kernels.rhs`), integrated by
+scipy's DOP853 at rtol 1e-11 with the section as an event. ``--foppl`` prints instead the
+largest real part of the spectrum of Foppl's equilibria (``foppl_spectrum``) with the fin at
+the centre, behind and ahead of it, and without the fin. ``--lyapunov [--jobs N]`` prints
+the largest Lyapunov exponent (``lyapunov``, over ``T_MAP``) and its ``verdict`` for the fin
+at ``FINS``, the levels ``LEVELS`` and the starts ``RADII`` (the vortex at ``(R, 0.2)`` from
+the centre), and for half the strength on a quarter of one level, and draws the estimates
+against ``T`` in ``docs/images/vortex-lyapunov.png``.
 """
 
 from __future__ import annotations
@@ -74,9 +77,10 @@ def verdict(times: np.ndarray, estimates: np.ndarray) -> tuple[str, np.ndarray]:
     """The orbit's kind and its exponent over the last half ``[T/2, T]`` (one per
     separation). A regular orbit's gap grows like a power of ``t``: by a factor of about 2
     (``log`` growth 0.7) over the last half. ``"chaotic"``: it grew by more than ``e^10``
-    there for every separation; ``"regular"``: by less for every one, and by less over the
-    first half too; ``"transient"``: the first half grew more, the last did not (chaos that
-    ended on a regular orbit, as an attractor allows); else ``"undecided"``."""
+    there for every separation; ``"regular"``: by less for every one, ``"transient"`` if
+    moreover it had grown by more than ``e^30`` over the first half (chaos that ended on a
+    regular orbit, as an attractor allows; the fin at the centre gives at most ``e^13``);
+    else ``"undecided"``."""
     half = times.size // 2 - 1
     first = estimates[:, half] * times[half]
     late = (estimates[:, -1] * times[-1] - first) / (times[-1] - times[half])
@@ -85,7 +89,7 @@ def verdict(times: np.ndarray, estimates: np.ndarray) -> tuple[str, np.ndarray]:
         return "chaotic", late
     if np.any(grew):
         return "undecided", late
-    return ("regular" if np.all(first <= 10.0) else "transient"), late
+    return ("transient" if np.all(first > 30.0) else "regular"), late
 
 
 def _cell(job: tuple) -> tuple:
@@ -122,6 +126,10 @@ def lyapunov_map(t_final: float, jobs: int = 1) -> None:
         if gamma == GAMMA:
             ax = axes[FINS.index(d)]
             ax.loglog(times, np.abs(est[0]), color=colours[fate], lw=0.8)
+    for fate, colour in colours.items():
+        axes[-1].plot([], [], color=colour, label=fate)
+    axes[-1].plot([], [], "k--", lw=0.8, label="log(T) / T")
+    axes[-1].legend(loc="lower left", fontsize=8)
     for ax, d in zip(axes, FINS, strict=True):
         t = np.geomspace(t_final / 100.0, t_final)
         ax.loglog(t, np.log(t) / t, "k--", lw=0.8)

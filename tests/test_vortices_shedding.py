@@ -80,7 +80,8 @@ def test_the_trajectory_figure_draws_the_shed_vortices_from_their_release(tmp_pa
     config.write_text('[body]\nshape = "joukowski"\ncentre = [-0.1, 0.05]\ndensity = 1.0\n'
                       "[fin]\ncontact = [0.0, 0.0]\nangle = 3.141592653589793\n"
                       "[fluid]\nrho = 1.0\nkappa = 0.3\n"
-                      "[initial]\nomega = 0.2\nv1 = 1.0\n[run]\nt_final = 0.6\nsamples = 13\nrtol = 1e-10\n"
+                      "[initial]\nomega = 0.2\nv1 = 1.0\n"
+                      "[run]\nt_final = 0.6\nsamples = 13\nrtol = 1e-10\n"
                       "[shedding]\ninterval = 0.2\n"
                       "[[vortex]]\nposition = [-3.0, 1.5]\nstrength = 0.4\n")  # fmt: skip
     figures = []

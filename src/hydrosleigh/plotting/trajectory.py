@@ -146,8 +146,9 @@ def check_drawable(trajectory: Trajectory, vortices: PointVortices) -> np.ndarra
     after = np.arange(x.shape[1]) >= born[:, None]
     if np.any(unborn & after) or np.any(unborn.all(axis=1)):
         raise ValueError("cannot draw the vortices: a path has NaN after its start")
-    if not (np.all(np.isfinite(x[after])) and np.all(np.isfinite(y[after]))) or max(
-        np.abs(x[after]).max(initial=0.0), np.abs(y[after]).max(initial=0.0)) > DRAWABLE:  # fmt: skip
+    xs, ys = x[after], y[after]
+    if not (np.all(np.isfinite(xs)) and np.all(np.isfinite(ys))) or max(
+        np.abs(xs).max(initial=0.0), np.abs(ys).max(initial=0.0)) > DRAWABLE:  # fmt: skip
         raise ValueError(f"cannot draw the vortices: a path goes beyond {DRAWABLE:g}")
     return born
 
