@@ -12,7 +12,7 @@ from conformal import ConformalBody
 from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
-from hydrosleigh.flow import ConvergenceError, PotentialFlow
+from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
 from hydrosleigh.flow._boundary import corners, mesh
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
@@ -49,6 +49,95 @@ def test_the_default_solve_converges(shape):
     f = PotentialFlow(shape)
     assert f.error < f.tol == 1e-10
     assert np.all(np.isfinite(f.added_inertia()))
+
+
+def scaled_error(shape, got: PotentialFlow, tensor, centre) -> float:
+    """The error of a solve in the terms of its estimate: tensor entries scaled by
+    ``diag(L^2, L, L)`` relative to the largest, the centre relative to ``L``."""
+    scale = np.array([shape.size**2, shape.size, shape.size])
+    a, b = got.added_inertia() / np.outer(scale, scale), tensor / np.outer(scale, scale)
+    return max(rel(a, b), abs(got.centre_of_circulation - centre) / shape.size)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("digits", ["0001", "0002", "0004", "1401"])
+def test_thin_naca_sections_converge_at_the_defaults(digits):
+    """Sections 1-4% thick (trailing edges of 0.024-0.1 rad, interior points within half the
+    thickness of the surfaces) converge at the defaults, to within the estimate of an
+    independent reference: the conformal map where it is accurate (0002, 0004), else a solve
+    on a different mesh (``nodes``: panels spread by arc length)."""
+    shape = Naca4(digits)
+    f = PotentialFlow(shape)
+    assert f.error < f.tol == 1e-10
+    if digits in ("0002", "0004"):
+        ref = ConformalMap.from_shape(shape)
+        assert ref.error < 1e-10
+        tensor, centre, floor = ref.added_inertia(), ref.a0, 2 * ref.error + _FLOOR
+    else:
+        ref = PotentialFlow(shape, nodes=3072)
+        assert ref.error < 1e-11
+        tensor, centre, floor = ref.added_inertia(), ref.centre_of_circulation, ref.error
+    assert scaled_error(shape, f, tensor, centre) <= f.error + floor
+
+
+@pytest.mark.slow
+def test_given_nodes_on_a_thin_section_agree_with_the_map():
+    """With ``nodes`` the trailing edge's block had sides of 1.7 to 1 in length (the
+    panels split by chord on each surface): NACA 0002 at 1104 nodes was wrong by 4.8e-9 (its
+    estimate 4.8e-9); the block now has one length on both sides."""
+    shape = Naca4("0002")
+    ref = ConformalMap.from_shape(shape)
+    for nodes in (1104, 2560):
+        f = PotentialFlow(shape, nodes=nodes)
+        err = scaled_error(shape, f, ref.added_inertia(), ref.a0)
+        assert err < 1e-10 and err <= f.error + 2 * ref.error + _FLOOR, (nodes, err, f.error)
+
+
+def test_deep_corner_levels_change_nothing(monkeypatch):
+    """The compressed trailing edge with 36 levels instead of its 23: the innermost panels
+    (1e-22 of the chord) are shorter than the rounding of absolute coordinates, so the near
+    panels are found by offsets from the edge (found in absolute coordinates, every panel of
+    the deep levels was near every other, and the recursion of the near weights for the
+    distant ones blew up: a change of 0.6)."""
+    import dataclasses
+
+    import hydrosleigh.flow._boundary as boundary
+
+    shape = Naca4("0012")
+    base = PotentialFlow(shape, nodes=1024)
+    plain = boundary.corners
+
+    def deeper(s):
+        return [dataclasses.replace(c, levels=36) if c.angle < 1.0 else c for c in plain(s)]
+
+    monkeypatch.setattr(boundary, "corners", deeper)
+    deep = PotentialFlow(shape, nodes=1024)
+    assert max(c.levels for c in boundary.corners(shape)) == 36
+    assert scaled_error(shape, deep, base.added_inertia(), base.centre_of_circulation) < 1e-13
+
+
+def test_a_refined_mesh_reuses_the_corner_recursion(monkeypatch):
+    """The estimate's second mesh (every panel halved) takes its compressed corners from the
+    first mesh's recursion stopped a level early, the same blocks as computed afresh."""
+    import hydrosleigh.flow._rcip as rcip
+    from hydrosleigh.flow._boundary import BoundarySolver
+
+    shape = Naca4("2412")
+    calls = []
+    plain = rcip._level_kernels
+    monkeypatch.setattr(rcip, "_level_kernels", lambda *a: calls.append(1) or plain(*a))
+    rcip._LEVELS.clear()
+    f = PotentialFlow(shape)
+    assert len(calls) == len(corners(shape))  # the first mesh's corners only
+    refined = f._density.solver.panels
+    kept = [b.R for b in BoundarySolver(refined).blocks]
+    rcip._LEVELS.clear()
+    fresh = [b.R for b in BoundarySolver(refined).blocks]
+    assert len(calls) == 2 * len(corners(shape))
+    # the kept sides are the first mesh's halved, the fresh ones 1 - a of the refined mesh:
+    # they differ by a rounding, which the recursion's conditioning makes 2e-12 in R
+    for a, b in zip(kept, fresh, strict=True):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
 
 
 # ---- 2. the nodes follow the arc length ---------------------------------------------------------
@@ -240,6 +329,6 @@ def test_gmres_and_lu_give_the_same_solution(monkeypatch):
     direct = PotentialFlow(shape, nodes=576)
     monkeypatch.setattr(boundary, "_DIRECT", 0)
     iterative = PotentialFlow(shape, nodes=576)
-    assert isinstance(iterative._res.solver._operator, np.ndarray)  # GMRES converged: no LU
+    assert isinstance(iterative._density.solver._operator, np.ndarray)  # GMRES converged: no LU
     assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-13
     assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-13

@@ -14,6 +14,7 @@ integrals of the panel polynomial on near ones (:func:`_panels.cauchy_matrix`).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -27,7 +28,7 @@ from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
-__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes"]
+__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes", "system"]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
@@ -45,6 +46,8 @@ _GMRES = 1e-14
 # (a pole at 4 half chords: 2e-15)
 _BLOCK_NEAR = 4.0
 _TURN = 0.6  # largest turning of the tangent over a panel, radians
+_POINT = 3.0  # longest panel, in its distances from the interior point
+_THIN = 0.5  # wedges below this interior angle get blocks of one length on both sides
 _BASE = 12  # panels on the perimeter at least
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
@@ -125,8 +128,18 @@ def _levels(angle: float) -> int:
     return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
 
 
+_CORNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def corners(shape: Shape) -> list[Corner]:
-    """The corners of the boundary (a cusp of a periodic arc counts as one)."""
+    """The corners of the boundary (a cusp of a periodic arc counts as one); found once a
+    shape (every mesh and solver of it asks)."""
+    if shape not in _CORNERS:
+        _CORNERS[shape] = _corners(shape)
+    return _CORNERS[shape]
+
+
+def _corners(shape: Shape) -> list[Corner]:
     arcs = shape.arcs  # built once: a property that makes them
     out = []
     if shape.periodic:
@@ -153,15 +166,18 @@ def _corner(before: int, after: int, angle: float, a: tuple, b: tuple) -> Corner
     return Corner(before, after, angle, max(2, levels), q, compressed)
 
 
-def _split(arc, ends: np.ndarray) -> np.ndarray:
-    """Split panels of one arc until none turns by more than ``_TURN``."""
+def _split(arc, ends: np.ndarray, point: complex) -> np.ndarray:
+    """Split panels of one arc until none turns by more than ``_TURN`` or is longer than
+    ``_POINT`` times its distance from ``point`` (the circulatory flow's logarithm: inside a
+    thin body it is near the boundary, and its data vary on that scale)."""
     x = np.cos(math.pi * (np.arange(9) + 0.5) / 9)  # inside: z' may vanish at an end
     for _ in range(40):
         a, b = ends[:-1], ends[1:]
         s = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * x[None, :]
-        dz = arc.evaluate(s)[1]
+        z, dz, _ = arc.evaluate(s)
         turn = np.abs(np.angle(dz / dz[:, :1])).max(axis=1)
-        bad = turn > _TURN
+        length = np.abs(dz).mean(axis=1) * (b - a)
+        bad = (turn > _TURN) | (length > _POINT * np.abs(z - point).min(axis=1))
         if not bad.any():
             return ends
         ends = np.union1d(ends, 0.5 * (a[bad] + b[bad]))
@@ -217,12 +233,13 @@ def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
     """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
     arc with ``breaks`` (``knots``), split by turning."""
     shares = shape._arc_lengths / shape._arc_lengths.sum()
+    point = shape.interior_point
     out = []
     for arc, share in zip(shape.arcs, shares, strict=True):
         ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
-        out.append(_split(arc, ends))
+        out.append(_split(arc, ends, point))
     return out
 
 
@@ -241,29 +258,70 @@ def _grow(shape: Shape, base: list[np.ndarray], total: int) -> list[np.ndarray]:
     return base
 
 
+def _reach(arc, x: float, at_end: bool) -> float:
+    """``|z - z_end|`` at the parameter's distance ``x`` from an end of an arc."""
+    if arc.relative is not None:
+        return float(abs(arc.relative(np.array([x]), at_end)[0]))
+    p = arc.evaluate(np.array([1.0, 1.0 - x] if at_end else [0.0, x]))[0]
+    return float(abs(p[1] - p[0]))
+
+
+def _balance(arcs, c: Corner, x_a: float, x_b: float) -> tuple[float, float]:
+    """The sides of a thin corner's block (parameter lengths ``x_a`` before it, ``x_b``
+    after it) shortened to the same distance from the corner: where one side's block faces
+    the other's plain panel across the gap, the block's weighted density meets the exact
+    near-panel weights, which take it for a polynomial (NACA 0002: 5e-9 with sides of 1.7 to
+    1, 1e-12 with 1.2 to 1)."""
+    d_a, d_b = _reach(arcs[c.before], x_a, True), _reach(arcs[c.after], x_b, False)
+    for _ in range(4):
+        if d_a > 1.05 * d_b:
+            x_a *= (d_b / d_a) ** (1.0 / c.vanishing)
+            d_a = _reach(arcs[c.before], x_a, True)
+        elif d_b > 1.05 * d_a:
+            x_b *= (d_a / d_b) ** (1.0 / c.vanishing)
+            d_b = _reach(arcs[c.after], x_b, False)
+    return x_a, x_b
+
+
 def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
     cs = corners(shape)
-    arcs, a, b, power = [], [], [], []
-    for k in range(len(shape.arcs)):
-        ends = base[k]
+    refined = []
+    for ends in base:
         for _ in range(refine):
             ends = np.union1d(ends, 0.5 * (ends[1:] + ends[:-1]))
+        refined.append(ends)
+    block = {}  # (corner, at_end): the parameter length of the block's side (two panels)
+    for i, c in enumerate(cs):
+        x_a, x_b = 1.0 - refined[c.before][-2], refined[c.after][1]
+        if c.compressed and 0.0 < c.angle < _THIN:  # a wedge (at a cusp it made things worse)
+            x_a, x_b = _balance(shape.arcs, c, x_a, x_b)
+        block[i, True], block[i, False] = x_a, x_b
+    arcs, a, b, power = [], [], [], []
+    for k in range(len(shape.arcs)):
+        ends = refined[k]
         warp = np.ones(ends.size - 1)
-        for c in cs:
+        for i, c in enumerate(cs):
             for at_end in (False, True):
                 if (c.before if at_end else c.after) != k:
                     continue
-                end = 1.0 - ends[-2] if at_end else ends[1]
+                first = 1.0 - ends[-2] if at_end else ends[1]
+                end = block[i, at_end]
                 q = c.vanishing if c.warped else 1.0
                 # compressed: the block's two panels of the same length; else the levels
-                steps = end * 2.0 ** (-np.arange(1, 2 if c.compressed else c.levels + 2) / q)
+                shorter = int(end < first * (1.0 - 1e-9))  # then its end is a new one
+                steps = end * 2.0 ** (-np.arange(1 - shorter, 2 if c.compressed else
+                                                 c.levels + 2) / q)  # fmt: skip
                 if c.compressed and c.vanishing > 1.5:
                     # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
                     # end, so that none is far longer than its distance from the corner
                     # (there the density's polynomial in z, for the near-panel weights,
-                    # would fail: 2e-8 on a NACA edge)
-                    after = 1.0 - ends[-3] if at_end else ends[2]
-                    grow = end * 2.0 ** (np.arange(1, 8) / c.vanishing)
+                    # would fail: 2e-8 on a NACA edge); a shortened block's old end goes,
+                    # or it would leave a sliver of a panel
+                    if shorter:
+                        gone = ends.size - 2 if at_end else 1
+                        ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
+                    after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
+                    grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
                     steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
                 grown = np.union1d(ends, 1.0 - steps if at_end else steps)
                 mid = 0.5 * (grown[1:] + grown[:-1])
@@ -282,6 +340,22 @@ def memory(nodes: int) -> int:
     """Bytes the solver holds for ``nodes`` coarse boundary nodes (the complex Cauchy matrix,
     the system and its factors)."""
     return 40 * nodes * nodes
+
+
+def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
+    """``1 - 2K + 2E`` on ``nodes`` (:class:`Panels`, or any nodes with ``weight``, ``dz``,
+    ``d2z`` and ``arclength``) from their Cauchy matrix (``Im``: ``2 pi K`` off the
+    diagonal), compressed by the RCIP ``blocks``."""
+    a = np.multiply(cauchy.imag, -2.0 / TWO_PI)  # -2 K
+    diagonal = np.einsum("ii->i", a)  # a view
+    diagonal[:] = -2.0 * self_weights(nodes)
+    for blk in blocks:
+        a[np.ix_(blk.nodes, blk.nodes)] = 0.0
+    a += 2.0 * nodes.arclength[None, :]
+    for blk in blocks:
+        a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
+    diagonal += 1.0
+    return a
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
@@ -320,15 +394,7 @@ class BoundarySolver:
     def _operator(self):
         """The system: up to ``_DIRECT`` unknowns LU factors of its transpose (Fortran order
         as LAPACK wants it: no copy), beyond it the matrix itself for GMRES."""
-        p = self.panels
-        a = np.multiply(self.cauchy.imag, -2.0 / TWO_PI)  # -2 K
-        a[np.diag_indices_from(a)] = -2.0 * self_weights(p)
-        for blk in self.blocks:
-            a[np.ix_(blk.nodes, blk.nodes)] = 0.0
-        a += 2.0 * p.arclength[None, :]
-        for blk in self.blocks:
-            a[:, blk.nodes] = a[:, blk.nodes] @ blk.R
-        a[np.diag_indices_from(a)] += 1.0
+        a = system(self.panels, self.cauchy, self.blocks)
         if a.shape[0] > _DIRECT:
             return a
         return lu_factor(a.T, overwrite_a=True, check_finite=False)
@@ -443,6 +509,7 @@ class BoundarySolver:
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
         phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
+        shared: dict[int, tuple[np.ndarray, list]] = {}
         for blk, sec, (_, m_own, _, rest, interp) in zip(
             self.blocks, sections[1:], self._corner_parts, strict=True
         ):
@@ -451,8 +518,15 @@ class BoundarySolver:
             # coarse nodes, interpolated to its graded ones as the compression does
             out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
                 [hat[rest], np.ones(rest.sum())]))  # fmt: skip
-            phi[rows] = _phi(m_own, mu[rows], mu[rows]) + out[:, :-1].real - (
-                out[:, -1].real[:, None] * mu[rows])  # fmt: skip
+            phi[rows] = out[:, :-1].real - out[:, -1].real[:, None] * mu[rows]
+            shared.setdefault(id(m_own), (m_own, []))[1].append(rows)
+        # the graded panels on themselves: the corners of one straight-sided geometry share
+        # their matrix (fine_cauchy), so one product (one pass over it) serves them all
+        for m_own, group in shared.values():
+            both = np.hstack([mu[rows] for rows in group])
+            parts = np.split(_phi(m_own, both, both), len(group), axis=1)
+            for rows, part in zip(group, parts, strict=True):
+                phi[rows] += part
         phi += f.weight[:, None] * f.derivative(mu)
         phi *= -1.0 / TWO_PI
         constant = -(p.arclength @ hat)

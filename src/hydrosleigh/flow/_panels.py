@@ -23,6 +23,7 @@ __all__ = ["Panels", "cauchy_matrix", "gauss"]
 
 TWO_PI = 2.0 * math.pi
 NEAR = 1.6  # a target within NEAR half-chords of a panel's midpoint is integrated exactly
+_ROUND = 1e-14  # rounding of absolute coordinates (scaled frame: of order 1), and more
 
 
 @cache
@@ -232,8 +233,7 @@ class Panels:
     def derivative(self, values: np.ndarray) -> np.ndarray:
         """``d/du`` of nodal values (first axis) panel by panel."""
         shaped = values.reshape(self.count, self.order, -1)
-        out = np.einsum("jk,pkc->pjc", self.differentiation, shaped)
-        return out.reshape(values.shape)
+        return (self.differentiation @ shaped).reshape(values.shape)  # matmul: 10x einsum
 
     def _lens(self, panel: np.ndarray, tau0: np.ndarray) -> np.ndarray:
         """``+1``/``-1`` where ``tau0`` lies between the panel's curve and its chord (the curve
@@ -280,12 +280,14 @@ class Panels:
 
     def near_pairs(self, targets: np.ndarray, own: np.ndarray | None = None):
         """``(target, panel)`` pairs with the target within ``NEAR`` half chords of the panel's
-        midpoint (a target's own panel, ``own``, left out)."""
-        m, h, _ = self.local
-        m = m + self.anchor
+        midpoint (a target's own panel, ``own``, left out; with ``own`` the targets are the
+        nodes)."""
+        offset, h, _ = self.local
+        m = offset + self.anchor
         radius = NEAR * np.abs(h)
-        # a coarse screen by boxes, then the exact test
-        lo_x, hi_x = m.real - radius, m.real + radius
+        # a coarse screen by boxes in absolute coordinates (widened by their rounding: panels
+        # next to a corner can be shorter than it), then the exact test on the offsets
+        lo_x, hi_x = m.real - radius - _ROUND, m.real + radius + _ROUND
         order = np.argsort(lo_x)
         lo_sorted = lo_x[order]
         reach = np.maximum.accumulate(hi_x[order])
@@ -298,7 +300,12 @@ class Panels:
             rows = np.repeat(np.arange(targets.size), count)
             start = np.repeat(first - np.cumsum(count) + count, count)
             cols = order[np.arange(count.sum()) + start]
-            keep = np.abs(targets[rows] - m[cols]) < radius[cols]
+            if own is None:
+                d = (targets[rows] - self.anchor[cols]) - offset[cols]
+            else:
+                d = self.node_anchor[rows] - self.anchor[cols]
+                d += self.offset[rows] - offset[cols]
+            keep = np.abs(d) < radius[cols]
             rows, cols = rows[keep], cols[keep]
         else:
             rows = cols = np.zeros(0, int)
