@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, State, simulate
 from hydrosleigh.dynamics import PointVortices
-from hydrosleigh.dynamics._vortex_kernels import rhs
+from hydrosleigh.dynamics._vortex_kernels import invariants, rhs
 from hydrosleigh.flow.conformal import ConformalMap
 from hydrosleigh.model import Body
 from hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil
@@ -246,3 +246,83 @@ def test_shapes_and_systems_are_checked():
                      vortices=v)  # fmt: skip
     with pytest.raises(TypeError, match="vortices must be PointVortices"):
         simulate(s, (0.0, 1.0, 0.0, 0.0, 0.0), (0.0, 1.0), system="constrained", vortices=[1])
+
+
+def test_the_strengths_scale_out():
+    """Every circulation times ``s`` (the vortices' and ``kappa``) and the velocities times
+    ``s``: the same motion ``s`` times faster (the field is homogeneous), the energy times
+    ``s^2``; so a map over energies and strengths is one over ``E / Gamma^2``."""
+    fields, energies = [], []
+    for scale in (1.0, 2.5):
+        s = Sleigh.from_body(ELLIPSE, kappa=0.7 * scale)
+        v = PointVortices.around(ELLIPSE, [[3.0, 1.0], [-2.0, 2.5]], [1.3 * scale, -0.8 * scale])
+        y = state_of(s, v, scale * np.array([0.3, 0.8, 0.1]), pose=(0.2, 0.5, -0.3))
+        args = v.arguments(s, True)
+        fields.append(rhs(0.0, y, *args))
+        energies.append(invariants(y[:, None], *args)[0, 0])
+    a, b = fields
+    np.testing.assert_allclose(b[:3], 2.5**2 * a[:3], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(b[3:], 2.5 * a[3:], rtol=1e-13, atol=1e-15)
+    assert abs(energies[1] - 2.5**2 * energies[0]) < 1e-13 * abs(energies[1])
+
+
+def _lorenz(t, u):
+    return np.array([10.0 * (u[1] - u[0]), u[0] * (28.0 - u[2]) - u[1],
+                     u[0] * u[1] - 8.0 / 3.0 * u[2]])  # fmt: skip
+
+
+def test_the_lyapunov_estimate_on_known_cases():
+    """Benettin's estimate: the Lorenz attractor's largest exponent 0.9056 (within the
+    finite-time spread at T = 100), the same from both separations; a pendulum's (regular,
+    exponent 0) falls below log(T) / T."""
+    from hydrosleigh.dynamics.lyapunov import largest_lyapunov
+
+    times, est = largest_lyapunov(_lorenz, [1.0, 1.0, 20.0], (), 100.0, step=1.0,
+                                  rtol=1e-10, atol=1e-10)  # fmt: skip
+    assert np.all(np.abs(est[:, -1] - 0.9056) < 0.1) and np.ptp(est[:, -1]) < 1e-3
+    pendulum = lambda t, u: np.array([u[1], -math.sin(u[0])])  # noqa: E731
+    times, est = largest_lyapunov(pendulum, [1.0, 0.0], (), 500.0)
+    assert times[-1] == 500.0 and np.all(est[:, -1] < math.log(500.0) / 500.0)
+    assert np.all(est[:, -1] < est[:, 9] / 2.5)  # T = 100 to 500: falling like log(T) / T
+    with pytest.raises(ValueError, match="t_final must be at least step"):
+        largest_lyapunov(pendulum, [1.0, 0.0], (), 5.0)
+
+
+def test_the_fin_off_the_centre_makes_circle_and_vortex_chaotic():
+    """docs/vortex_sections.py: the unit circle with one vortex (6 at 1.9 from the centre,
+    E = -0.6). The fin at (0.5, 0): the exponent's estimate stays near 0.05 from T = 250 to
+    500 and the gap grows by e^12 over [250, 500]; the fin at the centre (integrable): the
+    estimate falls like log(T) / T and the gap grows by about 2 there (a power of t)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "docs" / "vortex_sections.py"
+    spec = importlib.util.spec_from_file_location("vortex_sections", path)
+    sections = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sections)
+    growth = {}
+    for d in (0.5, 0.0):
+        times, est = sections.lyapunov(1.9 - d, -0.6, 500.0, (d, 0.0))
+        assert times[24] == 250.0  # both separations agree:
+        assert np.ptp(est[:, -1]) < 0.01 * est[:, -1].max()
+        growth[d] = est[0, -1] * 500.0 - est[0, 24] * 250.0  # log of the gap's growth
+        if d:
+            assert est[0, -1] > 0.03 and abs(est[0, -1] / est[0, 24] - 1.0) < 0.25
+        else:
+            assert est[0, -1] < 0.4 * est[0, 9]  # T = 100 to 500
+    assert growth[0.5] > 8.0 and growth[0.0] < 3.0
+
+
+@given(name=st.sampled_from(["y0", "t_final", "step", "separations"]),
+       value=st.one_of(st.floats(max_value=0.0), st.sampled_from([math.inf, math.nan]),
+                       st.text(max_size=3), st.just([])))  # fmt: skip
+def test_hostile_lyapunov_input_is_refused_by_name(name, value):
+    """Non-finite, non-positive, empty or non-numeric: an error naming the parameter."""
+    from hydrosleigh.dynamics.lyapunov import largest_lyapunov
+
+    if name == "y0" and isinstance(value, float) and math.isfinite(value):
+        value = [value, math.nan]  # a finite start is valid, whatever its sign
+    kwargs = {"y0": [1.0, 0.0], "t_final": 20.0, "step": 10.0, "separations": (1e-8,)}
+    kwargs[name] = value
+    with pytest.raises((ValueError, TypeError), match=name):
+        largest_lyapunov(lambda t, u: -u, kwargs.pop("y0"), (), kwargs.pop("t_final"), **kwargs)
