@@ -92,17 +92,23 @@ def gaits_case(n: int) -> None:
     dv = np.max(np.abs(sweep["mean_v1"] - base[..., 0])) / np.max(np.abs(base[..., 0]))
     dp = np.max(np.abs(sweep["mean_power"] - base[..., 1]) / np.abs(base[..., 1]))
     bound = np.max(sweep["multiplier"]) ** PERIODS
-    print(f"gait sweep {n} x {n}: shooting (rtol 1e-12) {ours * 1e3:.0f} ms a gait; plain "
-          f"solve_ivp ({PERIODS} periods + 1) at rtol 1e-10 {theirs[1e-10] * 1e3:.0f} ms "
-          f"(ratio {theirs[1e-10] / ours:.2f}), at rtol 1e-12 {theirs[1e-12] * 1e3:.0f} ms "
-          f"(ratio {theirs[1e-12] / ours:.2f})")
-    print(f"  largest difference: mean v1 {dv:.2g} of its largest, mean power {dp:.2g} "
-          f"relative; plain's "
-          f"convergence bound max|lambda|^{PERIODS} = {bound:.2g}")
+    print(
+        f"gait sweep {n} x {n}: shooting (rtol 1e-12) {ours * 1e3:.0f} ms a gait; plain "
+        f"solve_ivp ({PERIODS} periods + 1) at rtol 1e-10 {theirs[1e-10] * 1e3:.0f} ms "
+        f"(ratio {theirs[1e-10] / ours:.2f}), at rtol 1e-12 {theirs[1e-12] * 1e3:.0f} ms "
+        f"(ratio {theirs[1e-12] / ours:.2f})"
+    )
+    print(
+        f"  largest difference: mean v1 {dv:.2g} of its largest, mean power {dp:.2g} "
+        f"relative; plain's "
+        f"convergence bound max|lambda|^{PERIODS} = {bound:.2g}"
+    )
     print(f"  a 100 x 100 sweep at this rate: {ours * 1e4:.0f} s on one core")
     best = np.unravel_index(np.argmin(sweep["cost_of_transport"]), sweep["mean_speed"].shape)
-    print(f"  least cost of transport {sweep['cost_of_transport'][best]:.4g} at amplitude "
-          f"{amps[best[1]]:.3g}, frequency {freqs[best[0]]:.3g}")
+    print(
+        f"  least cost of transport {sweep['cost_of_transport'][best]:.4g} at amplitude "
+        f"{amps[best[1]]:.3g}, frequency {freqs[best[0]]:.3g}"
+    )
 
 
 def sweep_case(n: int, threads: int, subset: int = 50) -> None:

@@ -104,12 +104,19 @@ BAD = [
     (CONFIG + "\n[actuation]\nrotor_inertia = 0.2\nmass = 0.3\nmass_stroke = [0.1, 0.0]\n",
      "[actuation] mass does not go with [[vortex]]"),
 ]  # fmt: skip
-SWIM = ('actuation = {rotor_inertia = 0.2, law = "sine", amplitude = 1.0, frequency = 0.5, '
-        "thrust = 0.05}\ndrag = {c_omega = 0.3, c_v = 0.8, c_rotor = 0.05}\n" + CONFIG)
+SWIM = (
+    'actuation = {rotor_inertia = 0.2, law = "sine", amplitude = 1.0, frequency = 0.5, '
+    "thrust = 0.05}\ndrag = {c_omega = 0.3, c_v = 0.8, c_rotor = 0.05}\n" + CONFIG
+)
 
 
-@pytest.mark.parametrize("text, system", [(SWIM, "constrained"),
-    (SWIM.replace("angle = 0.2\n", "angle = 0.2\nconstraint = false\n"), "chaplygin-lamb")])
+@pytest.mark.parametrize(
+    "text, system",
+    [
+        (SWIM, "constrained"),
+        (SWIM.replace("angle = 0.2\n", "angle = 0.2\nconstraint = false\n"), "chaplygin-lamb"),
+    ],
+)
 def test_simulate_swims_among_the_vortices(tmp_path, text, system):
     """[actuation] and [drag] with [[vortex]] entries: vortices.csv, the rotor's columns and
     the energy balance; the energy changes, so the vortices table has no drift."""
@@ -125,6 +132,7 @@ def test_simulate_swims_among_the_vortices(tmp_path, text, system):
     assert summary["energy_balance"]["dissipated_energy"] > 0.1
     assert sorted(summary["vortices"]) == ["count", "energy_initial"]
     assert summary["parameters"]["actuation"]["amplitude"] == 1.0
+
 
 SHEDDING = """\
 [body]

@@ -144,8 +144,9 @@ def swim(
     out: Annotated[Path, out_option("Output folder to create.")],
     config: Annotated[
         Path | None,
-        typer.Argument(metavar="CONFIG", help="TOML with \\[actuation], \\[drag].",
-                       show_default=False),
+        typer.Argument(
+            metavar="CONFIG", help="TOML with \\[actuation], \\[drag].", show_default=False
+        ),
     ] = None,
     example: Annotated[
         bool, typer.Option("--example", help="Use the built-in swim configuration instead.")

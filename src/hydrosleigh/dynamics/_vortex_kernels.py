@@ -115,13 +115,15 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     for k in range(n):
         s = _pair_sum(soa[0, k], soa[1, k], soa)
         work[16, k], work[17, k] = s.real, s.imag
-    return _assemble(y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin,
-                     torque, force, dy)
+    return _assemble(
+        y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque, force, dy
+    )
 
 
 @_fast
-def _assemble(y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque,
-              force, dy):
+def _assemble(
+    y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque, force, dy
+):
     """The vortices' velocities and the body's equations from the terms in ``work``."""
     n = gam.size
     c, a0 = b[0], b[1]
