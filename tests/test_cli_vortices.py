@@ -300,9 +300,68 @@ def test_hostile_intervals_are_refused_by_name(value):
         load_config_document(doc)
 
 
-def test_animate_refuses_shedding(tmp_path):
+def test_animate_draws_each_shed_vortex_from_its_release(tmp_path, monkeypatch):
+    """Five frames over [0, 0.6] with releases at 0.2 and 0.4: each frame draws the vortices
+    that exist by then (1, 1, 2, 3, 3), each where vortices.csv has it."""
+    from PIL import Image
+
+    from hydrosleigh.plotting import animation
+
+    made = []
+    draw = animation.trajectory_animation
+    monkeypatch.setattr(animation, "trajectory_animation",
+                        lambda *a, **k: made.append(draw(*a, **k)) or made[-1])  # fmt: skip
+    result, out = simulate(tmp_path, SHEDDING)
+    assert result.exit_code == 0, result.output
+    rows = np.loadtxt(out / "vortices.csv", delimiter=",", skiprows=1)
+    path = tmp_path / "run.toml"
+    result = runner.invoke(app, ["animate", str(path), "--out", str(tmp_path / "a.gif"),
+                                 "--frames", "5"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    with Image.open(tmp_path / "a.gif") as gif:
+        assert gif.n_frames == 5
+    (anim,) = made
+    points = [a for a in anim._fig.axes[0].lines if a.get_gid() == "vortex"]
+    assert len(points) == 3
+    counts = []
+    for k, t in enumerate(np.linspace(0.0, 0.6, 5)):
+        anim._func(k)
+        drawn = [p for p in points if np.all(np.isfinite(p.get_xdata()))]
+        counts.append(len(drawn))
+        now = rows[np.abs(rows[:, 0] - t) < 1e-9]  # 0, 0.15, 0.3, ... are samples
+        assert len(drawn) == len(now)
+        for point, (_, _, x, y) in zip(drawn, now, strict=True):
+            np.testing.assert_allclose([point.get_xdata()[0], point.get_ydata()[0]], [x, y],
+                                       rtol=0, atol=1e-9)  # fmt: skip
+    assert counts == [1, 1, 2, 3, 3]
+
+
+def test_streamlines_with_shedding_count_the_vortices_released_by_then(tmp_path, monkeypatch):
+    """--streamlines 3 on [0, 0.6] (releases at 0.2, 0.4): at t = 0, 0.3, 0.6 the flow has
+    the vortices of vortices.csv at that time (1, 2, 3), the body's circulation with them
+    is the run's total, and the boundary is a streamline."""
+    from hydrosleigh.plotting import trajectory as figures
+
+    seen = []
+    flow_at = figures._flow_at
+    monkeypatch.setattr(figures, "_flow_at", lambda tr, v, born, k: seen.append(
+        (float(tr.t[k]), *flow_at(tr, v, born, k))) or seen[-1][1:])  # fmt: skip
     path = tmp_path / "s.toml"
     path.write_text(SHEDDING)
-    result = runner.invoke(app, ["animate", str(path), "--out", str(tmp_path / "a.gif")])
-    assert result.exit_code == 2 and result.stderr.startswith("error: animate does not run")
-    assert len(result.stderr.splitlines()) == 1 and not (tmp_path / "a.gif").exists()
+    result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "s"),
+                                 "--streamlines", "3"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    rows = np.loadtxt(tmp_path / "s" / "vortices.csv", delimiter=",", skiprows=1)
+    total = json.loads((tmp_path / "s" / "summary.json").read_text())["vortices"][
+        "circulation_total"]  # fmt: skip
+    assert [t for t, *_ in seen] == pytest.approx([0.0, 0.3, 0.6], abs=1e-12)
+    circle = np.exp(1j * np.linspace(0.0, 2.0 * np.pi, 400))
+    for (t, present, xi, kappa, zeta), count in zip(seen, [1, 2, 3], strict=True):
+        now = rows[np.abs(rows[:, 0] - t) < 1e-9]
+        assert present.count == len(now) == count
+        np.testing.assert_allclose(present.positions, now[:, 2:], rtol=0, atol=1e-12)
+        assert abs(kappa + present.strengths.sum() - total) < 1e-12
+        on = present.stream_function(circle, xi, kappa, zeta)
+        off = present.stream_function(1.5 * circle, xi, kappa, zeta)
+        assert np.ptp(on) < 1e-12 and np.ptp(off) > 0.1
+    assert seen[-1][3] != seen[0][3]  # the body's circulation changed with the releases

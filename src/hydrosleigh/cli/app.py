@@ -106,7 +106,7 @@ def simulate(
             min=0,
             max=10,
             help="Draw the flow's streamlines around the body at this many instants in "
-            "trajectory.png (needs \\[\\[vortex]] entries).",
+            "trajectory.png (needs \\[\\[vortex]] entries or \\[shedding]).",
         ),
     ] = 0,
     max_steps: Annotated[
@@ -129,9 +129,9 @@ def simulate(
     with reported(), signals_as_exceptions(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         cfg = _config(config, example)
-        if streamlines and (cfg.vortices is None or cfg.shedding is not None):
-            raise ValueError("--streamlines needs [[vortex]] entries (and no [shedding]) in "
-                             "the configuration")  # fmt: skip
+        if streamlines and cfg.vortices is None and cfg.shedding is None:
+            raise ValueError("--streamlines needs [[vortex]] entries or [shedding] in the "
+                             "configuration")  # fmt: skip
         run = None
         with output_folder(out, overwrite=overwrite, replaceable=OUTPUT_FILES) as folder:
             if cfg.shedding is not None:  # segments of their own: no progress bar

@@ -103,8 +103,9 @@ def animate(
         int, typer.Option(min=2, help="Work budget: the most frames an animation may have.")
     ] = MAX_FRAMES,
 ) -> None:
-    """The body moving on the plane with its path (and the \\[\\[vortex]] entries' vortices with
-    theirs), as a GIF (Pillow) or an MP4 (ffmpeg)."""
+    """The body moving on the plane with its path (and the \\[\\[vortex]] entries' vortices, or
+    with \\[shedding] each shed vortex from its release, with theirs), as a GIF (Pillow) or an
+    MP4 (ffmpeg)."""
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
     from hydrosleigh.integrate import WorkBudgetError
@@ -126,14 +127,14 @@ def animate(
         if suffix == ".mp4" and not FFMpegWriter.isAvailable():
             raise ValueError("an .mp4 needs ffmpeg, which is not installed: write a .gif")
         cfg = load_config(config)
-        if cfg.shedding is not None:
-            raise ValueError("animate does not run [shedding] configurations: use simulate")
         anim = None
         try:
             with output_file(out, overwrite=overwrite) as tmp:
-                trajectory = cfg.simulate()
+                run = None if cfg.shedding is None else cfg.shed()
+                trajectory = cfg.simulate() if run is None else run.trajectory()
+                drawn = cfg.vortices if run is None else run.vortices  # shed: from their release
                 outline = None if cfg.body is None else cfg.body.outline()
-                anim = trajectory_animation(trajectory, outline, frames, cfg.vortices)
+                anim = trajectory_animation(trajectory, outline, frames, drawn)
                 writer = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
                 with progress_bar(progress, "frames") as bar:
                     anim.save(tmp, writer=writer, progress_callback=None if bar is None else (

@@ -44,7 +44,8 @@ class Shedding:
         before a release; the next segment starts at that time with the state just after).
         ``vortex_x``, ``vortex_y`` have a row per vortex of the end, ``NaN`` before its
         release; ``extra["circulation"]`` is ``kappa + sum Gamma``; ``events["release"]``
-        the release times; ``sleigh`` the first segment's; the solver counts are summed."""
+        the release times; ``sleigh`` the first segment's; the solver counts are summed; the
+        dense output is each segment's on its interval (at a release, the state after it)."""
         from hydrosleigh.integrate import Trajectory
 
         segs = self.segments
@@ -72,10 +73,21 @@ class Shedding:
         stats["notes"] = tuple(sorted({note for s in segs for note in s.stats["notes"]}))
         events = {k: np.concatenate([s.events[k] for s in segs]) for k in segs[0].events}
         events["release"] = np.array([s.t[-1] for s in segs[:-1]])
+        starts = np.array([s.t[0] for s in segs[1:]])
+
+        def dense(t):
+            times = np.atleast_1d(t)
+            which = np.searchsorted(starts, times, side="right")
+            rows = np.empty((5, times.size))
+            for j in np.unique(which):
+                rows[:, which == j] = segs[j].dense(times[which == j])
+            return rows if np.ndim(t) else rows[:, 0]
+
         fields = ("t", "omega", "v1", "theta", "x", "y", "v2", "fin_force")
         return Trajectory(**{f: joined(lambda s, f=f: getattr(s, f)) for f in fields},
                           sleigh=segs[0].sleigh, system=segs[0].system, method=segs[0].method,
-                          stats=stats, events=events, extra=extra)  # fmt: skip
+                          stats=stats, events=events, extra=extra,
+                          dense=None if segs[0].dense is None else dense)  # fmt: skip
 
 
 def edge_preimage(vortices: PointVortices, samples: int = 1 << 14) -> complex:

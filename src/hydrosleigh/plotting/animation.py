@@ -40,7 +40,8 @@ def trajectory_animation(
         The run's :class:`~hydrosleigh.dynamics.PointVortices`: each frame then draws each
         vortex (``gid="vortex"``) and its path so far (``gid="vortex-path"``) in the style of
         :func:`~hydrosleigh.plotting.plot_vortices` (:func:`~hydrosleigh.plotting.vortex_style`),
-        linear between the trajectory's samples.
+        linear between the trajectory's samples; a shed vortex (``NaN`` before its release,
+        :meth:`~hydrosleigh.dynamics.shedding.Shedding.trajectory`) from its release on.
 
     Returns
     -------
@@ -57,9 +58,10 @@ def trajectory_animation(
     body = np.zeros(1, dtype=complex) if outline is None else np.asarray(outline, dtype=complex)
     size = float(np.abs(body).max()) or 0.05 * max(float(np.ptp(x)), float(np.ptp(y)), 1.0)
     vx, vy = _vortex_paths(trajectory, vortices, dense)
+    at_x, at_y = _vortex_paths(trajectory, vortices, t)  # NaN before a release
     fig = Figure(figsize=(6.0, 6.0), layout="constrained")
     ax = fig.subplots()
-    ex, ey = np.concatenate([x, vx.ravel()]), np.concatenate([y, vy.ravel()])
+    ex, ey = (np.concatenate([a, b[~np.isnan(b)]]) for a, b in ((x, vx), (y, vy)))
     half = 0.5 * max(float(np.ptp(ex)), float(np.ptp(ey))) + 1.2 * size
     mid = (0.5 * (ex.max() + ex.min()), 0.5 * (ey.max() + ey.min()))
     ax.set_xlim(mid[0] - half, mid[0] + half)
@@ -97,10 +99,9 @@ def trajectory_animation(
         tip = x_k + 1j * y_k + 0.5 * size * turn
         fin.set_data([x_k, tip.real], [y_k, tip.imag])
         clock.set_text(f"t = {t[k]:.2f}")
-        last = np.count_nonzero(upto) - 1
         for j, (trail, point) in enumerate(zip(trails, points, strict=True)):
             trail.set_data(vx[j, upto], vy[j, upto])
-            point.set_data(vx[j, last : last + 1], vy[j, last : last + 1])
+            point.set_data(at_x[j, k : k + 1], at_y[j, k : k + 1])
         return path, hull, fin, clock, *trails, *points
 
     return FuncAnimation(fig, draw, frames=frames, blit=False)

@@ -182,29 +182,45 @@ def plot_streamlines(trajectory: Trajectory, vortices: PointVortices, times,
                      ax: Axes | None = None, levels: int = 16) -> Axes:  # fmt: skip
     """Streamlines of the flow seen from the body (:meth:`PointVortices.stream_function`)
     around it at the samples of ``trajectory`` nearest to ``times``, in the space frame, out
-    to three times the body's size; each contour set has ``gid="streamlines"``."""
-    import dataclasses
-
-    check_drawable(trajectory, vortices)
+    to three times the body's size; each contour set has ``gid="streamlines"``. A shed
+    vortex (``NaN`` before its release) counts from its release on, and the body's
+    circulation then is the first sample's less the strengths shed by then."""
+    born = check_drawable(trajectory, vortices)
     ax = axes_or_current(ax)
-    kappa = float(trajectory.sleigh.kappa or 0.0)
     radius, angle = np.meshgrid(1.0 + np.geomspace(1e-3, 2.0, 60), np.linspace(0, 2 * np.pi, 181))
     zeta = radius * np.exp(1j * angle)
     size = abs(vortices.boundary.coefficients[0])
     for t in np.atleast_1d(check.times("times", times)):
         k = int(np.argmin(np.abs(trajectory.t - t)))
         pose = (trajectory.theta[k], trajectory.x[k], trajectory.y[k])
-        now = np.column_stack([trajectory.extra["vortex_x"][:, k],
-                               trajectory.extra["vortex_y"][:, k]])  # fmt: skip
-        at = dataclasses.replace(vortices, positions=now)
-        xi = (trajectory.omega[k], trajectory.v1[k], trajectory.v2[k])
-        psi = at.stream_function(zeta, xi, kappa, at.circle_plane(pose))
+        at, xi, kappa, vortex_zeta = _flow_at(trajectory, vortices, born, k)
+        psi = at.stream_function(zeta, xi, kappa, vortex_zeta)
         z = complex(pose[1], pose[2]) + np.exp(1j * pose[0]) * at.boundary(zeta)
         near = np.abs(at.boundary(zeta) - at.boundary.coefficients[1]) < 3.0 * size
         psi = np.where(near, psi, np.nan)
         ax.contour(z.real, z.imag, psi, levels=levels, colors="0.5", linewidths=0.4,
                    alpha=0.7).set_gid("streamlines")  # fmt: skip
     return ax
+
+
+def _flow_at(trajectory: Trajectory, vortices: PointVortices, born: np.ndarray,
+             k: int) -> tuple[PointVortices, tuple, float, np.ndarray]:  # fmt: skip
+    """``(present, xi, kappa, vortex_zeta)`` at sample ``k``: the vortices born by then
+    (``born``, :func:`check_drawable`) at their positions, the body's velocity and
+    circulation (a vortex born after the first sample was shed: its strength left the
+    body's), the vortices' ``zeta``: ``present.stream_function(zeta, xi, kappa,
+    vortex_zeta)`` is the flow's stream function then."""
+    import dataclasses
+
+    gam = np.asarray(vortices.strengths, dtype=float)
+    alive = born <= k
+    kappa = float(trajectory.sleigh.kappa or 0.0) - float(gam[alive & (born > 0)].sum())
+    now = np.column_stack([trajectory.extra["vortex_x"][alive, k],
+                           trajectory.extra["vortex_y"][alive, k]])  # fmt: skip
+    present = dataclasses.replace(vortices, positions=now, strengths=gam[alive])
+    pose = (trajectory.theta[k], trajectory.x[k], trajectory.y[k])
+    xi = (trajectory.omega[k], trajectory.v1[k], trajectory.v2[k])
+    return present, xi, kappa, present.circle_plane(pose)
 
 
 def trajectory_figure(trajectory: Trajectory, body: Body | None = None,
