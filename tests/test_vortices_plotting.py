@@ -90,3 +90,31 @@ def test_the_figure_draws_streamlines_at_the_chosen_times(run):
     assert len(sets) == 3 and all(len(c.get_paths()) > 0 for c in sets)
     assert not [c for c in trajectory_figure(tr, BODY, v).axes[0].collections
                 if c.get_gid() == "streamlines"]  # fmt: skip
+
+
+def test_a_shedding_run_animates_from_the_segments_dense_output(tmp_path):
+    """The merged run's dense output is each segment's (at a release, the state after it)
+    and the animation draws a shed vortex from its release on."""
+    import math
+
+    from hydrosleigh import State
+    from hydrosleigh.dynamics.shedding import shed
+    from hydrosleigh.plotting.animation import trajectory_animation
+
+    foil = Body.from_mass(JoukowskiFoil(complex(-0.1, 0.05)), density=1.0, angle=math.pi)
+    start = PointVortices.around(foil, [[-3.0, 1.5]], [0.4])
+    run = shed(Sleigh.from_body(foil, kappa=0.3), State(0.2, 1.0), (0.0, 0.5), start, 0.2,
+               system="constrained", samples=5)  # fmt: skip
+    tr = run.trajectory()
+    rows = np.array([tr.omega, tr.v1, tr.theta, tr.x, tr.y])
+    np.testing.assert_allclose(tr.evaluate(tr.t), rows, rtol=0, atol=1e-12)
+    after = run.segments[1].evaluate([0.2])[:, 0]  # the first release: the state after it
+    np.testing.assert_allclose(tr.evaluate(0.2), after, rtol=0, atol=1e-14)
+    assert np.abs(after - run.segments[0].evaluate([0.2])[:, 0]).max() > 1e-6
+    anim = trajectory_animation(tr, foil.outline(), frames=6, vortices=run.vortices)
+    points = [a for a in anim._fig.axes[0].lines if a.get_gid() == "vortex"]
+    counts = []
+    for k in range(6):  # t = 0, 0.1, ..., 0.5; releases at 0.2, 0.4
+        anim._func(k)
+        counts.append(sum(bool(np.all(np.isfinite(p.get_xdata()))) for p in points))
+    assert counts == [1, 1, 2, 2, 3, 3]
