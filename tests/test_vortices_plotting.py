@@ -97,6 +97,8 @@ def test_a_shedding_run_animates_from_the_segments_dense_output(tmp_path):
     and the animation draws a shed vortex from its release on."""
     import math
 
+    from matplotlib.animation import PillowWriter
+
     from hydrosleigh import State
     from hydrosleigh.dynamics.shedding import shed
     from hydrosleigh.plotting.animation import trajectory_animation
@@ -118,3 +120,4 @@ def test_a_shedding_run_animates_from_the_segments_dense_output(tmp_path):
         anim._func(k)
         counts.append(sum(bool(np.all(np.isfinite(p.get_xdata()))) for p in points))
     assert counts == [1, 1, 2, 2, 3, 3]
+    anim.save(tmp_path / "s.gif", writer=PillowWriter(fps=4))
