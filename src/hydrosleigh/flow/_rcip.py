@@ -211,13 +211,29 @@ _FINE_SIZE = 16
 
 
 def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
-    """The Cauchy matrix of a corner's graded panels on themselves (scale- and
-    rotation-free, so shared by the corners of one straight-sided geometry)."""
+    """The Cauchy matrix of a corner's graded panels on themselves: scale- and rotation-free
+    on straight sides, so shared by the corners of one straight-sided geometry; on curved
+    ones that of the first mesh holds those of the refined meshes (the same panels without
+    the outermost level on each side, see :func:`compress`), which slice it."""
     if blk.key is not None and blk.key in _FINE:
         return _FINE[blk.key]
+    n, o = own.count // 2, own.order
+    ladder = None
+    if blk.key is None:  # the corner by its innermost panels, the same on every mesh
+        ladder = (id(own.shape), own.centre, own.scale, o, int(own.arc[0]), int(own.arc[-1]),
+                  float(f"{1.0 - own.a[n - 1]:.12e}"), float(f"{own.b[n]:.12e}"))  # fmt: skip
+        if ladder in _FINE and _FINE[ladder][0] is own.shape:
+            _, a, b, m = _FINE[ladder]
+            k = (a.size - own.count) // 2
+            if (k >= 0 and 2 * k + own.count == a.size
+                    and np.allclose(a[k : a.size - k], own.a, rtol=0.0, atol=1e-13)
+                    and np.allclose(b[k : b.size - k], own.b, rtol=0.0, atol=1e-13)):  # fmt: skip
+                return m[k * o : (a.size - k) * o, k * o : (a.size - k) * o]
     m = cauchy_matrix(own, own.z, own=own.panel)
-    if blk.key is not None:
+    if ladder is not None:
+        _FINE[ladder] = (own.shape, own.a, own.b, m)
+    elif blk.key is not None:
         _FINE[blk.key] = m
-        while len(_FINE) > _FINE_SIZE:
-            _FINE.pop(next(iter(_FINE)))
+    while len(_FINE) > _FINE_SIZE:
+        _FINE.pop(next(iter(_FINE)))
     return m
