@@ -24,7 +24,7 @@ from functools import cache
 import numpy as np
 from numpy.polynomial import legendre
 
-from hydrosleigh.flow._panels import Panels, cauchy_matrix, gauss
+from hydrosleigh.flow._panels import NEAR, Panels, cauchy_matrix, gauss
 
 __all__ = ["Block", "compress", "double_layer", "fine_cauchy"]
 
@@ -62,25 +62,23 @@ class Block:
 
     nodes: np.ndarray
     R: np.ndarray
-    steps: list
+    steps: list  # per level: its solution on the outer panels, the map to the next inner rho~
     fine: tuple[np.ndarray, np.ndarray, np.ndarray]  # arc, a, b of the graded panels
     key: tuple | None = None  # the same for corners of one straight-sided geometry
 
     def reconstruct(self, tilde: np.ndarray) -> np.ndarray:
         """The density on the graded panels (boundary order) from ``rho~`` on ``nodes``."""
-        n = len(self.steps)
         o = tilde.shape[0] // 4
         outer_a, outer_b = [], []
         x = tilde
-        for i in range(n - 1, -1, -1):
-            solve, back = self.steps[i]
+        for solve, chain in self.steps[::-1]:
             y = solve @ x
-            if back is None:
+            if chain is None:
                 inner = y
                 break
             outer_a.append(y[:o])
-            outer_b.append(y[5 * o :])
-            x = back @ y[o : 5 * o]
+            outer_b.append(y[o:])
+            x = chain @ x
         return np.concatenate([*outer_a, inner, *outer_b[::-1]])
 
 
@@ -97,14 +95,17 @@ def _level_kernels(local: Panels, levels: int) -> np.ndarray:
     d[:, idx, idx] = 1.0
     m = wz[:, None, :] / d
     m[:, idx, idx] = 0.0
-    rows, cols = local.near_pairs(local.z, own=local.panel)
-    same = rows // size == cols // 6
-    rows, cols = rows[same], cols[same]
-    if rows.size:
-        w = local.near_weights(cols, local.offset[rows], False, local.node_anchor[rows])
-        lev = rows // size
-        m[lev[:, None], (rows % size)[:, None],
-          ((cols % 6) * order)[:, None] + np.arange(order)[None, :]] = w  # fmt: skip
+    # near pairs within each level (Panels.near_pairs' test, on the level's six panels only)
+    mid, half, _ = local.local
+    close = np.abs((anchor[:, :, None] - local.anchor.reshape(levels, 1, 6))
+                   + (offset[:, :, None] - mid.reshape(levels, 1, 6)))  # fmt: skip
+    close = close < NEAR * np.abs(half).reshape(levels, 1, 6)
+    close[:, idx, idx // order] = False  # a node's own panel
+    lev, node, col = np.nonzero(close)
+    if lev.size:
+        rows = lev * size + node
+        w = local.near_weights(lev * 6 + col, local.offset[rows], False, local.node_anchor[rows])
+        m[lev[:, None], node[:, None], (col * order)[:, None] + np.arange(order)[None, :]] = w
     k = m.imag / TWO_PI
     k[:, idx, idx] = (local.weight * (local.d2z / (2.0 * local.dz)).imag).reshape(
         levels, size
@@ -180,19 +181,28 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
             return Block(nodes, r, steps, fine, key)
     kernels = _level_kernels(local, levels)
     prolong, restrict = _operators(order)
-    inner = slice(order, 5 * order)
+    o = order
+    inner, outer = np.arange(o, 5 * o), np.r_[0:o, 5 * o : 6 * o]
     steps = []
     r = None
     for i in range(levels):
         m = kernels[i]
         m[np.diag_indices_from(m)] += 1.0
-        back = None
-        if r is not None:
-            back = np.linalg.inv(r)
-            m[inner, inner] = back
-        solve = np.linalg.solve(m, prolong)
+        if r is None:
+            solve = np.linalg.solve(m, prolong)
+            steps.append((solve, None))
+        else:
+            # the inner block of the level's matrix is R_(i-1)^-1: eliminated by its Schur
+            # complement, no inverse (the inner solution is R_(i-1) times ``chain``)
+            b, c = m[np.ix_(outer, inner)], m[np.ix_(inner, outer)]
+            br = b @ r
+            x_o = np.linalg.solve(m[np.ix_(outer, outer)] - br @ c,
+                                  prolong[outer] - br @ prolong[inner])  # fmt: skip
+            chain = prolong[inner] - c @ x_o
+            solve = np.empty((6 * o, 4 * o))
+            solve[outer], solve[inner] = x_o, r @ chain
+            steps.append((x_o, chain))
         r = restrict @ solve
-        steps.append((solve, back))
         # the block of sides d[i] h and i + 1 levels
         if key is None:
             scale = float(d[i, 0])
