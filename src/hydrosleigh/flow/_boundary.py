@@ -359,9 +359,11 @@ def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
-    products: BLAS on the contiguous matrix, no copy of its real part)."""
-    return (m @ mu_src.astype(complex)).real - m.sum(axis=1).real[:, None] * mu_own
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``: one pass over
+    ``M`` (the row sums a column more; complex products for a complex ``M``, BLAS on the
+    contiguous matrix, no copy of its real part)."""
+    out = (m @ np.column_stack([mu_src, np.ones(len(mu_src))]).astype(m.dtype)).real
+    return out[:, :-1] - out[:, -1:] * mu_own
 
 
 @dataclass(frozen=True, eq=False)

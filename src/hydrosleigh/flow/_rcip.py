@@ -221,10 +221,11 @@ _FINE_SIZE = 16
 
 
 def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
-    """The Cauchy matrix of a corner's graded panels on themselves: scale- and rotation-free
-    on straight sides, so shared by the corners of one straight-sided geometry; on curved
-    ones that of the first mesh holds those of the refined meshes (the same panels without
-    the outermost level on each side, see :func:`compress`), which slice it."""
+    """The real part of the Cauchy matrix of a corner's graded panels on themselves (what
+    ``phi`` sums there, :func:`_boundary._phi`): scale- and rotation-free on straight sides,
+    so shared by the corners of one straight-sided geometry; on curved ones that of the
+    first mesh holds those of the refined meshes (the same panels without the outermost
+    level on each side, see :func:`compress`), which slice it."""
     if blk.key is not None and blk.key in _FINE:
         return _FINE[blk.key]
     n, o = own.count // 2, own.order
@@ -239,7 +240,7 @@ def fine_cauchy(blk: Block, own: Panels) -> np.ndarray:
                     and np.allclose(a[k : a.size - k], own.a, rtol=0.0, atol=1e-13)
                     and np.allclose(b[k : b.size - k], own.b, rtol=0.0, atol=1e-13)):  # fmt: skip
                 return m[k * o : (a.size - k) * o, k * o : (a.size - k) * o]
-    m = cauchy_matrix(own, own.z, own=own.panel)
+    m = np.ascontiguousarray(cauchy_matrix(own, own.z, own=own.panel).real)
     if ladder is not None:
         _FINE[ladder] = (own.shape, own.a, own.b, m)
     elif blk.key is not None:
