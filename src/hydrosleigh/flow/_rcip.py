@@ -181,26 +181,27 @@ def compress(p: Panels, nodes: np.ndarray, levels: int) -> Block:
             return Block(nodes, r, steps, fine, key)
     kernels = _level_kernels(local, levels)
     prolong, restrict = _operators(order)
-    o = order
-    inner, outer = np.arange(o, 5 * o), np.r_[0:o, 5 * o : 6 * o]
+    # rows and columns in the order outer (32), inner (64), so that the blocks are slices
+    o, n = order, 2 * order
+    turn = np.r_[0:o, 5 * o : 6 * o, o : 5 * o]
+    kernels = kernels[:, turn][:, :, turn]
+    kernels[:, np.arange(6 * o), np.arange(6 * o)] += 1.0
+    prolong, restrict = prolong[turn], restrict[:, turn]
     steps = []
     r = None
     for i in range(levels):
         m = kernels[i]
-        m[np.diag_indices_from(m)] += 1.0
         if r is None:
             solve = np.linalg.solve(m, prolong)
-            steps.append((solve, None))
+            steps.append((solve[np.argsort(turn)], None))
         else:
             # the inner block of the level's matrix is R_(i-1)^-1: eliminated by its Schur
             # complement, no inverse (the inner solution is R_(i-1) times ``chain``)
-            b, c = m[np.ix_(outer, inner)], m[np.ix_(inner, outer)]
+            b, c = m[:n, n:], m[n:, :n]
             br = b @ r
-            x_o = np.linalg.solve(m[np.ix_(outer, outer)] - br @ c,
-                                  prolong[outer] - br @ prolong[inner])  # fmt: skip
-            chain = prolong[inner] - c @ x_o
-            solve = np.empty((6 * o, 4 * o))
-            solve[outer], solve[inner] = x_o, r @ chain
+            x_o = np.linalg.solve(m[:n, :n] - br @ c, prolong[:n] - br @ prolong[n:])
+            chain = prolong[n:] - c @ x_o
+            solve = np.vstack([x_o, r @ chain])
             steps.append((x_o, chain))
         r = restrict @ solve
         # the block of sides d[i] h and i + 1 levels
