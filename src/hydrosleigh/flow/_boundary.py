@@ -436,8 +436,17 @@ class BoundarySolver:
         arc, a, b, q = np.concatenate(arc), np.concatenate(a), np.concatenate(b), np.concatenate(q)
         order = np.lexsort((a, arc))
         self.__dict__["_fine_order"] = order
-        return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
-                      p.depth, q[order])  # fmt: skip
+        out = Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
+                     p.depth, q[order])  # fmt: skip
+        # the nodes of the plain panels are the coarse mesh's: only the graded ones evaluated
+        plain, n = p.take(self._plain), int(self._plain.sum())
+        graded = Panels(p.shape, arc[n:], a[n:], b[n:], p.order, p.centre, p.scale, p.depth,
+                        q[n:])  # fmt: skip
+        nodes = (order[:, None] * p.order + np.arange(p.order)).ravel()
+        both = [np.concatenate(v) for v in zip(plain._nodes, graded._nodes, strict=True)]
+        out.__dict__["_nodes"] = tuple(v[order if len(v) == out.count else nodes] for v in both)
+        out.__dict__["s"] = np.concatenate([plain.s, graded.s])[nodes]
+        return out
 
     @cached_property
     def _plain(self) -> np.ndarray:
