@@ -371,9 +371,11 @@ def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
 
 
 def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own`` (complex
-    products: BLAS on the contiguous matrix, no copy of its real part)."""
-    return (m @ mu_src.astype(complex)).real - m.sum(axis=1).real[:, None] * mu_own
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``: one pass over
+    ``M`` (the row sums a column more; complex products for a complex ``M``, BLAS on the
+    contiguous matrix, no copy of its real part)."""
+    out = (m @ np.column_stack([mu_src, np.ones(len(mu_src))]).astype(m.dtype)).real
+    return out[:, :-1] - out[:, -1:] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
@@ -446,8 +448,17 @@ class BoundarySolver:
         arc, a, b, q = np.concatenate(arc), np.concatenate(a), np.concatenate(b), np.concatenate(q)
         order = np.lexsort((a, arc))
         self.__dict__["_fine_order"] = order
-        return Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
-                      p.depth, q[order])  # fmt: skip
+        out = Panels(p.shape, arc[order], a[order], b[order], p.order, p.centre, p.scale,
+                     p.depth, q[order])  # fmt: skip
+        # the nodes of the plain panels are the coarse mesh's: only the graded ones evaluated
+        plain, n = p.take(self._plain), int(self._plain.sum())
+        graded = Panels(p.shape, arc[n:], a[n:], b[n:], p.order, p.centre, p.scale, p.depth,
+                        q[n:])  # fmt: skip
+        nodes = (order[:, None] * p.order + np.arange(p.order)).ravel()
+        both = [np.concatenate(v) for v in zip(plain._nodes, graded._nodes, strict=True)]
+        out.__dict__["_nodes"] = tuple(v[order if len(v) == out.count else nodes] for v in both)
+        out.__dict__["s"] = np.concatenate([plain.s, graded.s])[nodes]
+        return out
 
     @cached_property
     def _plain(self) -> np.ndarray:
