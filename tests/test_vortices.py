@@ -228,6 +228,13 @@ def test_a_non_finite_strength_or_position_is_refused(bad):
         PointVortices.around(CIRCLE, [[bad, 0.0], [0.0, 3.0]], [1.0, 1.0])
 
 
+@given(st.one_of(st.none(), st.floats(), st.text(max_size=3), st.sampled_from([CIRCLE.shape])))
+def test_around_wants_a_body(value):
+    """A shape, a number or nothing where the body belongs: a TypeError that names it."""
+    with pytest.raises(TypeError, match=r"body must be a hydrosleigh\.model\.Body"):
+        PointVortices.around(value, [[3.0, 0.0]], [1.0])
+
+
 def test_shapes_and_systems_are_checked():
     with pytest.raises(ValueError, match="positions must have shape"):
         PointVortices.around(CIRCLE, [[3.0, 0.0]], [1.0, 2.0])

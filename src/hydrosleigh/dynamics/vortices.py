@@ -110,6 +110,11 @@ class PointVortices:
         """Vortices around ``body`` (:class:`~hydrosleigh.model.Body`): its map in the fin
         frame, from ``boundary`` (the shape frame's map), by default
         :meth:`ConformalMap.from_shape` of its shape."""
+        from hydrosleigh.model import Body  # the model imports the dynamics
+
+        if not isinstance(body, Body):
+            raise TypeError(f"body must be a hydrosleigh.model.Body (a shape with its fin: "
+                            f"Body.from_mass), got {type(body).__name__}")  # fmt: skip
         if boundary is None:
             boundary = ConformalMap.from_shape(body.shape)
         return cls(fin_frame_map(boundary, body.contact, body.angle), positions, strengths,
