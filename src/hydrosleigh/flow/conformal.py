@@ -13,6 +13,7 @@ accuracy: ``docs/fluid.md`` (Conformal maps).
 
 from __future__ import annotations
 
+import cmath
 import math
 from functools import cached_property
 
@@ -345,6 +346,22 @@ class ConformalMap(ExteriorMap):
         return out
 
 
+def _leading_edge(shape: Shape, edge: complex) -> tuple[complex, float, complex]:
+    """The point of the boundary farthest from ``edge``, its radius of curvature and the unit
+    normal into the body there."""
+    best = (-1.0, None, 0.0)
+    for arc in shape.arcs:
+        s = np.linspace(0.0, 1.0, 4097)
+        far = np.abs(arc.evaluate(s)[0] - edge)
+        k = int(np.argmax(far))
+        if far[k] > best[0]:
+            best = (far[k], arc, s[k])
+    _, arc, s = best
+    z, dz, d2z = (complex(np.ravel(v)[0]) for v in arc.evaluate(np.array([s])))
+    curvature = (np.conj(dz) * d2z).imag / abs(dz) ** 3
+    return z, 1.0 / abs(curvature), 1j * dz / abs(dz)
+
+
 def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
     """``(c, a0, a_1, ...)`` from ``f`` at ``N`` equispaced points ``exp(2 pi i j/N)`` of the
     unit circle (``a_k`` multiplies ``zeta^-k``; up to ``k = N/2 - 1``)."""
@@ -471,7 +488,7 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
                 break
             s, progress = trial, merit / new[2]
             eta, deta, merit = new
-            if progress < 2.0:
+            if progress < 2.0 and alpha == 1.0:  # a full step that stalls: the grid
                 break
         a = _laurent_from_samples(eta)
         if (np.abs(a[-n // 8 :]).sum() < 0.1 * tol and merit < 0.1 * tol) or n >= 1 << 17:
@@ -781,9 +798,10 @@ class TrailingEdgeMap(ExteriorMap):
     """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
 
     ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
-    Karman-Trefftz factor at the edge, ``z_in`` a point inside near the leading edge, the
-    branch cut the segment between them), opens the wedge of interior angle ``tau`` into a
-    smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
+    Karman-Trefftz factor at the edge; ``z_in`` half the leading edge's radius inside it, the
+    Joukowski foil's singular point, so that a thin foil opens into a near circle; the branch
+    cut the circular arc from the edge along its bisector to ``z_in``), opens the wedge of
+    interior angle ``tau`` into a smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
     boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
     1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
     curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
@@ -793,14 +811,20 @@ class TrailingEdgeMap(ExteriorMap):
     def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
         te = shape.trailing_edge
         self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
-        rim = shape.outline(1024)
-        lead = rim[np.argmax(np.abs(rim - self.edge))]
-        inner = lead + 0.01 * (self.edge - lead)
-        segment = inner + np.linspace(0.0, 1.0, 257)[:-1] * (self.edge - inner)
-        if not np.all(shape.contains(segment)):
-            raise ValueError(f"shape: the chord of {type(shape).__name__} leaves the body: no "
-                             "branch cut for the trailing edge's factor")  # fmt: skip
-        self.inner = complex(inner)
+        lead, radius, inward = _leading_edge(shape, self.edge)
+        # half the leading edge's radius inside it: the Joukowski foil's own singular point,
+        # so that a thin foil opens into a near circle
+        self.inner = complex(lead + 0.5 * radius * inward)
+        # the cut: the circular arc from the edge, along its bisector, to z_in, where
+        # u = (z - z_te)/(z - z_in) has the argument alpha; turned by theta onto u < 0
+        alpha = cmath.phase(-te.direction / (self.edge - self.inner))
+        self.turn = cmath.phase(-cmath.exp(-1j * alpha))
+        u = np.tan(0.5 * math.pi * np.arange(1, 512) / 512) * cmath.exp(1j * alpha)
+        if not np.all(shape.contains((self.edge - u * self.inner) / (1.0 - u))):
+            raise ValueError(
+                f"shape: the circular arc from the trailing edge to the leading "
+                f"edge leaves {shape!r}: no branch cut for the edge's factor"
+            )
         arcs = shape.arcs
         k = len(arcs)
         half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
@@ -835,7 +859,8 @@ class TrailingEdgeMap(ExteriorMap):
     def _opened(self, z, offset, dz):
         """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
         u = offset / (z - self.inner)
-        v = u ** (1.0 / self.exponent)
+        n, turn = self.exponent, self.turn
+        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
         du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
         dv = v / (self.exponent * u) * du
         return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
@@ -861,13 +886,13 @@ class TrailingEdgeMap(ExteriorMap):
         Z = F.derivative(zeta, 0)
         n, d = self.exponent, self.edge - self.inner
         v = 1.0 + 1.0 / Z
-        u = v**n
+        u = (v * cmath.exp(1j * self.turn / n)) ** n * cmath.exp(-1j * self.turn)
         if order == 0:
             out = self.inner + d / (1.0 - u)
         else:
             z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
             with np.errstate(divide="ignore", invalid="ignore"):
-                u_v, u_vv = n * v ** (n - 1.0), n * (n - 1.0) * v ** (n - 2.0)
+                u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
             v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
             z_Z = z_u * u_v * v_Z
             Z1 = F.derivative(zeta, 1)
