@@ -801,8 +801,8 @@ class TrailingEdgeMap(ExteriorMap):
     Karman-Trefftz factor at the edge; ``z_in`` half the leading edge's radius inside it, the
     Joukowski foil's singular point, so that a thin foil opens into a near circle; the branch
     cut the circular arc from the edge along its bisector to ``z_in``), opens the wedge of
-    interior angle ``tau`` into a smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
-    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
+    interior angle ``tau`` into a smooth point and keeps infinity at infinity; ``F`` is the
+    Laurent map of the opened boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
     1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
     curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
     reached.
