@@ -798,14 +798,15 @@ class TrailingEdgeMap(ExteriorMap):
     """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
 
     ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
-    Karman-Trefftz factor at the edge; ``z_in`` half the leading edge's radius inside it, the
-    Joukowski foil's singular point, so that a thin foil opens into a near circle; the branch
-    cut the circular arc from the edge along its bisector to ``z_in``), opens the wedge of
-    interior angle ``tau`` into a smooth point and keeps infinity at infinity; ``F`` is the
-    Laurent map of the opened boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
-    1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
-    curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
-    reached.
+    Karman-Trefftz factor at the edge), opens the wedge of interior angle ``tau`` into a
+    smooth point and keeps infinity at infinity. ``z_in`` lies half the leading edge's radius
+    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle);
+    the branch cut of ``u^(1/n)`` is the circular arc from the edge along its bisector to
+    ``z_in`` (inside a thin cambered section too). ``F`` is the Laurent map of the opened
+    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
+    1/Z)^n)`` on the same branch. The opened boundary is only finitely smooth (a NACA
+    section's leading edge is ``C^1,1``, a cambered one's mean line jumps in curvature):
+    ``error`` says what was reached.
     """
 
     def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
