@@ -90,6 +90,26 @@ def test_a_measured_outline_of_1000_points_to_1e_10():
     assert 1e-10 < ConformalMap.from_shape(blob(1000), tol=1e-6).error < 1e-5
 
 
+@cache
+def naca(digits: str) -> tuple[TrailingEdgeMap, PotentialFlow]:
+    return ConformalMap.from_shape(Naca4(digits)), PotentialFlow(Naca4(digits))
+
+
+@pytest.mark.parametrize("digits", ["0001", "0002", "1401", "2401", "4412"])
+def test_thin_and_cambered_naca_sections_against_the_flow_solver(digits):
+    """Thin sections (the leading edge a circle of radius 1.1 t^2) reach 1e-10; a cambered
+    one's maximum camber is a corner (the thickness laid off normal to a mean line whose
+    curvature jumps: 6e-4 rad for 4412), which bounds its map at 7e-9 (measured)."""
+    m, f = naca(digits)
+    assert isinstance(m, TrailingEdgeMap)
+    assert m.error < (1e-8 if digits == "4412" else 1e-10)
+    # the two methods agree within their stated errors (the tensor moves with the boundary)
+    bound = m.error + f.error
+    want = f.added_inertia()
+    assert np.abs(m.added_inertia() - want).max() <= 10 * bound * np.abs(want).max()
+    assert abs(m.a0 - f.centre_of_circulation) <= 10 * bound
+
+
 @settings(max_examples=5)
 @given(
     radii=st.lists(st.floats(0.5, 1.5), min_size=3, max_size=6),

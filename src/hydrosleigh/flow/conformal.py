@@ -20,6 +20,7 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial import cKDTree
 
+from hydrosleigh.flow.potential import ConvergenceError
 from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
 from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
 
@@ -323,7 +324,10 @@ class ConformalMap(ExteriorMap):
         (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
         (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
         Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
-        method, cut where the dropped tail sums to ``tol/2``.
+        method, cut where the dropped tail sums to ``tol/2``. Where Wegmann's iteration
+        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points it raises ``ConvergenceError`` naming
+        the shape; where only the series' tail decays slowly (a corner the method does not
+        factor out: a cambered NACA section's maximum camber) ``error`` exceeds ``tol``.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
@@ -335,13 +339,17 @@ class ConformalMap(ExteriorMap):
             out = KarmanTrefftzMap(shape)
         elif isinstance(shape, Polygon):
             out = SchwarzChristoffelMap(shape.vertices, tol)
-        elif shape.trailing_edge is not None:
-            out = TrailingEdgeMap(shape, tol)
-        elif shape.periodic:
-            (arc,) = shape.arcs
-            out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
-        else:
+        elif shape.trailing_edge is None and not shape.periodic:
             raise ValueError(f"from_shape: no method yet for {type(shape).__name__}")
+        else:
+            try:
+                if shape.trailing_edge is not None:
+                    out = TrailingEdgeMap(shape, tol)
+                else:
+                    (arc,) = shape.arcs
+                    out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
+            except ConvergenceError as e:
+                raise ConvergenceError(f"{e} for {shape!r}") from None
         out.error = _mismatch(out, shape)
         return out
 
@@ -491,7 +499,15 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
             if progress < 2.0 and alpha == 1.0:  # a full step that stalls: the grid
                 break
         a = _laurent_from_samples(eta)
-        if (np.abs(a[-n // 8 :]).sum() < 0.1 * tol and merit < 0.1 * tol) or n >= 1 << 17:
+        rest = np.abs(a[-n // 8 :]).sum()
+        if rest < 0.1 * tol and merit < 0.1 * tol:
+            break
+        if n >= 1 << 17:
+            if merit > max(tol, rest):  # the iteration itself stalled, not the series' tail
+                raise ConvergenceError(
+                    f"from_shape: Wegmann's iteration did not converge to tol = {tol:.1e} "
+                    f"(its residual is {merit:.1e} at {n} points)"
+                )
             break
         # the correspondence at twice the points: S - t/2pi is periodic and smooth
         periodic = np.fft.fft(s - t / TWO_PI)
