@@ -325,9 +325,10 @@ class ConformalMap(ExteriorMap):
         (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
         Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
         method, cut where the dropped tail sums to ``tol/2``. Where Wegmann's iteration
-        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points it raises ``ConvergenceError`` naming
-        the shape; where only the series' tail decays slowly (a corner the method does not
-        factor out: a cambered NACA section's maximum camber) ``error`` exceeds ``tol``.
+        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points, it
+        raises ``ConvergenceError`` naming the shape; where only the tail decays slowly (a
+        corner no factor removes: a cambered NACA section's maximum camber), ``error``
+        exceeds ``tol``.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
