@@ -78,8 +78,8 @@ def exterior_points(rng, n=60):
 def test_every_map_reaches_its_tolerance(name, kind):
     m = cmap(name)
     assert isinstance(m, kind)
-    # a cambered NACA section's mean line has a curvature jump (C^1,1 there): its Laurent
-    # coefficients decay like k^-3 and 2^16 of them reach 1.2e-9 (measured)
+    # a cambered NACA section's maximum camber is a corner of 3e-4 rad: its Laurent
+    # coefficients decay like k^-2 and 2^16 of them reach 3.9e-9 (measured)
     assert m.error < (1e-8 if name == "naca2412" else 1e-10)
 
 
