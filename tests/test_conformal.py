@@ -108,6 +108,11 @@ def test_thin_and_cambered_naca_sections_against_the_flow_solver(digits):
     want = f.added_inertia()
     assert np.abs(m.added_inertia() - want).max() <= 10 * bound * np.abs(want).max()
     assert abs(m.a0 - f.centre_of_circulation) <= 10 * bound
+    # the opened map on the circle by one FFT (its Laurent coefficients folded) is the series
+    n = 1000
+    F = m.inner_map
+    np.testing.assert_allclose(F._on_circle(n), F(np.exp(TWO_PI * 1j * np.arange(n) / n)),
+                               rtol=0, atol=1e-13)  # fmt: skip
 
 
 @settings(max_examples=5)

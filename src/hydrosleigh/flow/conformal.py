@@ -304,6 +304,12 @@ class ConformalMap(ExteriorMap):
         out = (out + b[0] * zeta) * w**order
         return out[()] if out.ndim == 0 else out
 
+    def _on_circle(self, n: int) -> np.ndarray:
+        """``f`` at the ``n`` points ``exp(2 pi i j/n)`` of the unit circle, by one FFT."""
+        folded = np.zeros(n, dtype=complex)
+        np.add.at(folded, self._powers % n, self.coefficients)
+        return n * np.fft.ifft(folded)
+
     @classmethod
     def circle(cls, radius: float, centre: complex = 0.0) -> ConformalMap:
         """The circle ``|z - centre| = radius``: ``f = radius zeta + centre``."""
@@ -903,8 +909,7 @@ class TrailingEdgeMap(ExteriorMap):
         F = self.inner_map
         Z = F.derivative(zeta, 0)
         n, d = self.exponent, self.edge - self.inner
-        v = 1.0 + 1.0 / Z
-        u = (v * cmath.exp(1j * self.turn / n)) ** n * cmath.exp(-1j * self.turn)
+        v, u = self._closed(Z)
         if order == 0:
             out = self.inner + d / (1.0 - u)
         else:
@@ -923,7 +928,13 @@ class TrailingEdgeMap(ExteriorMap):
     def laurent(self) -> np.ndarray:
         return self._laurent
 
+    def _closed(self, Z):
+        """``v = 1 + 1/Z`` and ``u = v^n`` on the branch of :meth:`_opened`."""
+        n, turn = self.exponent, self.turn
+        v = 1.0 + 1.0 / Z
+        return v, (v * cmath.exp(1j * turn / n)) ** n * cmath.exp(-1j * turn)
+
     @cached_property
     def _laurent(self) -> np.ndarray:
-        n = 1 << 16
-        return _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
+        u = self._closed(self.inner_map._on_circle(1 << 16))[1]
+        return _laurent_from_samples(self.inner + (self.edge - self.inner) / (1.0 - u))
