@@ -535,13 +535,24 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
 
 
 def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
-    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid)
-    to the shape's boundary, relative to ``shape.size``: Newton on the arc parameter from the
-    nearest point of a dense table of the boundary, and from the 8 nearest where they lie on
-    two parts of the boundary or near an arc's end (near a cusp or a corner the nearest may
-    be on the other side)."""
+    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid,
+    and graded towards the preimages of the arcs' ends) to the shape's boundary, relative to
+    ``shape.size``: Newton on the arc parameter from the nearest point of a dense table of
+    the boundary, and from the 8 nearest where they lie on two parts of the boundary or near
+    an arc's end (near a cusp or a corner the nearest may be on the other side)."""
     t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
     z = fmap(np.exp(1j * t))
+    # and graded towards the preimages of the arcs' ends (corners), where the error peaks:
+    # each the nearest of 64 points in a window that shrinks 32-fold, from the samples'
+    ends = np.concatenate([arc.evaluate(np.zeros(1))[0] for arc in shape.arcs])
+    corner = t[np.argmin(np.abs(z[:, None] - ends), axis=0)]
+    for width in TWO_PI / points * 32.0 ** -np.arange(4):
+        trial = corner[:, None] + width * np.linspace(-1.0, 1.0, 64)
+        near = np.argmin(np.abs(fmap(np.exp(1j * trial)) - ends[:, None]), axis=1)
+        corner = trial[np.arange(ends.size), near]
+    offsets = np.geomspace(1e-7, 1e-2, 24)
+    t = (corner[:, None] + np.concatenate([-offsets, offsets])).ravel()
+    z = np.concatenate([z, fmap(np.exp(1j * t))])
     table, where = [], []
     for k, arc in enumerate(shape.arcs):
         s = np.linspace(0.0, 1.0, 4097)
