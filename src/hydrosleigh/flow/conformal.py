@@ -13,12 +13,14 @@ accuracy: ``docs/fluid.md`` (Conformal maps).
 
 from __future__ import annotations
 
+import cmath
 import math
 from functools import cached_property
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from hydrosleigh.flow.potential import ConvergenceError
 from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
 from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
 
@@ -302,6 +304,12 @@ class ConformalMap(ExteriorMap):
         out = (out + b[0] * zeta) * w**order
         return out[()] if out.ndim == 0 else out
 
+    def _on_circle(self, n: int) -> np.ndarray:
+        """``f`` at the ``n`` points ``exp(2 pi i j/n)`` of the unit circle, by one FFT."""
+        folded = np.zeros(n, dtype=complex)
+        np.add.at(folded, self._powers % n, self.coefficients)
+        return n * np.fft.ifft(folded)
+
     @classmethod
     def circle(cls, radius: float, centre: complex = 0.0) -> ConformalMap:
         """The circle ``|z - centre| = radius``: ``f = radius zeta + centre``."""
@@ -322,7 +330,11 @@ class ConformalMap(ExteriorMap):
         (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
         (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
         Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
-        method, cut where the dropped tail sums to ``tol/2``.
+        method, cut where the dropped tail sums to ``tol/2``. Where Wegmann's iteration
+        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points, it
+        raises ``ConvergenceError`` naming the shape; where only the tail decays slowly (a
+        corner no factor removes: a cambered NACA section's maximum camber), ``error``
+        exceeds ``tol``.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
@@ -334,15 +346,35 @@ class ConformalMap(ExteriorMap):
             out = KarmanTrefftzMap(shape)
         elif isinstance(shape, Polygon):
             out = SchwarzChristoffelMap(shape.vertices, tol)
-        elif shape.trailing_edge is not None:
-            out = TrailingEdgeMap(shape, tol)
-        elif shape.periodic:
-            (arc,) = shape.arcs
-            out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
-        else:
+        elif shape.trailing_edge is None and not shape.periodic:
             raise ValueError(f"from_shape: no method yet for {type(shape).__name__}")
+        else:
+            try:
+                if shape.trailing_edge is not None:
+                    out = TrailingEdgeMap(shape, tol)
+                else:
+                    (arc,) = shape.arcs
+                    out = cls(_wegmann(lambda s: arc.evaluate(s)[:2], shape.size, tol))
+            except ConvergenceError as e:
+                raise ConvergenceError(f"{e} for {shape!r}") from None
         out.error = _mismatch(out, shape)
         return out
+
+
+def _leading_edge(shape: Shape, edge: complex) -> tuple[complex, float, complex]:
+    """The point of the boundary farthest from ``edge``, its radius of curvature and the unit
+    normal into the body there."""
+    best = (-1.0, None, 0.0)
+    for arc in shape.arcs:
+        s = np.linspace(0.0, 1.0, 4097)
+        far = np.abs(arc.evaluate(s)[0] - edge)
+        k = int(np.argmax(far))
+        if far[k] > best[0]:
+            best = (far[k], arc, s[k])
+    _, arc, s = best
+    z, dz, d2z = (complex(np.ravel(v)[0]) for v in arc.evaluate(np.array([s])))
+    curvature = (np.conj(dz) * d2z).imag / abs(dz) ** 3
+    return z, 1.0 / abs(curvature), 1j * dz / abs(dz)
 
 
 def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
@@ -471,10 +503,18 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
                 break
             s, progress = trial, merit / new[2]
             eta, deta, merit = new
-            if progress < 2.0:
+            if progress < 2.0 and alpha == 1.0:  # a full step that stalls: the grid
                 break
         a = _laurent_from_samples(eta)
-        if (np.abs(a[-n // 8 :]).sum() < 0.1 * tol and merit < 0.1 * tol) or n >= 1 << 17:
+        rest = np.abs(a[-n // 8 :]).sum()
+        if rest < 0.1 * tol and merit < 0.1 * tol:
+            break
+        if n >= 1 << 17:
+            if merit > max(tol, rest):  # the iteration itself stalled, not the series' tail
+                raise ConvergenceError(
+                    f"from_shape: Wegmann's iteration did not converge to tol = {tol:.1e} "
+                    f"(its residual is {merit:.1e} at {n} points)"
+                )
             break
         # the correspondence at twice the points: S - t/2pi is periodic and smooth
         periodic = np.fft.fft(s - t / TWO_PI)
@@ -495,13 +535,24 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
 
 
 def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
-    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid)
-    to the shape's boundary, relative to ``shape.size``: Newton on the arc parameter from the
-    nearest point of a dense table of the boundary, and from the 8 nearest where they lie on
-    two parts of the boundary or near an arc's end (near a cusp or a corner the nearest may
-    be on the other side)."""
+    """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid,
+    and graded towards the preimages of the arcs' ends) to the shape's boundary, relative to
+    ``shape.size``: Newton on the arc parameter from the nearest point of a dense table of
+    the boundary, and from the 8 nearest where they lie on two parts of the boundary or near
+    an arc's end (near a cusp or a corner the nearest may be on the other side)."""
     t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
     z = fmap(np.exp(1j * t))
+    # and graded towards the preimages of the arcs' ends (corners), where the error peaks:
+    # each the nearest of 64 points in a window that shrinks 32-fold, from the samples'
+    ends = np.concatenate([arc.evaluate(np.zeros(1))[0] for arc in shape.arcs])
+    corner = t[np.argmin(np.abs(z[:, None] - ends), axis=0)]
+    for width in TWO_PI / points * 32.0 ** -np.arange(4):
+        trial = corner[:, None] + width * np.linspace(-1.0, 1.0, 64)
+        near = np.argmin(np.abs(fmap(np.exp(1j * trial)) - ends[:, None]), axis=1)
+        corner = trial[np.arange(ends.size), near]
+    offsets = np.geomspace(1e-7, 1e-2, 24)
+    t = (corner[:, None] + np.concatenate([-offsets, offsets])).ravel()
+    z = np.concatenate([z, fmap(np.exp(1j * t))])
     table, where = [], []
     for k, arc in enumerate(shape.arcs):
         s = np.linspace(0.0, 1.0, 4097)
@@ -781,26 +832,34 @@ class TrailingEdgeMap(ExteriorMap):
     """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
 
     ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
-    Karman-Trefftz factor at the edge, ``z_in`` a point inside near the leading edge, the
-    branch cut the segment between them), opens the wedge of interior angle ``tau`` into a
-    smooth point and keeps infinity at infinity; ``F`` is the Laurent map of the opened
+    Karman-Trefftz factor at the edge), opens the wedge of interior angle ``tau`` into a
+    smooth point and keeps infinity at infinity. ``z_in`` lies half the leading edge's radius
+    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle);
+    the branch cut of ``u^(1/n)`` is the circular arc from the edge along its bisector to
+    ``z_in`` (inside a thin cambered section too). ``F`` is the Laurent map of the opened
     boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
-    1/Z)^n)``. Near the edge the opened boundary is only finitely smooth (the sides' own
-    curvature, and a NACA section's leading edge is ``C^1,1``): ``error`` says what was
-    reached.
+    1/Z)^n)`` on the same branch. The opened boundary is only finitely smooth (a NACA
+    section's leading edge is ``C^1,1``, a cambered one's mean line jumps in curvature):
+    ``error`` says what was reached.
     """
 
     def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
         te = shape.trailing_edge
         self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
-        rim = shape.outline(1024)
-        lead = rim[np.argmax(np.abs(rim - self.edge))]
-        inner = lead + 0.01 * (self.edge - lead)
-        segment = inner + np.linspace(0.0, 1.0, 257)[:-1] * (self.edge - inner)
-        if not np.all(shape.contains(segment)):
-            raise ValueError(f"shape: the chord of {type(shape).__name__} leaves the body: no "
-                             "branch cut for the trailing edge's factor")  # fmt: skip
-        self.inner = complex(inner)
+        lead, radius, inward = _leading_edge(shape, self.edge)
+        # half the leading edge's radius inside it: the Joukowski foil's own singular point,
+        # so that a thin foil opens into a near circle
+        self.inner = complex(lead + 0.5 * radius * inward)
+        # the cut: the circular arc from the edge, along its bisector, to z_in, where
+        # u = (z - z_te)/(z - z_in) has the argument alpha; turned by theta onto u < 0
+        alpha = cmath.phase(-te.direction / (self.edge - self.inner))
+        self.turn = cmath.phase(-cmath.exp(-1j * alpha))
+        u = np.tan(0.5 * math.pi * np.arange(1, 512) / 512) * cmath.exp(1j * alpha)
+        if not np.all(shape.contains((self.edge - u * self.inner) / (1.0 - u))):
+            raise ValueError(
+                f"shape: the circular arc from the trailing edge to the leading "
+                f"edge leaves {shape!r}: no branch cut for the edge's factor"
+            )
         arcs = shape.arcs
         k = len(arcs)
         half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
@@ -835,7 +894,8 @@ class TrailingEdgeMap(ExteriorMap):
     def _opened(self, z, offset, dz):
         """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
         u = offset / (z - self.inner)
-        v = u ** (1.0 / self.exponent)
+        n, turn = self.exponent, self.turn
+        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
         du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
         dv = v / (self.exponent * u) * du
         return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
@@ -860,14 +920,13 @@ class TrailingEdgeMap(ExteriorMap):
         F = self.inner_map
         Z = F.derivative(zeta, 0)
         n, d = self.exponent, self.edge - self.inner
-        v = 1.0 + 1.0 / Z
-        u = v**n
+        v, u = self._closed(Z)
         if order == 0:
             out = self.inner + d / (1.0 - u)
         else:
             z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
             with np.errstate(divide="ignore", invalid="ignore"):
-                u_v, u_vv = n * v ** (n - 1.0), n * (n - 1.0) * v ** (n - 2.0)
+                u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
             v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
             z_Z = z_u * u_v * v_Z
             Z1 = F.derivative(zeta, 1)
@@ -880,7 +939,13 @@ class TrailingEdgeMap(ExteriorMap):
     def laurent(self) -> np.ndarray:
         return self._laurent
 
+    def _closed(self, Z):
+        """``v = 1 + 1/Z`` and ``u = v^n`` on the branch of :meth:`_opened`."""
+        n, turn = self.exponent, self.turn
+        v = 1.0 + 1.0 / Z
+        return v, (v * cmath.exp(1j * turn / n)) ** n * cmath.exp(-1j * turn)
+
     @cached_property
     def _laurent(self) -> np.ndarray:
-        n = 1 << 16
-        return _laurent_from_samples(self(np.exp(TWO_PI * 1j * np.arange(n) / n)))
+        u = self._closed(self.inner_map._on_circle(1 << 16))[1]
+        return _laurent_from_samples(self.inner + (self.edge - self.inner) / (1.0 - u))
