@@ -18,7 +18,6 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from hydrosleigh.flow._boundary import _phi, system
-from hydrosleigh.flow._kernels import far
 from hydrosleigh.shapes import Shape
 
 __all__ = ["Periodic", "interpolate", "solve"]
@@ -88,6 +87,8 @@ class Periodic(Grid):
 def solve(shape: Shape, centre: complex, scale: float, n: int, data) -> Periodic:
     """The trapezoidal Nystrom solution on ``n`` nodes (even) of the one arc of ``shape`` for
     the stream functions ``data(zeta)`` (columns) on the body."""
+    from hydrosleigh.flow._kernels import far  # numba: not at ``import hydrosleigh``
+
     z, dz, d2z = shape.arcs[0].evaluate(np.arange(n) / n)
     grid = Grid((z - centre) / scale, dz / scale, d2z / scale)
     z, zero = grid.z, np.zeros(n, complex)
