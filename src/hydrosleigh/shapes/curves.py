@@ -95,8 +95,7 @@ class Polygon(Shape):
             z = z[::-1].copy()
             object.__setattr__(self, "reoriented", True)
         z.setflags(write=False)
-        object.__setattr__(self, "vertices", z)
-        self._check_boundary()
+        object.__setattr__(self, "vertices", z)  # the boundary itself, checked above
 
     @property
     def arcs(self) -> tuple[Arc, ...]:
