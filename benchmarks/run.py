@@ -31,6 +31,7 @@ CASES = [  # (name, script arguments, numba threads or None)
     ("budget", ["bench_budget.py"], None),
     ("planar", ["bench_planar.py"], None),
     ("flow", ["bench_flow.py"], None),
+    ("thin-foils", ["bench_thin_foils.py"], None),
     ("conformal", ["bench_conformal.py"], None),
     ("vortices", ["bench_vortices.py"], None),
     ("sweep", ["bench_sweep.py"], None),
