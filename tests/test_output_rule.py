@@ -472,3 +472,27 @@ def test_a_garbage_scheduler_address_is_one_line_at_once(here):
     line = error_line(runner.invoke(app, args))
     assert "scheduler must be an address tcp://HOST:PORT" in line
     assert time.monotonic() - t0 < 10 and not (here / "out").exists()
+
+
+def test_a_signal_whose_exception_was_lost_still_ends_the_run(here, monkeypatch):
+    """numba's compiler calls back into Python through ctypes: a SIGTERM's exception raised
+    there is printed and dropped, and a sweep once finished with exit 0 (seen in CI). Here the
+    exception is lost while the figure is written: the run still ends with the error line,
+    143, and nothing on disk."""
+    import hydrosleigh.cli._common as common
+
+    cli_app = sys.modules["hydrosleigh.cli.app"]  # (the package's ``app`` is the Typer app)
+    real = cli_app.write_png
+
+    def lost(*args, **kwargs):
+        try:
+            common._raise(signal.SIGTERM)
+        except common.Terminated:
+            pass  # what the ctypes callback does with it
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(cli_app, "write_png", lost)
+    before = tree(here.parent)
+    result = runner.invoke(app, argv("simulate", here, "out"))
+    assert (result.exit_code, result.stderr) == (143, "error: terminated (SIGTERM)\n")
+    assert tree(here.parent) == before

@@ -178,10 +178,18 @@ def signals_as_exceptions() -> Iterator[None]:
             signal.signal(sig, old)
 
 
+def _surface() -> None:
+    """Raise the signal's exception again if it was raised and lost: raised inside a ctypes
+    callback (numba's compiler calls back into Python), it is printed and dropped."""
+    if _signalled:
+        raise KeyboardInterrupt if _signalled[0] == signal.SIGINT else Terminated
+
+
 def committed() -> None:
     """Call when the output is written and only its move into place is left: from here on a
     SIGINT or SIGTERM is dropped, and the command ends with success (moments later); before,
-    it ends the command with nothing left on disk."""
+    it ends the command with nothing left on disk (also when its exception was lost)."""
+    _surface()
     _handle(lambda signum, frame: None)
 
 
