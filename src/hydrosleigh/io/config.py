@@ -472,7 +472,7 @@ def _body_schema(doc: dict) -> tuple[str, _Schema]:
     shape = table.get("shape") if isinstance(table, dict) else None
     if shape is None:
         raise ConfigError("missing key [body] shape")
-    if shape not in SHAPES:
+    if not isinstance(shape, str) or shape not in SHAPES:
         raise ConfigError(f"[body] shape: unknown shape {shape!r}; the known shapes are "
                           f"{', '.join(SHAPES)}")  # fmt: skip
     return shape, {**_BODY, **SHAPES[shape][0]}
