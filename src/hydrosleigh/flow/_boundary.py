@@ -41,6 +41,9 @@ _CHUNK = 2048
 # take more iterations)
 _DIRECT = 3072
 _GMRES = 1e-14
+# beyond this many unknowns no N x N matrix: the fast multipole method's sums and sparse
+# near corrections (flow/_fast.py), GMRES on their products
+_FAST = 3072
 # targets within this many half chords of a block's inner panels see its graded panels: the
 # weighted density there integrates a kernel only as well as degree 15 interpolates it
 # (a pole at 4 half chords: 2e-15)
@@ -308,38 +311,40 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
         if c.compressed and 0.0 < c.angle < _THIN:  # a wedge (at a cusp it made things worse)
             x_a, x_b = _balance(shape.arcs, c, x_a, x_b)
         block[i, True], block[i, False] = x_a, x_b
+    touching: dict[int, list] = {}  # per arc: its corners, (index, at the arc's end)
+    for i, c in enumerate(cs):
+        touching.setdefault(c.after, []).append((i, False))
+        touching.setdefault(c.before, []).append((i, True))
     arcs, a, b, power = [], [], [], []
-    for k in range(len(shape.arcs)):
+    for k in range(len(refined)):
         ends = refined[k]
         warp = np.ones(ends.size - 1)
-        for i, c in enumerate(cs):
-            for at_end in (False, True):
-                if (c.before if at_end else c.after) != k:
-                    continue
-                first = 1.0 - ends[-2] if at_end else ends[1]
-                end = block[i, at_end]
-                q = c.vanishing if c.warped else 1.0
-                # compressed: the block's two panels of the same length; else the levels
-                shorter = int(end < first * (1.0 - 1e-9))  # then its end is a new one
-                steps = end * 2.0 ** (-np.arange(1 - shorter, 2 if c.compressed else
-                                                 c.levels + 2) / q)  # fmt: skip
-                if c.compressed and c.vanishing > 1.5:
-                    # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
-                    # end, so that none is far longer than its distance from the corner
-                    # (there the density's polynomial in z, for the near-panel weights,
-                    # would fail: 2e-8 on a NACA edge); a shortened block's old end goes,
-                    # or it would leave a sliver of a panel
-                    if shorter:
-                        gone = ends.size - 2 if at_end else 1
-                        ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
-                    after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
-                    grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
-                    steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
-                grown = np.union1d(ends, 1.0 - steps if at_end else steps)
-                mid = 0.5 * (grown[1:] + grown[:-1])
-                warp = warp[np.searchsorted(ends, mid) - 1]  # split panels keep their power
-                warp[(mid > 1.0 - end) if at_end else (mid < end)] = q
-                ends = grown
+        for i, at_end in sorted(touching.get(k, ())):
+            c = cs[i]
+            first = 1.0 - ends[-2] if at_end else ends[1]
+            end = block[i, at_end]
+            q = c.vanishing if c.warped else 1.0
+            # compressed: the block's two panels of the same length; else the levels
+            shorter = int(end < first * (1.0 - 1e-9))  # then its end is a new one
+            steps = end * 2.0 ** (-np.arange(1 - shorter, 2 if c.compressed else
+                                             c.levels + 2) / q)  # fmt: skip
+            if c.compressed and c.vanishing > 1.5:
+                # z - z_c ~ s^q: beyond the block, panels doubling in z up to the next
+                # end, so that none is far longer than its distance from the corner
+                # (there the density's polynomial in z, for the near-panel weights,
+                # would fail: 2e-8 on a NACA edge); a shortened block's old end goes,
+                # or it would leave a sliver of a panel
+                if shorter:
+                    gone = ends.size - 2 if at_end else 1
+                    ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
+                after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
+                grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
+                steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
+            grown = np.union1d(ends, 1.0 - steps if at_end else steps)
+            mid = 0.5 * (grown[1:] + grown[:-1])
+            warp = warp[np.searchsorted(ends, mid) - 1]  # split panels keep their power
+            warp[(mid > 1.0 - end) if at_end else (mid < end)] = q
+            ends = grown
         arcs.append(np.full(ends.size - 1, k))
         a.append(ends[:-1])
         b.append(ends[1:])
@@ -370,12 +375,10 @@ def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
     return a
 
 
-def _phi(m: np.ndarray, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``: one pass over
-    ``M`` (the row sums a column more; complex products for a complex ``M``, BLAS on the
-    contiguous matrix, no copy of its real part)."""
-    out = (m @ np.column_stack([mu_src, np.ones(len(mu_src))]).astype(m.dtype)).real
-    return out[:, :-1] - out[:, -1:] * mu_own
+def _phi(sums: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
+    """``sum_j Re M_ij (mu_j - mu_i)`` from ``Re M [mu, 1]`` (the sums of the densities and,
+    last, the row sums) for the rows' own densities ``mu_own``."""
+    return sums[:, :-1] - sums[:, -1:] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
@@ -394,8 +397,10 @@ class BoundarySolver:
     def blocks(self) -> list[Block]:
         p = self.panels
         out = []
-        first = {k: int(np.argmax(p.arc == k)) for k in range(len(p.shape.arcs))}
-        last = {k: p.count - 1 - int(np.argmax(p.arc[::-1] == k)) for k in first}
+        # the panels are in boundary order, arc by arc
+        arcs = np.arange(int(p.arc.max()) + 1)
+        first = np.searchsorted(p.arc, arcs, side="left")
+        last = np.searchsorted(p.arc, arcs, side="right") - 1
         for c in corners(p.shape):
             if not c.compressed:
                 continue
@@ -403,6 +408,30 @@ class BoundarySolver:
             nodes = (np.array(panels)[:, None] * p.order + np.arange(p.order)).ravel()
             out.append(compress(p, nodes, c.levels))
         return out
+
+    @cached_property
+    def _fast(self):
+        """Beyond ``_FAST`` unknowns, the system and ``M`` as products (else ``None``)."""
+        if self.panels.size <= _FAST:
+            return None
+        from hydrosleigh.flow._fast import FastSystem
+
+        return FastSystem(self.panels, self.blocks)
+
+    def _product(self, y: np.ndarray, outside: bool = False) -> np.ndarray:
+        """``M y`` (``M`` the Cauchy matrix of the coarse nodes); with ``outside``, on the
+        nodes of each block (stacked) the sum over the nodes outside it."""
+        if self._fast is not None:
+            out = self._fast.cauchy(y, outside)
+            return np.concatenate([out[blk.nodes] for blk in self.blocks]) if outside else out
+        if not outside:
+            return self.cauchy @ y.astype(complex)
+        parts = []
+        for blk in self.blocks:
+            rest = np.ones(self.panels.size, bool)
+            rest[blk.nodes] = False
+            parts.append(self.cauchy[blk.nodes][:, rest] @ y[rest])
+        return np.concatenate(parts)
 
     @cached_property
     def _operator(self):
@@ -416,6 +445,10 @@ class BoundarySolver:
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(rho~, rho^)`` for the data ``psi`` at the coarse nodes: the transformed density
         and the weighted density (the density itself away from the corners)."""
+        if self._fast is not None:
+            # not converged in its iterations: the estimate of the next mesh judges it
+            tilde = self._fast.solve(2.0 * psi, _GMRES)[0]
+            return tilde, self._fast.compressed(tilde)
         op = self._operator
         if isinstance(op, np.ndarray):
             tilde = np.empty(psi.shape)
@@ -494,17 +527,14 @@ class BoundarySolver:
 
     @cached_property
     def _corner_parts(self):
-        """Per block: its graded panels, their Cauchy matrix on themselves, the coarse
-        panels outside the block, the mask of their nodes and the interpolation from the
-        block's coarse nodes to its graded ones (``P`` of the compression)."""
+        """Per block: its graded panels, their Cauchy matrix on themselves, its four coarse
+        panels and the interpolation from the block's coarse nodes to its graded ones (``P``
+        of the compression)."""
         p = self.panels
         out = []
         for blk, sec in zip(self.blocks, self._sections[1:], strict=True):
             own = self.fine.take(sec)
             coarse = blk.nodes[:: p.order] // p.order
-            outside = np.ones(p.count, bool)
-            outside[coarse] = False
-            rest = np.repeat(outside, p.order)
             # each graded panel lies in one of the four coarse panels: Legendre interpolation
             # in that panel's parameter
             mid = 0.5 * (own.a + own.b)
@@ -519,7 +549,7 @@ class BoundarySolver:
                 interp[mine, k * p.order : (k + 1) * p.order] = values[host == k].reshape(
                     -1, p.order
                 )
-            out.append((own, fine_cauchy(blk, own), p.take(outside), rest, interp))
+            out.append((own, fine_cauchy(blk, own), p.take(coarse), interp))
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
@@ -531,23 +561,24 @@ class BoundarySolver:
         plain_nodes = np.nonzero(np.repeat(self._plain, p.order))[0]
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
-        phi[rows] = _phi(self.cauchy, hat, hat)[plain_nodes]
+        both = np.column_stack([hat, np.ones(p.size)])
+        phi[rows] = _phi(self._product(both).real, hat)[plain_nodes]
+        # the coarse panels outside each block: their sums and row sums at the block's
+        # coarse nodes, interpolated to its graded ones as the compression does
+        outside = np.split(self._product(both, True).real, len(self.blocks)) if self.blocks else []
         shared: dict[int, tuple[np.ndarray, list]] = {}
-        for blk, sec, (_, m_own, _, rest, interp) in zip(
-            self.blocks, sections[1:], self._corner_parts, strict=True
+        for sec, (_, m_own, _, interp), out in zip(
+            sections[1:], self._corner_parts, outside, strict=True
         ):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
-            # the coarse panels outside the block: their sums and row sums at the block's
-            # coarse nodes, interpolated to its graded ones as the compression does
-            out = interp @ (self.cauchy[blk.nodes][:, rest] @ np.column_stack(
-                [hat[rest], np.ones(rest.sum())]))  # fmt: skip
-            phi[rows] = out[:, :-1].real - out[:, -1].real[:, None] * mu[rows]
+            phi[rows] = _phi(interp @ out, mu[rows])
             shared.setdefault(id(m_own), (m_own, []))[1].append(rows)
         # the graded panels on themselves: the corners of one straight-sided geometry share
         # their matrix (fine_cauchy), so one product (one pass over it) serves them all
         for m_own, group in shared.values():
             both = np.hstack([mu[rows] for rows in group])
-            parts = np.split(_phi(m_own, both, both), len(group), axis=1)
+            sums = m_own @ np.column_stack([both, np.ones(len(both))])
+            parts = np.split(_phi(sums, both), len(group), axis=1)
             for rows, part in zip(group, parts, strict=True):
                 phi[rows] += part
         phi += f.weight[:, None] * f.derivative(mu)
@@ -560,20 +591,23 @@ class BoundarySolver:
         off the boundary; a point on the boundary counts as outside (the limits from the
         fluid). Points near a corner block see its graded panels."""
         p = self.panels
-        m = targets.size
-        cols = hat.shape[1]
-        w = np.empty((m, cols), complex)
-        dw = np.empty((m, cols), complex)
-        winding = np.empty(m)
-        for start in range(0, m, _CHUNK):
-            sl = slice(start, start + _CHUNK)
-            c, dc = cauchy_matrix(p, targets[sl], derivative=True)
-            w[sl] = -(c @ hat) / TWO_PI
-            dw[sl] = -(dc @ hat) / TWO_PI
-            winding[sl] = (c.sum(axis=1) / (TWO_PI * 1j)).real
+        m, cols = targets.size, hat.shape[1]
+        both = np.column_stack([hat, np.ones(p.size)])
+        if self._fast is not None:
+            from hydrosleigh.flow._fast import cauchy_at
+
+            sums = cauchy_at(p, targets, both)
+        else:
+            sums = np.empty((2, m, cols + 1), complex)
+            for start in range(0, m, _CHUNK):
+                sl = slice(start, start + _CHUNK)
+                c, dc = cauchy_matrix(p, targets[sl], derivative=True)
+                sums[0, sl], sums[1, sl] = c @ both, dc @ both
+        w, dw = -sums[0][:, :-1] / TWO_PI, -sums[1][:, :-1] / TWO_PI
+        winding = (sums[0][:, -1] / (TWO_PI * 1j)).real
         if self.blocks and mu_fine is not None:
             mid, half, _ = p.local
-            for blk, sec, (own, _, sub, rest, _) in zip(
+            for blk, sec, (own, _, four, _) in zip(
                 self.blocks, self._sections[1:], self._corner_parts, strict=True
             ):
                 inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
@@ -583,8 +617,9 @@ class BoundarySolver:
                 if close.size == 0:
                     continue
                 fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
+                # the block's graded panels in place of its four coarse ones
                 a, da = cauchy_matrix(own, targets[close], derivative=True)
-                b, db = cauchy_matrix(sub, targets[close], derivative=True)
-                w[close] = -(a @ mu_fine[fine_rows] + b @ hat[rest]) / TWO_PI
-                dw[close] = -(da @ mu_fine[fine_rows] + db @ hat[rest]) / TWO_PI
+                b, db = cauchy_matrix(four, targets[close], derivative=True)
+                w[close] -= (a @ mu_fine[fine_rows] - b @ hat[blk.nodes]) / TWO_PI
+                dw[close] -= (da @ mu_fine[fine_rows] - db @ hat[blk.nodes]) / TWO_PI
         return w, dw, winding

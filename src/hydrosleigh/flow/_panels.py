@@ -11,6 +11,7 @@ grading); elsewhere their length follows the arc length and the turning of the t
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from functools import cache, cached_property
 
@@ -24,6 +25,17 @@ __all__ = ["Panels", "cauchy_matrix", "gauss"]
 TWO_PI = 2.0 * math.pi
 NEAR = 1.6  # a target within NEAR half-chords of a panel's midpoint is integrated exactly
 _ROUND = 1e-14  # rounding of absolute coordinates (scaled frame: of order 1), and more
+
+
+_ARCS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def arcs_of(shape: Shape) -> tuple:
+    """``shape.arcs``, built once a shape (a polygon's property makes one arc an edge, and
+    every corner's panels ask)."""
+    if shape not in _ARCS:
+        _ARCS[shape] = shape.arcs
+    return _ARCS[shape]
 
 
 @cache
@@ -119,10 +131,11 @@ class Panels:
         end_offset = np.empty((self.count, 2), complex)
         dz = np.empty(s.shape, complex)
         d2z = np.empty(s.shape, complex)
-        for k, arc in enumerate(self.shape.arcs):
-            here = np.nonzero(self.arc == k)[0]
-            if here.size == 0:
-                continue
+        arcs = arcs_of(self.shape)
+        order = np.argsort(self.arc, kind="stable")
+        present, starts = np.unique(self.arc[order], return_index=True)
+        for k, here in zip(present, np.split(order, starts[1:]), strict=True):
+            arc = arcs[k]
             zk, d1, d2 = arc.evaluate(s[here])
             dz[here] = d1 * ds[here]
             d2z[here] = d2 * ds[here] ** 2 + d1 * d2s[here]

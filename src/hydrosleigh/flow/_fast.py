@@ -1,0 +1,121 @@
+"""The boundary solver's sums without the ``N x N`` Cauchy matrix, for meshes of many nodes.
+
+The Cauchy matrix ``M`` of the mesh on its own nodes is the Gauss rule on every pair (zero on
+the diagonal) plus a sparse correction ``S`` on the near pairs (exact weights less the Gauss
+rule's, :meth:`Panels.near_weights`); the Gauss rule's sums are those of point charges
+``q_j = w_j zeta'_j f_j``, which the fast multipole method gives in ``O(N)``
+(:class:`_fmm.Plan`). The system of :func:`_boundary.system` leaves out each corner block's
+interaction with itself, ``B`` (sparse too), and multiplies its columns by the block's ``R``;
+GMRES solves it with these products (imported on first use, like numba).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse.linalg import LinearOperator, gmres
+
+from hydrosleigh.flow._fmm import Plan
+from hydrosleigh.flow._panels import Panels
+from hydrosleigh.flow._rcip import Block, self_weights
+
+__all__ = ["FastSystem"]
+
+TWO_PI = 2.0 * math.pi
+_RESTART = 60  # GMRES's Krylov vectors: N x _RESTART doubles
+
+
+def _gauss(p: Panels, cols: np.ndarray, anchor, offset) -> tuple[np.ndarray, np.ndarray]:
+    """The Gauss rule's entries ``w_j zeta'_j/(zeta_j - z)`` of the nodes ``cols`` for targets
+    ``anchor + offset`` (apart as :func:`_kernels.far` takes them), and ``1/(zeta_j - z)``."""
+    inv = 1.0 / ((p.node_anchor[cols] - anchor) + (p.offset[cols] - offset))
+    return (p.dz * p.weight)[cols] * inv, inv
+
+
+class FastSystem:
+    """``M`` and the compressed system of a mesh and its corner blocks as products."""
+
+    def __init__(self, p: Panels, blocks: list[Block]) -> None:
+        self.panels, self.blocks = p, blocks
+        n, o = p.size, p.order
+        rows, cols = p.near_pairs(p.z, own=p.panel)
+        exact = p.near_weights(cols, p.offset[rows], False, p.node_anchor[rows])
+        r = np.repeat(rows, o)
+        c = (cols[:, None] * o + np.arange(o)).ravel()
+        values = exact.ravel() - _gauss(p, c, p.node_anchor[r], p.offset[r])[0]
+        near = sparse.csr_matrix((values, (r, c)), shape=(n, n))
+        # each block's nodes with themselves: the Gauss rule and the near correction there
+        owner = -np.ones(n, int)
+        for k, blk in enumerate(blocks):
+            owner[blk.nodes] = k
+        self.near = self.outside = near
+        if blocks:
+            self._index = np.array([blk.nodes for blk in blocks])
+            self._r = np.array([blk.R for blk in blocks])
+            size = self._index.shape[1]
+            br = np.repeat(self._index, size, axis=1).ravel()
+            bc = np.tile(self._index, (1, size)).ravel()
+            br, bc = br[br != bc], bc[br != bc]
+            mine = (owner[r] == owner[c]) & (owner[r] >= 0)
+            gauss = _gauss(p, bc, p.node_anchor[br], p.offset[br])[0]
+            intra = sparse.csr_matrix((np.concatenate([gauss, values[mine]]), (
+                np.concatenate([br, r[mine]]), np.concatenate([bc, c[mine]]))), shape=(n, n))
+            self.outside = (near - intra).tocsr()  # M less the blocks' own interactions
+        self._imag = self.outside.imag.tocsr()
+        diagonal = -2.0 * self_weights(p)
+        diagonal[owner >= 0] = 0.0
+        self._diagonal = diagonal
+        self._wz = p.dz * p.weight
+        self._plan = Plan(p.node_anchor, p.offset)
+
+    def compressed(self, x: np.ndarray) -> np.ndarray:
+        """``x`` with its block parts multiplied by the blocks' ``R``."""
+        y = x.copy()
+        if self.blocks:
+            y[self._index] = np.einsum("bij,bj...->bi...", self._r, x[self._index])
+        return y
+
+    def cauchy(self, y: np.ndarray, outside: bool = False) -> np.ndarray:
+        """``M y`` (with ``outside``: less each block's interaction with itself)."""
+        far = self._plan(self._wz[:, None] * y.reshape(y.shape[0], -1)).reshape(y.shape)
+        return far + (self.outside if outside else self.near) @ y
+
+    def matvec(self, x: np.ndarray) -> np.ndarray:
+        """The system (:func:`_boundary.system`) applied to ``x``."""
+        y = self.compressed(x)
+        k = -(self._plan(self._wz * y).imag + self._imag @ y) / math.pi
+        return x + k + self._diagonal * y + 2.0 * (self.panels.arclength @ y)
+
+    def solve(self, rhs: np.ndarray, rtol: float) -> tuple[np.ndarray, bool]:
+        """GMRES on each column of ``rhs``; whether every column converged."""
+        n = rhs.shape[0]
+        op = LinearOperator((n, n), matvec=self.matvec, dtype=float)
+        out = np.empty(rhs.shape)
+        ok = True
+        for k in range(rhs.shape[1]):
+            out[:, k], info = gmres(op, rhs[:, k], rtol=rtol, atol=0.0, restart=_RESTART,
+                                    maxiter=20)  # fmt: skip
+            ok &= info == 0
+        return out, ok
+
+
+def cauchy_at(p: Panels, targets: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``C y`` and ``C' y`` for the matrices ``(C, C')`` of :func:`_panels.cauchy_matrix` of
+    the mesh at points off it (``derivative=True``), without them: the multipole sums and
+    the near panels' corrections."""
+    wz = p.dz * p.weight
+    q = wz[:, None] * y
+    sums, slopes = Plan(p.node_anchor, p.offset, targets)(q, derivative=True)
+    rows, cols = p.near_pairs(targets)
+    if rows.size:
+        o = p.order
+        w, dw = p.near_weights(cols, targets[rows], True)
+        r = np.repeat(rows, o)
+        c = (cols[:, None] * o + np.arange(o)).ravel()
+        g, inv = _gauss(p, c, targets[r], 0.0)
+        shape = (targets.size, p.size)
+        sums += sparse.csr_matrix((w.ravel() - g, (r, c)), shape=shape) @ y
+        slopes += sparse.csr_matrix((dw.ravel() - g * inv, (r, c)), shape=shape) @ y
+    return sums, slopes
