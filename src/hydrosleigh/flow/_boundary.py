@@ -24,11 +24,20 @@ from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse.linalg import gmres
 
 from hydrosleigh.flow._panels import Panels, _projection, cauchy_matrix
-from hydrosleigh.flow._rcip import Block, compress, fine_cauchy, self_weights
+from hydrosleigh.flow._rcip import _SPARE, Block, compress, fine_cauchy, self_weights
 from hydrosleigh.shapes import Shape
 from hydrosleigh.shapes._geometry import _largest_remainder
 
-__all__ = ["BoundarySolver", "corners", "memory", "mesh", "minimum_nodes", "system"]
+__all__ = [
+    "BoundarySolver",
+    "capacity",
+    "corners",
+    "graded_size",
+    "memory",
+    "mesh",
+    "minimum_nodes",
+    "system",
+]
 
 TWO_PI = 2.0 * math.pi
 ORDER = 16
@@ -44,6 +53,11 @@ _GMRES = 1e-14
 # beyond this many unknowns no N x N matrix: the fast multipole method's sums and sparse
 # near corrections (flow/_fast.py), GMRES on their products
 _FAST = 3072
+# bytes a coarse and a graded node hold on that path, twice what was measured at the peak of
+# a default solve: 1000-gon 505 MB (48 000 coarse nodes, 304 000 graded; the 32 000 before),
+# ellipse of 1000 points 11 MB (5000 nodes)
+_COARSE_BYTES = 1500
+_GRADED_BYTES = 2000
 # targets within this many half chords of a block's inner panels see its graded panels: the
 # weighted density there integrates a kernel only as well as degree 15 interpolates it
 # (a pole at 4 half chords: 2e-15)
@@ -353,10 +367,31 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                   centre, scale, refine, np.concatenate(power))  # fmt: skip
 
 
-def memory(nodes: int) -> int:
-    """Bytes the solver holds for ``nodes`` coarse boundary nodes (the complex Cauchy matrix,
-    the system and its factors)."""
-    return 40 * nodes * nodes
+def memory(nodes: int, graded: int | None = None) -> int:
+    """Bytes a solve holds at its peak for ``nodes`` coarse boundary nodes (this mesh's solver
+    and the coarser one's before it): up to ``_FAST`` the complex Cauchy matrix, the system
+    and its factors, ``40 N^2``; beyond it ``O(N)``, per coarse node (sparse corrections,
+    GMRES's vectors, the blocks' ``R``) and per node of the graded mesh (``graded`` of them,
+    :func:`graded_size`; as many as the coarse ones if not given: its data, the blocks'
+    levels and interpolations), measured."""
+    if nodes <= _FAST:
+        return 40 * nodes * nodes
+    return _COARSE_BYTES * nodes + _GRADED_BYTES * (nodes if graded is None else graded)
+
+
+def capacity(limit: float) -> int:
+    """The most coarse nodes whose :func:`memory` (no graded nodes beyond them) is within
+    ``limit`` bytes."""
+    dense = min(_FAST, math.isqrt(int(limit) // 40))
+    return max(dense, int(limit // (_COARSE_BYTES + _GRADED_BYTES)))
+
+
+def graded_size(p: Panels) -> int:
+    """Nodes of the graded mesh of ``p`` (:attr:`BoundarySolver.fine`) from its corners'
+    levels, before any block is computed: each compressed corner's four coarse panels
+    become two times its levels and two (:func:`_rcip.compress`)."""
+    blocks = [max(2, c.levels + _SPARE - p.depth) for c in corners(p.shape) if c.compressed]
+    return p.size + p.order * sum(2 * (levels + 2) - 4 for levels in blocks)
 
 
 def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
@@ -375,10 +410,12 @@ def system(nodes, cauchy: np.ndarray, blocks: list[Block] = ()) -> np.ndarray:
     return a
 
 
-def _phi(sums: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
-    """``sum_j Re M_ij (mu_j - mu_i)`` from ``Re M [mu, 1]`` (the sums of the densities and,
-    last, the row sums) for the rows' own densities ``mu_own``."""
-    return sums[:, :-1] - sums[:, -1:] * mu_own
+def _phi(m, mu_src: np.ndarray, mu_own: np.ndarray) -> np.ndarray:
+    """``sum_j Re M_ij (mu_j - mu_i)`` for the rows' own densities ``mu_own``: one pass over
+    ``M`` (the row sums a column more; complex products for a complex ``M``, BLAS on the
+    contiguous matrix, no copy of its real part; or ``M``'s products, :class:`_fast.FastSystem`)."""
+    out = (m @ np.column_stack([mu_src, np.ones(len(mu_src))]).astype(m.dtype)).real
+    return out[:, :-1] - out[:, -1:] * mu_own
 
 
 @dataclass(frozen=True, eq=False)
@@ -418,20 +455,20 @@ class BoundarySolver:
 
         return FastSystem(self.panels, self.blocks)
 
-    def _product(self, y: np.ndarray, outside: bool = False) -> np.ndarray:
-        """``M y`` (``M`` the Cauchy matrix of the coarse nodes); with ``outside``, on the
-        nodes of each block (stacked) the sum over the nodes outside it."""
+    def _outside(self, y: np.ndarray) -> list[np.ndarray]:
+        """Per block, ``M y`` on its nodes summed over the nodes outside it (``M`` the Cauchy
+        matrix of the coarse nodes)."""
+        if not self.blocks:
+            return []
         if self._fast is not None:
-            out = self._fast.cauchy(y, outside)
-            return np.concatenate([out[blk.nodes] for blk in self.blocks]) if outside else out
-        if not outside:
-            return self.cauchy @ y.astype(complex)
+            out = self._fast.outside(y)
+            return [out[blk.nodes] for blk in self.blocks]
         parts = []
         for blk in self.blocks:
             rest = np.ones(self.panels.size, bool)
             rest[blk.nodes] = False
             parts.append(self.cauchy[blk.nodes][:, rest] @ y[rest])
-        return np.concatenate(parts)
+        return parts
 
     @cached_property
     def _operator(self):
@@ -561,24 +598,24 @@ class BoundarySolver:
         plain_nodes = np.nonzero(np.repeat(self._plain, p.order))[0]
         sections = self._sections
         rows = (sections[0][:, None] * p.order + np.arange(p.order)).ravel()
+        phi[rows] = _phi(self.cauchy if self._fast is None else self._fast, hat, hat)[plain_nodes]
         both = np.column_stack([hat, np.ones(p.size)])
-        phi[rows] = _phi(self._product(both).real, hat)[plain_nodes]
         # the coarse panels outside each block: their sums and row sums at the block's
         # coarse nodes, interpolated to its graded ones as the compression does
-        outside = np.split(self._product(both, True).real, len(self.blocks)) if self.blocks else []
+        outside = self._outside(both)
         shared: dict[int, tuple[np.ndarray, list]] = {}
         for sec, (_, m_own, _, interp), out in zip(
             sections[1:], self._corner_parts, outside, strict=True
         ):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
-            phi[rows] = _phi(interp @ out, mu[rows])
+            out = (interp @ out).real
+            phi[rows] = out[:, :-1] - out[:, -1:] * mu[rows]
             shared.setdefault(id(m_own), (m_own, []))[1].append(rows)
         # the graded panels on themselves: the corners of one straight-sided geometry share
         # their matrix (fine_cauchy), so one product (one pass over it) serves them all
         for m_own, group in shared.values():
             both = np.hstack([mu[rows] for rows in group])
-            sums = m_own @ np.column_stack([both, np.ones(len(both))])
-            parts = np.split(_phi(sums, both), len(group), axis=1)
+            parts = np.split(_phi(m_own, both, both), len(group), axis=1)
             for rows, part in zip(group, parts, strict=True):
                 phi[rows] += part
         phi += f.weight[:, None] * f.derivative(mu)
@@ -619,7 +656,18 @@ class BoundarySolver:
                 fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
                 # the block's graded panels in place of its four coarse ones
                 a, da = cauchy_matrix(own, targets[close], derivative=True)
+                a, da = a @ mu_fine[fine_rows], da @ mu_fine[fine_rows]
+                if self._fast is None:
+                    # the other panels' sums directly: at a corner the four's own are large,
+                    # and their difference loses digits (a cusp's Kutta circulation: 2e-9)
+                    rest = np.ones(p.count, bool)
+                    rest[blk.nodes[:: p.order] // p.order] = False
+                    b, db = cauchy_matrix(p.take(rest), targets[close], derivative=True)
+                    nodes = np.repeat(rest, p.order)
+                    w[close] = -(a + b @ hat[nodes]) / TWO_PI
+                    dw[close] = -(da + db @ hat[nodes]) / TWO_PI
+                    continue
                 b, db = cauchy_matrix(four, targets[close], derivative=True)
-                w[close] -= (a @ mu_fine[fine_rows] - b @ hat[blk.nodes]) / TWO_PI
-                dw[close] -= (da @ mu_fine[fine_rows] - db @ hat[blk.nodes]) / TWO_PI
+                w[close] -= (a - b @ hat[blk.nodes]) / TWO_PI
+                dw[close] -= (da - db @ hat[blk.nodes]) / TWO_PI
         return w, dw, winding

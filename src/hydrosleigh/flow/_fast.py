@@ -21,10 +21,10 @@ from hydrosleigh.flow._fmm import Plan
 from hydrosleigh.flow._panels import Panels
 from hydrosleigh.flow._rcip import Block, self_weights
 
-__all__ = ["FastSystem"]
+__all__ = ["FastSystem", "Sums", "cauchy_at"]
 
 TWO_PI = 2.0 * math.pi
-_RESTART = 60  # GMRES's Krylov vectors: N x _RESTART doubles
+_RESTART = 40  # GMRES's Krylov vectors: N x _RESTART doubles
 
 
 def _gauss(p: Panels, cols: np.ndarray, anchor, offset) -> tuple[np.ndarray, np.ndarray]:
@@ -34,23 +34,40 @@ def _gauss(p: Panels, cols: np.ndarray, anchor, offset) -> tuple[np.ndarray, np.
     return (p.dz * p.weight)[cols] * inv, inv
 
 
-class FastSystem:
-    """``M`` and the compressed system of a mesh and its corner blocks as products."""
+class Sums:
+    """``M`` of a mesh on its own nodes (:func:`_panels.cauchy_matrix` with ``own``) as a
+    product: ``sums @ y``."""
 
-    def __init__(self, p: Panels, blocks: list[Block]) -> None:
-        self.panels, self.blocks = p, blocks
-        n, o = p.size, p.order
+    dtype = np.dtype(complex)
+
+    def __init__(self, p: Panels) -> None:
+        self.panels, n, o = p, p.size, p.order
         rows, cols = p.near_pairs(p.z, own=p.panel)
         exact = p.near_weights(cols, p.offset[rows], False, p.node_anchor[rows])
-        r = np.repeat(rows, o)
-        c = (cols[:, None] * o + np.arange(o)).ravel()
-        values = exact.ravel() - _gauss(p, c, p.node_anchor[r], p.offset[r])[0]
-        near = sparse.csr_matrix((values, (r, c)), shape=(n, n))
+        self._pairs = np.repeat(rows, o), (cols[:, None] * o + np.arange(o)).ravel()
+        r, c = self._pairs
+        self._values = exact.ravel() - _gauss(p, c, p.node_anchor[r], p.offset[r])[0]
+        self.near = sparse.csr_matrix((self._values, (r, c)), shape=(n, n))
+        self._wz = p.dz * p.weight
+        self._plan = Plan(p.node_anchor, p.offset)
+
+    def __matmul__(self, y: np.ndarray, near=None) -> np.ndarray:
+        far = self._plan(self._wz[:, None] * y.reshape(y.shape[0], -1)).reshape(y.shape)
+        return far + (self.near if near is None else near) @ y
+
+
+class FastSystem(Sums):
+    """The compressed system of a mesh and its corner blocks (:func:`_boundary.system`) as a
+    product, and its solution by GMRES."""
+
+    def __init__(self, p: Panels, blocks: list[Block]) -> None:
+        super().__init__(p)
+        self.blocks, n = blocks, p.size
         # each block's nodes with themselves: the Gauss rule and the near correction there
         owner = -np.ones(n, int)
         for k, blk in enumerate(blocks):
             owner[blk.nodes] = k
-        self.near = self.outside = near
+        self._outside = self.near
         if blocks:
             self._index = np.array([blk.nodes for blk in blocks])
             self._r = np.array([blk.R for blk in blocks])
@@ -58,17 +75,20 @@ class FastSystem:
             br = np.repeat(self._index, size, axis=1).ravel()
             bc = np.tile(self._index, (1, size)).ravel()
             br, bc = br[br != bc], bc[br != bc]
+            r, c = self._pairs
             mine = (owner[r] == owner[c]) & (owner[r] >= 0)
             gauss = _gauss(p, bc, p.node_anchor[br], p.offset[br])[0]
-            intra = sparse.csr_matrix((np.concatenate([gauss, values[mine]]), (
-                np.concatenate([br, r[mine]]), np.concatenate([bc, c[mine]]))), shape=(n, n))
-            self.outside = (near - intra).tocsr()  # M less the blocks' own interactions
-        self._imag = self.outside.imag.tocsr()
-        diagonal = -2.0 * self_weights(p)
-        diagonal[owner >= 0] = 0.0
-        self._diagonal = diagonal
-        self._wz = p.dz * p.weight
-        self._plan = Plan(p.node_anchor, p.offset)
+            intra = sparse.csr_matrix(
+                (
+                    np.concatenate([gauss, self._values[mine]]),
+                    (np.concatenate([br, r[mine]]), np.concatenate([bc, c[mine]])),
+                ),
+                shape=(n, n),
+            )
+            self._outside = (self.near - intra).tocsr()  # less the blocks' own interactions
+        self._diagonal = -2.0 * self_weights(p)
+        self._diagonal[owner >= 0] = 0.0
+        del self._pairs, self._values
 
     def compressed(self, x: np.ndarray) -> np.ndarray:
         """``x`` with its block parts multiplied by the blocks' ``R``."""
@@ -77,19 +97,20 @@ class FastSystem:
             y[self._index] = np.einsum("bij,bj...->bi...", self._r, x[self._index])
         return y
 
-    def cauchy(self, y: np.ndarray, outside: bool = False) -> np.ndarray:
-        """``M y`` (with ``outside``: less each block's interaction with itself)."""
-        far = self._plan(self._wz[:, None] * y.reshape(y.shape[0], -1)).reshape(y.shape)
-        return far + (self.outside if outside else self.near) @ y
+    def outside(self, y: np.ndarray) -> np.ndarray:
+        """``M y`` less each block's interaction with itself."""
+        return self.__matmul__(y, self._outside)
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
-        """The system (:func:`_boundary.system`) applied to ``x``."""
+        """The system applied to ``x``."""
         y = self.compressed(x)
-        k = -(self._plan(self._wz * y).imag + self._imag @ y) / math.pi
+        k = -self.outside(y).imag / math.pi
         return x + k + self._diagonal * y + 2.0 * (self.panels.arclength @ y)
 
     def solve(self, rhs: np.ndarray, rtol: float) -> tuple[np.ndarray, bool]:
-        """GMRES on each column of ``rhs``; whether every column converged."""
+        """GMRES on each column of ``rhs`` to the relative residual ``rtol`` (one column at a
+        time: the columns together, as one block-diagonal system, took three times the
+        iterations, measured); whether every column got there."""
         n = rhs.shape[0]
         op = LinearOperator((n, n), matvec=self.matvec, dtype=float)
         out = np.empty(rhs.shape)

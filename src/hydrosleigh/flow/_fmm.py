@@ -103,15 +103,20 @@ def _binomials(n):
 
 
 @numba.njit(**_OPTIONS)
-def _shift(ratio, shift, binom, p):
-    """``C(m, j) ratio^j shift^(m - j)``: the binomial expansion that moves an expansion
-    scaled by one box's radius to another centre and radius (both ways: multipole to the
-    parent, local to the child, in their own scaled variables)."""
-    out = np.zeros((p, p), np.complex128)
+def _shift(ratio, shift, binom, out):
+    """``C(m, j) ratio^j shift^(m - j)`` into ``out``: the binomial expansion that moves an
+    expansion scaled by one box's radius to another centre and radius (both ways: multipole
+    to the parent, local to the child, in their own scaled variables)."""
+    p = out.shape[0]
+    lp = np.empty(p)
+    sp = np.empty(p, np.complex128)
+    lp[0], sp[0] = 1.0, 1.0
+    for m in range(1, p):
+        lp[m] = lp[m - 1] * ratio
+        sp[m] = sp[m - 1] * shift
     for m in range(p):
         for j in range(m + 1):
-            out[m, j] = binom[m, j] * ratio**j * shift ** (m - j)
-    return out
+            out[m, j] = binom[m, j] * lp[j] * sp[m - j]
 
 
 @numba.njit(**_OPTIONS)
@@ -123,6 +128,7 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
     the targets are the sources (the term ``i == j`` left out)."""
     p, cols = terms, q.shape[1]
     binom = _binomials(2 * p)
+    shift = np.zeros((p, p), np.complex128)
     multi = np.zeros((s_start.size, p, cols), np.complex128)
     for k in range(s_start.size - 1, -1, -1):  # children come after their parent
         c, r = s_centre[k], s_radius[k]
@@ -137,7 +143,7 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
                     power *= u
             continue
         for ch in (s_child[k, 0], s_child[k, 1]):
-            shift = _shift(s_radius[ch] * scale, (s_centre[ch] - c) * scale, binom, p)
+            _shift(s_radius[ch] * scale, (s_centre[ch] - c) * scale, binom, shift)
             for m in range(p):
                 for j in range(m + 1):
                     for col in range(cols):
@@ -155,10 +161,11 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
             power *= u
         power = -1.0 / d
         for m in range(p):
-            for k in range(p):
-                f = binom[k + m, m] * power
-                for col in range(cols):
-                    local[t, m, col] += f * a[k, col]
+            for col in range(cols):
+                total = 0.0j
+                for k in range(p):
+                    total += binom[k + m, m] * a[k, col]
+                local[t, m, col] += power * total
             power *= v
     for k in range(t_start.size):
         if t_child[k, 0] < 0:
@@ -166,7 +173,7 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
         c, r = t_centre[k], t_radius[k]
         scale = 1.0 / r if r > 0.0 else 1.0
         for ch in (t_child[k, 0], t_child[k, 1]):
-            shift = _shift(t_radius[ch] * scale, (t_centre[ch] - c) * scale, binom, p)
+            _shift(t_radius[ch] * scale, (t_centre[ch] - c) * scale, binom, shift)
             for m in range(p):
                 for j in range(m + 1):
                     for col in range(cols):
@@ -198,7 +205,9 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
                 if same and it == js:
                     continue
                 d = (s_anchor[js] - ta) + (s_offset[js] - to)
-                inv = 1.0 / d
+                x, y = d.real, d.imag
+                h = 1.0 / (x * x + y * y)
+                inv = complex(x * h, -y * h)
                 for col in range(cols):
                     g = q[js, col] * inv
                     out[it, col] += g
@@ -255,4 +264,3 @@ class Plan:
     @property
     def pairs(self) -> tuple[int, int]:
         return len(self._far), len(self._near)
-

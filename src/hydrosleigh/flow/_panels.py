@@ -83,7 +83,8 @@ class Panels:
     def take(self, keep: np.ndarray) -> Panels:
         """The panels ``keep`` (a mask or indices), their nodes and the near-panel data
         already computed sliced from these, not evaluated again."""
-        idx = np.arange(self.count)[keep]
+        keep = np.asarray(keep)
+        idx = np.nonzero(keep)[0] if keep.dtype == bool else keep  # not O(count) per call
         out = Panels(self.shape, self.arc[idx], self.a[idx], self.b[idx], self.order,
                      self.centre, self.scale, self.depth,
                      None if self.power is None else self.power[idx])  # fmt: skip
@@ -134,7 +135,8 @@ class Panels:
         arcs = arcs_of(self.shape)
         order = np.argsort(self.arc, kind="stable")
         present, starts = np.unique(self.arc[order], return_index=True)
-        for k, here in zip(present, np.split(order, starts[1:]), strict=True):
+        groups = np.split(order, starts[1:]) if self.count else []
+        for k, here in zip(present, groups, strict=True):
             arc = arcs[k]
             zk, d1, d2 = arc.evaluate(s[here])
             dz[here] = d1 * ds[here]
