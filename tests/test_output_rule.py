@@ -496,3 +496,37 @@ def test_a_signal_whose_exception_was_lost_still_ends_the_run(here, monkeypatch)
     result = runner.invoke(app, argv("simulate", here, "out"))
     assert (result.exit_code, result.stderr) == (143, "error: terminated (SIGTERM)\n")
     assert tree(here.parent) == before
+
+
+@pytest.mark.parametrize(
+    ("command", "module", "name"),
+    [("analyze", "hydrosleigh.analysis.summary", "analyze"),
+     ("explore", "hydrosleigh.plotting.explore", "explore")],
+)
+def test_a_lost_signal_ends_the_commands_that_compute_then_print_or_write(
+    here, monkeypatch, command, module, name
+):
+    """The same for ``analyze`` (nothing written: it must not print a result and exit 0)
+    and ``explore`` (one file, computed before it is written)."""
+    import importlib
+
+    import hydrosleigh.cli._common as common
+
+    target = importlib.import_module(module)
+    real = getattr(target, name)
+
+    def lost(*args, **kwargs):
+        try:
+            common._raise(signal.SIGTERM)
+        except common.Terminated:
+            pass
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(target, name, lost)
+    before = tree(here.parent)
+    args = [command, str(here / "short.toml")]
+    args += ["--out", str(here / "page.html")] if command == "explore" else []
+    result = runner.invoke(app, args)
+    assert (result.exit_code, result.stderr) == (143, "error: terminated (SIGTERM)\n")
+    assert result.stdout == ""
+    assert tree(here.parent) == before

@@ -186,9 +186,10 @@ def _surface() -> None:
 
 
 def committed() -> None:
-    """Call when the output is written and only its move into place is left: from here on a
-    SIGINT or SIGTERM is dropped, and the command ends with success (moments later); before,
-    it ends the command with nothing left on disk (also when its exception was lost)."""
+    """Call when the output is written and only its move into place is left (or, for a
+    command that only prints, its result is computed): from here on a SIGINT or SIGTERM is
+    dropped, and the command ends with success (moments later); before, it ends the command
+    with nothing left on disk (also when its exception was lost)."""
     _surface()
     _handle(lambda signum, frame: None)
 

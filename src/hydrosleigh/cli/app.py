@@ -215,6 +215,7 @@ def analyze(
                 f"got {cfg.initial.v2}"
             )
         result = analyze_sleigh(cfg.sleigh, cfg.initial)
+        committed()  # a signal lost while numba compiled still ends the command
     if json_output:
         print_json(result)
         return

@@ -9,7 +9,13 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from hydrosleigh.cli._common import out_option, print_table, reported, signals_as_exceptions
+from hydrosleigh.cli._common import (
+    committed,
+    out_option,
+    print_table,
+    reported,
+    signals_as_exceptions,
+)
 from hydrosleigh.cli.figures import OverwriteOpt
 
 __all__ = ["explore", "register"]
@@ -29,13 +35,16 @@ def explore(
 ) -> None:
     """One self-contained HTML page of the phase plane: click to start trajectories, move
     the fin and the circulation, see the flow; it works offline."""
-    from hydrosleigh.io import load_config, load_config_text
+    from hydrosleigh.io import load_config, load_config_text, output_file
     from hydrosleigh.plotting.explore import explore as write_page
     from hydrosleigh.report.defaults import REPRODUCE_EXAMPLE
 
     with reported(), signals_as_exceptions():
         cfg = load_config_text(REPRODUCE_EXAMPLE) if config is None else load_config(config)
-        text = write_page(cfg.sleigh, cfg.body, flow=cfg.flow, out=out, overwrite=overwrite)
+        with output_file(out, overwrite=overwrite) as tmp:
+            text = write_page(cfg.sleigh, cfg.body, flow=cfg.flow)
+            tmp.write_text(text, encoding="utf-8")
+            committed()
     s = cfg.sleigh
     table = Table(title=f"hydrosleigh explore → {out}", show_header=False)
     table.add_row("size", Text(f"{len(text.encode()) / 1e6:.2f} MB, one file, no network"))
