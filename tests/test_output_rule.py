@@ -501,13 +501,14 @@ def test_a_signal_whose_exception_was_lost_still_ends_the_run(here, monkeypatch)
 @pytest.mark.parametrize(
     ("command", "module", "name"),
     [("analyze", "hydrosleigh.analysis.summary", "analyze"),
-     ("explore", "hydrosleigh.plotting.explore", "explore")],
+     ("explore", "hydrosleigh.plotting.explore", "explore"),
+     ("added-mass", "hydrosleigh.cli.fluid", "added_mass_record")],
 )
 def test_a_lost_signal_ends_the_commands_that_compute_then_print_or_write(
     here, monkeypatch, command, module, name
 ):
-    """The same for ``analyze`` (nothing written: it must not print a result and exit 0)
-    and ``explore`` (one file, computed before it is written)."""
+    """The same for ``analyze`` and ``added-mass`` (nothing written: they must not print a
+    result and exit 0) and ``explore`` (one file, computed before it is written)."""
     import importlib
 
     import hydrosleigh.cli._common as common
@@ -524,7 +525,7 @@ def test_a_lost_signal_ends_the_commands_that_compute_then_print_or_write(
 
     monkeypatch.setattr(target, name, lost)
     before = tree(here.parent)
-    args = [command, str(here / "short.toml")]
+    args = [command, str(here / ("run.toml" if command == "added-mass" else "short.toml"))]
     args += ["--out", str(here / "page.html")] if command == "explore" else []
     result = runner.invoke(app, args)
     assert (result.exit_code, result.stderr) == (143, "error: terminated (SIGTERM)\n")

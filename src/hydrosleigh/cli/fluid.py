@@ -82,6 +82,7 @@ def added_mass(
     """Added inertia (fin frame), circulation constants alpha, beta and area of a body."""
     with reported(), signals_as_exceptions():
         record = added_mass_record(_body_config(config), solve)
+        committed()
     if json_output:
         print_json(record)
         return
