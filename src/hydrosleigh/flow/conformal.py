@@ -324,17 +324,16 @@ class ConformalMap(ExteriorMap):
     @classmethod
     def from_shape(cls, shape: Shape, tol: float = 1e-10) -> ExteriorMap:
         """The exterior map of any shape, to the boundary mismatch ``tol`` (relative to
-        ``shape.size``) where the method reaches it; ``error`` says what was reached.
+        ``shape.size``); ``error`` says what was reached (measured by :func:`_mismatch`).
 
         Ellipse: the closed form. Joukowski and Karman-Trefftz foils: their own map
         (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
-        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
-        Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
-        method, cut where the dropped tail sums to ``tol/2``. Where Wegmann's iteration
-        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points, it
-        raises ``ConvergenceError`` naming the shape; where only the tail decays slowly (a
-        corner no factor removes: a cambered NACA section's maximum camber), ``error``
-        exceeds ``tol``.
+        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`
+        (its corners opened by Karman-Trefftz factors). Smooth shapes: the Laurent series
+        from the boundary correspondence by Wegmann's method, cut where the dropped tail
+        sums to ``tol/2``. A map whose measured ``error`` exceeds ``tol`` (Wegmann's
+        method at its ``2^17`` points, say) raises ``ConvergenceError`` naming the shape,
+        the mismatch reached and the ``tol`` that would allow it.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
@@ -358,6 +357,13 @@ class ConformalMap(ExteriorMap):
             except ConvergenceError as e:
                 raise ConvergenceError(f"{e} for {shape!r}") from None
         out.error = _mismatch(out, shape)
+        if not out.error <= tol:
+            name = repr(shape)
+            name = name if len(name) <= 60 else name[:57] + "..."
+            raise ConvergenceError(
+                f"from_shape({name}): the map's boundary mismatch is {out.error:.1e}, above "
+                f"tol={tol:g} ({type(out).__name__}); raise tol to at least {out.error:.1e}"
+            )
         return out
 
 
@@ -827,44 +833,101 @@ class SchwarzChristoffelMap(ExteriorMap):
         return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
 
 
-# ---- a foil's trailing edge opened by a Karman-Trefftz factor -------------------------------
+# ---- a foil's trailing edge and corners opened by Karman-Trefftz factors ---------------------
+class _Opening:
+    """A Karman-Trefftz factor ``P(w) = s/(u^(1/n) - 1)``, ``u = (w - point)/(w - inner)``,
+    ``s = (inner - point)/n``: it opens the corner at ``point``, of the fluid angle ``n pi``,
+    into a smooth point and keeps infinity, ``P(w) = w + O(1)``. Its cut is the circular arc
+    from ``point``, leaving along ``direction`` (into the body), to ``inner``."""
+
+    def __init__(self, point: complex, inner: complex, exponent: float, direction: complex):
+        self.point, self.inner, self.exponent = complex(point), complex(inner), float(exponent)
+        self.scale = (self.inner - self.point) / self.exponent
+        # on the cut u = (w - point)/(w - inner) has the argument alpha; turned onto u < 0
+        self.alpha = cmath.phase(direction / (self.point - self.inner))
+        self.turn = cmath.phase(-cmath.exp(-1j * self.alpha))
+
+    def cut(self, m: int = 512) -> np.ndarray:
+        """``m - 1`` points of the cut, from ``point`` to ``inner``."""
+        u = np.tan(0.5 * math.pi * np.arange(1, m) / m) * cmath.exp(1j * self.alpha)
+        return (self.point - u * self.inner) / (1.0 - u)
+
+    def open(self, w, offset, dw):
+        """``P(w)`` and ``P'(w) dw`` from ``offset = w - point``."""
+        u = offset / (w - self.inner)
+        n, turn = self.exponent, self.turn
+        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
+        du = (self.point - self.inner) / (w - self.inner) ** 2 * dw
+        dv = v / (n * u) * du
+        return self.scale / (v - 1.0), -self.scale * dv / (v - 1.0) ** 2
+
+    def close(self, Z, dZ, d2Z, order: int):
+        """``Q = P^-1`` at ``Z`` (on the branch of :meth:`open`) and, by the chain rule, the
+        first ``order`` derivatives of ``Q(Z)`` from those ``dZ``, ``d2Z`` of ``Z``."""
+        n, d, s = self.exponent, self.point - self.inner, self.scale
+        v = 1.0 + s / Z
+        u = (v * cmath.exp(1j * self.turn / n)) ** n * cmath.exp(-1j * self.turn)
+        w = self.inner + d / (1.0 - u)
+        if order == 0:
+            return w, None, None
+        z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
+        v_Z, v_ZZ = -s / Z**2, 2.0 * s / Z**3
+        z_Z = z_u * u_v * v_Z
+        if order == 1:
+            return w, z_Z * dZ, None
+        z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
+        return w, z_Z * dZ, z_ZZ * dZ**2 + z_Z * d2Z
+
+    def far(self, a0: complex) -> complex:
+        """``a0`` of ``Q(F)`` from that of ``F`` (``c`` is kept): ``Q(Z) = Z + inner + d (n -
+        1)/(2 n) + O(1/Z)``, ``d = point - inner``."""
+        d, n = self.point - self.inner, self.exponent
+        return a0 + self.inner + d * (n - 1.0) / (2.0 * n)
+
+
 class TrailingEdgeMap(ExteriorMap):
     """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
 
-    ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
-    Karman-Trefftz factor at the edge), opens the wedge of interior angle ``tau`` into a
-    smooth point and keeps infinity at infinity. ``z_in`` lies half the leading edge's radius
-    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle);
-    the branch cut of ``u^(1/n)`` is the circular arc from the edge along its bisector to
-    ``z_in`` (inside a thin cambered section too). ``F`` is the Laurent map of the opened
-    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
-    1/Z)^n)`` on the same branch. The opened boundary is only finitely smooth (a NACA
-    section's leading edge is ``C^1,1``, a cambered one's mean line jumps in curvature):
-    ``error`` says what was reached.
-    """
+    ``P = P_m o ... o P_0`` opens the boundary's corners by Karman-Trefftz factors
+    ``P_k(w) = s_k/(u^(1/n_k) - 1)``, ``u = (w - w_k)/(w - w_k')``, ``n_k pi`` the fluid's
+    angle at the corner ``w_k``, ``s_k = (w_k' - w_k)/n_k``: each turns its corner into a
+    smooth point and keeps infinity, ``P_k(w) = w + O(1)``. ``P_0`` opens the trailing
+    edge, ``w_0'`` half the leading edge's radius
+    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle),
+    its cut the circular arc from the edge along its bisector to ``w_0'`` (inside a thin
+    cambered section too). Then, in the opened plane, every further corner (a cambered NACA
+    section's maximum camber, on both surfaces: the thickness is laid off normal to a mean
+    line whose curvature jumps) has its factor, the cut straight along the corner's bisector
+    to ``w_k'`` half-way across the opened body. ``F`` is the Laurent map of the opened
+    boundary by Wegmann's method, to ``tol`` over the largest ``|Q'|`` on the boundary
+    (about 2), and ``Q = P^-1`` (``Q_k(Z) = w_k' + (w_k - w_k')/(1 - (1 + s_k/Z)^n_k)`` on
+    the same branch). The opened boundary is only finitely smooth (a NACA section's leading
+    edge is ``C^1,1``, and so is its maximum camber once opened: its coefficients decay like
+    ``k^-3``)."""
 
     def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
+        from hydrosleigh.flow._boundary import corners
+
         te = shape.trailing_edge
-        self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
+        self.shape, self.edge = shape, complex(te.point)
         lead, radius, inward = _leading_edge(shape, self.edge)
-        # half the leading edge's radius inside it: the Joukowski foil's own singular point,
-        # so that a thin foil opens into a near circle
-        self.inner = complex(lead + 0.5 * radius * inward)
-        # the cut: the circular arc from the edge, along its bisector, to z_in, where
-        # u = (z - z_te)/(z - z_in) has the argument alpha; turned by theta onto u < 0
-        alpha = cmath.phase(-te.direction / (self.edge - self.inner))
-        self.turn = cmath.phase(-cmath.exp(-1j * alpha))
-        u = np.tan(0.5 * math.pi * np.arange(1, 512) / 512) * cmath.exp(1j * alpha)
-        if not np.all(shape.contains((self.edge - u * self.inner) / (1.0 - u))):
+        edge = _Opening(self.edge, lead + 0.5 * radius * inward, 2.0 - te.angle / math.pi,
+                        -te.direction)  # fmt: skip
+        if not np.all(shape.contains(edge.cut())):
             raise ValueError(
                 f"shape: the circular arc from the trailing edge to the leading "
                 f"edge leaves {shape!r}: no branch cut for the edge's factor"
             )
+        self.openings = [edge]
         arcs = shape.arcs
         k = len(arcs)
-        half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+        half = edge.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
 
-        def opened(sigma):
+        def opened(sigma, openings):
+            """The boundary opened by ``openings`` (the edge's first) at ``sigma`` in ``[0,
+            1)``, and its derivative."""
             sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
             piece = np.minimum((sigma * k).astype(int), k - 1)
             # 1e-12 off the arcs' ends: at the edge itself P' is a limit 0/0
@@ -886,66 +949,75 @@ class TrailingEdgeMap(ExteriorMap):
                     offset = arc.relative(1.0 - s, True)
                 else:
                     offset = z - self.edge
-                Z[mine], dZ[mine] = self._opened(z, offset, dz * ds * k)
+                w, dw = z, dz * ds * k
+                for i, factor in enumerate(openings):
+                    w, dw = factor.open(w, offset if i == 0 else w - factor.point, dw)
+                Z[mine], dZ[mine] = w, dw
             return Z, dZ
 
-        self.inner_map = ConformalMap(_wegmann(opened, 1.0, tol))
+        grid = (np.arange(2048 * k) + 0.5) / (2048 * k)
+        for corner in corners(shape):
+            if corner.after == te.arc or abs(corner.angle - math.pi) < 1e-9:
+                continue  # the edge's own, or no corner (a NACA leading edge)
+            polygon = opened(grid, self.openings)[0]
+            before, after = arcs[corner.before], arcs[corner.after]
+            self.openings.append(self._corner(before, after, corner.angle, polygon))
+        # F's mismatch grows by |Q'| = |dz|/|dZ| on the way back
+        dz = opened(grid, [])[1]
+        gain = float(np.max(np.abs(dz) / np.abs(opened(grid, self.openings)[1])))
+        fit = tol / max(1.0, gain)
+        self.inner_map = ConformalMap(_wegmann(lambda s: opened(s, self.openings), shape.size, fit))
 
-    def _opened(self, z, offset, dz):
-        """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
-        u = offset / (z - self.inner)
-        n, turn = self.exponent, self.turn
-        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
-        du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
-        dv = v / (self.exponent * u) * du
-        return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
+    def _corner(self, before, after, angle: float, polygon: np.ndarray) -> _Opening:
+        """The factor of the corner where the arc ``before`` ends and ``after`` starts, of the
+        interior ``angle``, in the plane opened so far (its boundary the ``polygon``)."""
+        z, dz, _ = (np.ravel(v)[0] for v in after.evaluate(np.zeros(1)))
+        dz_in = np.ravel(before.evaluate(np.ones(1))[1])[0]
+        bisector = 1j * (dz_in / abs(dz_in) + dz / abs(dz))  # into the body
+        w, dw = z, bisector
+        for factor in self.openings:
+            w, dw = factor.open(w, w - factor.point, dw)
+        direction = dw / abs(dw)
+        # along the bisector to where it leaves the opened body; the cut goes half-way
+        reach = np.ptp(polygon.real) + np.ptp(polygon.imag)
+        ray = w + direction * reach * np.arange(1, 1025) / 1024
+        inside = _inside_polygon(ray, polygon)
+        across = reach * (np.argmin(inside) + 1) / 1024 if not inside.all() else reach
+        if not inside[0]:
+            raise ValueError(f"shape: no branch cut into {self.shape!r} at its corner {z}")
+        return _Opening(w, w + 0.5 * across * direction, 2.0 - angle / math.pi, direction)
 
     def __repr__(self) -> str:
         return f"TrailingEdgeMap({self.shape!r}, error={self.error:.1e})"
 
     @property
     def c(self) -> complex:
-        # z = z_in - D Z/n + D (n - 1)/(2 n) + O(1/Z), D = z_te - z_in
-        return -(self.edge - self.inner) * self.inner_map.c / self.exponent
+        return self.inner_map.c
 
-    @property
+    @cached_property
     def a0(self) -> complex:
-        d, n = self.edge - self.inner, self.exponent
-        return self.inner - d * self.inner_map.a0 / n + d * (n - 1.0) / (2.0 * n)
+        a0 = self.inner_map.a0
+        for factor in reversed(self.openings):
+            a0 = factor.far(a0)
+        return complex(a0)
 
     def derivative(self, zeta, order: int = 1):
         zeta = np.asarray(zeta, dtype=complex)
         if order not in (0, 1, 2):
             raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
         F = self.inner_map
-        Z = F.derivative(zeta, 0)
-        n, d = self.exponent, self.edge - self.inner
-        v, u = self._closed(Z)
-        if order == 0:
-            out = self.inner + d / (1.0 - u)
-        else:
-            z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
-            with np.errstate(divide="ignore", invalid="ignore"):
-                u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
-            v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
-            z_Z = z_u * u_v * v_Z
-            Z1 = F.derivative(zeta, 1)
-            out = z_Z * Z1
-            if order == 2:
-                z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
-                out = z_ZZ * Z1**2 + z_Z * F.derivative(zeta, 2)
+        w = [F.derivative(zeta, j) for j in range(order + 1)] + [None] * (2 - order)
+        for factor in reversed(self.openings):
+            w = factor.close(*w, order)
+        out = w[order]
         return out[()] if out.ndim == 0 else out
 
     def laurent(self) -> np.ndarray:
         return self._laurent
 
-    def _closed(self, Z):
-        """``v = 1 + 1/Z`` and ``u = v^n`` on the branch of :meth:`_opened`."""
-        n, turn = self.exponent, self.turn
-        v = 1.0 + 1.0 / Z
-        return v, (v * cmath.exp(1j * turn / n)) ** n * cmath.exp(-1j * turn)
-
     @cached_property
     def _laurent(self) -> np.ndarray:
-        u = self._closed(self.inner_map._on_circle(1 << 16))[1]
-        return _laurent_from_samples(self.inner + (self.edge - self.inner) / (1.0 - u))
+        w = self.inner_map._on_circle(1 << 16)
+        for factor in reversed(self.openings):
+            w = factor.close(w, None, None, 0)[0]
+        return _laurent_from_samples(w)
