@@ -78,9 +78,7 @@ def exterior_points(rng, n=60):
 def test_every_map_reaches_its_tolerance(name, kind):
     m = cmap(name)
     assert isinstance(m, kind)
-    # a cambered NACA section's maximum camber is a corner of 3e-4 rad: its Laurent
-    # coefficients decay like k^-2 and 2^16 of them reach 1.1e-8 (measured)
-    assert m.error < (3e-8 if name == "naca2412" else 1e-10)
+    assert m.error < 1e-10
 
 
 def test_a_measured_outline_of_1000_points_to_1e_10():
@@ -97,12 +95,11 @@ def naca(digits: str) -> tuple[TrailingEdgeMap, PotentialFlow]:
 
 @pytest.mark.parametrize("digits", ["0001", "0002", "1401", "2401", "4412"])
 def test_thin_and_cambered_naca_sections_against_the_flow_solver(digits):
-    """Thin sections (the leading edge a circle of radius 1.1 t^2) reach 1e-10; a cambered
-    one's maximum camber is a corner (the thickness laid off normal to a mean line whose
-    curvature jumps: 6e-4 rad for 4412), which bounds its map at 4.4e-8 (measured)."""
+    """Thin sections (the leading edge a circle of radius 1.1 t^2) and cambered ones (the
+    maximum camber a corner of 6e-4 rad for 4412, opened by its factor) reach 1e-10."""
     m, f = naca(digits)
     assert isinstance(m, TrailingEdgeMap)
-    assert m.error < (1e-7 if digits == "4412" else 1e-10)
+    assert m.error < 1e-10
     # the two methods agree within their stated errors (the tensor moves with the boundary)
     bound = m.error + f.error
     want = f.added_inertia()

@@ -35,6 +35,7 @@ __all__ = [
 TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
 _FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
+_BLOCK = 256  # coefficients summed at a time by ConformalMap.derivative
 
 
 def _points(name: str, z) -> np.ndarray:
@@ -111,7 +112,7 @@ class ExteriorMap:
         ones, where it fails), damped so that ``|f - z|`` decreases and kept in ``|zeta| >=
         1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| + |z - a0|)``. A point inside the
         body (it has no exterior preimage) raises ``ValueError`` naming ``z``; a point on the
-        boundary gives ``|zeta| = 1``.
+        boundary, to the map's ``error``, gives ``|zeta| = 1``.
         """
         z = _points("z", z)
         flat = z.ravel()
@@ -126,6 +127,9 @@ class ExteriorMap:
         order = tree.query(np.column_stack([flat[near].real, flat[near].imag]), k=6)[1]
         todo = np.ones(flat.size, dtype=bool)
         residual = np.full(flat.size, np.inf + 0j)
+        # the boundary is known to error * shape.size <= 2.9 error |c| (the capacity is at
+        # least a quarter of the diameter): a point that close to the circle's image is on it
+        boundary = 4.0 * self.error * abs(self.c)
         for attempt in range(order.shape[1]):
             start = zeta.copy()
             start[near] = seeds[order[:, attempt]]
@@ -133,7 +137,8 @@ class ExteriorMap:
             better = np.abs(error) < np.abs(residual[todo])
             where = np.flatnonzero(todo)[better]
             zeta[where], residual[where] = trial[better], error[better]
-            todo = np.abs(residual) > _INVERSE_TOL * scale
+            on = (np.abs(zeta) <= 1.0 + 1e-15) & (np.abs(residual) <= boundary)
+            todo = (np.abs(residual) > _INVERSE_TOL * scale) & ~on
             if not np.any(todo):
                 return zeta.reshape(z.shape)[()]
         self._refuse(flat, np.flatnonzero(todo)[0], residual)
@@ -289,7 +294,8 @@ class ConformalMap(ExteriorMap):
 
     def derivative(self, zeta, order: int = 1):
         """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself), by
-        Horner's rule in ``1/zeta``."""
+        Horner's rule in ``1/zeta^256`` over blocks of 256 coefficients, each block summed
+        by one matrix product with the powers ``1/zeta^r``, ``r < 256``."""
         zeta = np.asarray(zeta, dtype=complex)
         if not (isinstance(order, int) and order >= 0):
             raise ValueError(f"order must be an integer >= 0, got {order!r}")
@@ -297,11 +303,22 @@ class ConformalMap(ExteriorMap):
         for j in range(order):
             factor = factor * (self._powers - j)
         b = self.coefficients * factor  # b_j multiplies zeta^(1 - j - order)
-        w = 1.0 / zeta
-        out = np.zeros(zeta.shape, dtype=complex)
-        for coef in b[:0:-1]:
-            out = out * w + coef
-        out = (out + b[0] * zeta) * w**order
+        blocks = np.zeros(-(-(b.size - 1) // _BLOCK) * _BLOCK, dtype=complex)
+        blocks[: b.size - 1] = b[1:]  # b_(j+1) multiplies w^j, w = 1/zeta
+        blocks = blocks.reshape(-1, _BLOCK).T
+        flat = zeta.ravel()
+        out = np.empty(flat.size, dtype=complex)
+        for start in range(0, flat.size, 4096):
+            w = 1.0 / flat[start : start + 4096]
+            powers = np.empty((w.size, _BLOCK), dtype=complex)
+            powers[:, 0], powers[:, 1:] = 1.0, w[:, None]
+            np.cumprod(powers, axis=1, out=powers)
+            sums, step = powers @ blocks, powers[:, -1] * w
+            part = np.zeros(w.size, dtype=complex)
+            for column in sums.T[::-1]:
+                part = part * step + column
+            out[start : start + 4096] = (part + b[0] / w) * w**order
+        out = out.reshape(zeta.shape)
         return out[()] if out.ndim == 0 else out
 
     def _on_circle(self, n: int) -> np.ndarray:
@@ -362,7 +379,7 @@ class ConformalMap(ExteriorMap):
             name = name if len(name) <= 60 else name[:57] + "..."
             raise ConvergenceError(
                 f"from_shape({name}): the map's boundary mismatch is {out.error:.1e}, above "
-                f"tol={tol:g} ({type(out).__name__}); raise tol to at least {out.error:.1e}"
+                f"tol={tol:g} ({type(out).__name__}); raise tol above {out.error:.1e}"
             )
         return out
 
@@ -543,9 +560,9 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
 def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
     """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid,
     and graded towards the preimages of the arcs' ends) to the shape's boundary, relative to
-    ``shape.size``: Newton on the arc parameter from the nearest point of a dense table of
-    the boundary, and from the 8 nearest where they lie on two parts of the boundary or near
-    an arc's end (near a cusp or a corner the nearest may be on the other side)."""
+    ``shape.size``: Newton on the arc parameter from the nearest two points of a dense table
+    of the boundary, and from the 8 nearest where they lie on two parts of the boundary or
+    near an arc's end (near a cusp or a corner the nearest may be on the other side)."""
     t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
     z = fmap(np.exp(1j * t))
     # and graded towards the preimages of the arcs' ends (corners), where the error peaks:
@@ -567,7 +584,9 @@ def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
     table, where = np.concatenate(table), np.concatenate(where)
     _, nearest = cKDTree(np.column_stack([table.real, table.imag])).query(
         np.column_stack([z.real, z.imag]), k=8)  # fmt: skip
-    distance = _distance(shape, z, where[nearest[:, 0]])
+    # from the nearest two: Newton stays where the distance is stationary but not least (the
+    # tip of a nose, where the nearest point of the table may sit exactly)
+    distance = np.minimum(*(_distance(shape, z, where[nearest[:, j]]) for j in (0, 1)))
     # where the 8 nearest lie on two parts of the boundary (a thin part) or near the end of
     # an arc (a corner, a cusp), from all 8
     rows = where[nearest]
@@ -955,7 +974,7 @@ class TrailingEdgeMap(ExteriorMap):
                 Z[mine], dZ[mine] = w, dw
             return Z, dZ
 
-        grid = (np.arange(2048 * k) + 0.5) / (2048 * k)
+        grid = (np.arange(1024 * k) + 0.5) / (1024 * k)
         for corner in corners(shape):
             if corner.after == te.arc or abs(corner.angle - math.pi) < 1e-9:
                 continue  # the edge's own, or no corner (a NACA leading edge)
@@ -980,9 +999,9 @@ class TrailingEdgeMap(ExteriorMap):
         direction = dw / abs(dw)
         # along the bisector to where it leaves the opened body; the cut goes half-way
         reach = np.ptp(polygon.real) + np.ptp(polygon.imag)
-        ray = w + direction * reach * np.arange(1, 1025) / 1024
+        ray = w + direction * reach * np.arange(1, 257) / 256
         inside = _inside_polygon(ray, polygon)
-        across = reach * (np.argmin(inside) + 1) / 1024 if not inside.all() else reach
+        across = reach * (np.argmin(inside) + 1) / 256 if not inside.all() else reach
         if not inside[0]:
             raise ValueError(f"shape: no branch cut into {self.shape!r} at its corner {z}")
         return _Opening(w, w + 0.5 * across * direction, 2.0 - angle / math.pi, direction)
