@@ -8,7 +8,7 @@ Run ``python benchmarks/bench_conformal.py [--quick]``. For every shape,
 of circulation) and added inertia: the ratio is the solver's time over the map's, and the
 last two columns are the differences between them (the map's ``a0`` and tensor against the
 solver's, relative to the size and to the largest entry). The issue's target: the map of a
-1000-point outline to 1e-10 in under 1 s.
+1000-point outline (a blob, an ellipse, a curve of 5- and 9-fold lobes) to 1e-10 in under 1 s.
 
 Timings are medians over repeats (``time.perf_counter``); set ``OPENBLAS_NUM_THREADS=1`` on a
 busy machine.
@@ -31,14 +31,20 @@ from hydrosleigh.shapes import (
     JoukowskiFoil,
     KarmanTrefftzFoil,
     Naca4,
+    Outline,
     Polygon,
 )
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from test_conformal import blob
+from test_conformal import blob, wobbly
+
+ANGLES = 2.0 * np.pi * np.arange(1000) / 1000
+ELLIPSE = np.c_[2.0 * np.cos(ANGLES), np.sin(ANGLES)]  # 2:1
 
 SHAPES = {
     "outline, 1000 points": lambda: blob(1000),
+    "ellipse outline, 1000": lambda: Outline(ELLIPSE),
+    "wobbly outline, 1000": lambda: wobbly(1000),
     "ellipse 2:1": lambda: Ellipse(2.0, 1.0),
     "Fourier curve": lambda: FourierCurve({1: 1.0, 0: 0.3 - 0.2j, 2: 0.1j, -2: 0.12, 3: 0.03}),
     "Joukowski": lambda: JoukowskiFoil(-0.1 + 0.12j, 1.0),
@@ -47,6 +53,8 @@ SHAPES = {
     "pentagon, reflex corner": lambda: Polygon([(0, 0), (2, 0), (2, 2), (1, 0.5), (0, 2)]),
     "NACA 0012": lambda: Naca4("0012"),
     "NACA 2412": lambda: Naca4("2412"),
+    "NACA 4415": lambda: Naca4("4415"),
+    "NACA 6409": lambda: Naca4("6409"),
 }
 
 
@@ -70,7 +78,7 @@ def main() -> None:
         added = np.abs(fmap.added_inertia() - want).max() / np.abs(want).max()
         print(f"{name:<26}{t_map:9.3f}{fmap.error:10.1e}{terms:7d}{t_flow:10.3f}"
               f"{t_flow / t_map:8.1f}{centre:10.1e}{added:10.1e}")  # fmt: skip
-        if name.startswith("outline"):
+        if "outline" in name:
             verdict = "met" if t_map < 1.0 and fmap.error < 1e-10 else "NOT met"
             print(f"    target (1000-point outline to 1e-10 in < 1 s): {verdict}")
 

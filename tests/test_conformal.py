@@ -61,6 +61,13 @@ def blob(n: int) -> Outline:
     return Outline(np.c_[2.0 * r * np.cos(t), r * np.sin(t)])
 
 
+def wobbly(n: int) -> Outline:
+    """A measured outline: ``n`` points of a curve with 5- and 9-fold lobes."""
+    t = TWO_PI * np.arange(n) / n
+    r = 1.0 + 0.15 * np.cos(5 * t) + 0.05 * np.sin(9 * t)
+    return Outline(np.c_[r * np.cos(t), 0.7 * r * np.sin(t)])
+
+
 def exterior_points(rng, n=60):
     """Points ``|zeta| > 1``, some within 1e-9 of the circle."""
     radius = 1.0 + np.concatenate([10 ** rng.uniform(-9, -3, n // 3), rng.uniform(0, 3, n)])
@@ -86,6 +93,12 @@ def test_a_measured_outline_of_1000_points_to_1e_10():
     assert m.error < 1e-10
     # the measured mismatch is real: a coarser tolerance gives a larger one
     assert 1e-10 < ConformalMap.from_shape(blob(1000), tol=1e-6).error < 1e-5
+
+
+def test_a_wobbly_outline_of_1000_points_to_1e_10():
+    """Its spline's knots leave Laurent coefficients of 1e-14 at k = 32000: Wegmann's method
+    at 2^17 points stopped at 1.5e-10 (and returned it); at 2^18 it reaches 6.9e-12."""
+    assert ConformalMap.from_shape(wobbly(1000), tol=1e-10).error < 1e-10
 
 
 @cache

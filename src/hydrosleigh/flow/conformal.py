@@ -349,7 +349,7 @@ class ConformalMap(ExteriorMap):
         (its corners opened by Karman-Trefftz factors). Smooth shapes: the Laurent series
         from the boundary correspondence by Wegmann's method, cut where the dropped tail
         sums to ``tol/2``. A map whose measured ``error`` exceeds ``tol`` (Wegmann's
-        method at its ``2^17`` points, say) raises ``ConvergenceError`` naming the shape,
+        method at its ``2^18`` points, say) raises ``ConvergenceError`` naming the shape,
         the mismatch reached and the ``tol`` that would allow it.
         """
         if not isinstance(shape, Shape):
@@ -532,7 +532,7 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
         rest = np.abs(a[-n // 8 :]).sum()
         if rest < 0.1 * tol and merit < 0.1 * tol:
             break
-        if n >= 1 << 17:
+        if n >= 1 << 18:
             if merit > max(tol, rest):  # the iteration itself stalled, not the series' tail
                 raise ConvergenceError(
                     f"from_shape: Wegmann's iteration did not converge to tol = {tol:.1e} "
