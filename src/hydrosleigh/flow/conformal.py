@@ -516,7 +516,8 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
             f = np.exp(1j * t) * np.exp(-1j * big_beta) * (psi + constant)
             step = (np.conj(deta) * (f - eta)).real / np.abs(deta) ** 2
             # damped: S stays increasing and the defect decreases, else the grid is too coarse
-            for alpha in 0.5 ** np.arange(4):
+            # (below tol/10 a full step that fails is the grid's floor: no damping)
+            for alpha in 0.5 ** np.arange(4 if merit > 0.1 * tol else 1):
                 trial = s + alpha * step
                 if np.all(np.diff(trial, append=trial[0] + 1.0) > 0.0):
                     new = curve(trial, t)
