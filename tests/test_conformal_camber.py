@@ -18,8 +18,9 @@ from hydrosleigh.flow.conformal import TrailingEdgeMap
 from hydrosleigh.shapes import Naca4
 
 TWO_PI = 2.0 * math.pi
-# 3330 thick (30%), 1401 thin (1%, its corners 1e-6 rad)
-SECTIONS = ["2412", "4415", "6409", "3330", "1401"]
+# 3330 thick (30%), 1401 thin (1%, its corners 1e-6 rad), 1930 cambered at 90% of the chord
+# (Wegmann's first step failed there while each arc took a quarter of the parameter)
+SECTIONS = ["2412", "4415", "6409", "3330", "1401", "1930"]
 
 
 @cache

@@ -921,7 +921,8 @@ class TrailingEdgeMap(ExteriorMap):
     section's maximum camber, on both surfaces: the thickness is laid off normal to a mean
     line whose curvature jumps) has its factor, the cut straight along the corner's bisector
     to ``w_k'`` half-way across the opened body. ``F`` is the Laurent map of the opened
-    boundary by Wegmann's method, to ``tol`` over the largest ``|Q'|`` on the boundary
+    boundary (each arc the share of its parameter that keeps ``|dz/dsigma|`` continuous where
+    arcs meet) by Wegmann's method, to ``tol`` over the largest ``|Q'|`` on the boundary
     (about 2), and ``Q = P^-1`` (``Q_k(Z) = w_k' + (w_k - w_k')/(1 - (1 + s_k/Z)^n_k)`` on
     the same branch). The opened boundary is only finitely smooth (a NACA section's leading
     edge is ``C^1,1``, and so is its maximum camber once opened: its coefficients decay like
@@ -944,14 +945,22 @@ class TrailingEdgeMap(ExteriorMap):
         arcs = shape.arcs
         k = len(arcs)
         half = edge.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+        # arc j takes the share length[j] of sigma: |dz/dsigma| is continuous where arcs meet
+        # (a kink in the correspondence there would ripple when it is refined)
+        speed = [abs(np.ravel(arc.evaluate(np.array([0.0, 1.0]))[1])) for arc in arcs]
+        speed[0][1] *= half
+        speed[-1][0] *= half
+        length = np.cumprod([1.0] + [speed[j + 1][0] / speed[j][1] for j in range(k - 1)])
+        length /= length.sum()
+        ends = np.concatenate([[0.0], np.cumsum(length)[:-1]])
 
         def opened(sigma, openings):
             """The boundary opened by ``openings`` (the edge's first) at ``sigma`` in ``[0,
             1)``, and its derivative."""
             sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
-            piece = np.minimum((sigma * k).astype(int), k - 1)
+            piece = np.clip(np.searchsorted(ends, sigma, side="right") - 1, 0, k - 1)
             # 1e-12 off the arcs' ends: at the edge itself P' is a limit 0/0
-            x = np.clip(sigma * k - piece, 1e-12, 1.0 - 1e-12)
+            x = np.clip((sigma - ends[piece]) / length[piece], 1e-12, 1.0 - 1e-12)
             Z, dZ = np.empty(sigma.shape, complex), np.empty(sigma.shape, complex)
             for j, arc in enumerate(arcs):
                 mine = piece == j
@@ -969,7 +978,7 @@ class TrailingEdgeMap(ExteriorMap):
                     offset = arc.relative(1.0 - s, True)
                 else:
                     offset = z - self.edge
-                w, dw = z, dz * ds * k
+                w, dw = z, dz * ds / length[j]
                 for i, factor in enumerate(openings):
                     w, dw = factor.open(w, offset if i == 0 else w - factor.point, dw)
                 Z[mine], dZ[mine] = w, dw
