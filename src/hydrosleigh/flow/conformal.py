@@ -35,6 +35,7 @@ __all__ = [
 TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
 _FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
+_BLOCK = 256  # coefficients summed at a time by ConformalMap.derivative
 
 
 def _points(name: str, z) -> np.ndarray:
@@ -111,7 +112,7 @@ class ExteriorMap:
         ones, where it fails), damped so that ``|f - z|`` decreases and kept in ``|zeta| >=
         1``; converged when ``|f(zeta) - z| <= 1e-12 (|c| + |z - a0|)``. A point inside the
         body (it has no exterior preimage) raises ``ValueError`` naming ``z``; a point on the
-        boundary gives ``|zeta| = 1``.
+        boundary, to the map's ``error``, gives ``|zeta| = 1``.
         """
         z = _points("z", z)
         flat = z.ravel()
@@ -126,6 +127,9 @@ class ExteriorMap:
         order = tree.query(np.column_stack([flat[near].real, flat[near].imag]), k=6)[1]
         todo = np.ones(flat.size, dtype=bool)
         residual = np.full(flat.size, np.inf + 0j)
+        # the boundary is known to error * shape.size <= 2.9 error |c| (the capacity is at
+        # least a quarter of the diameter): a point that close to the circle's image is on it
+        boundary = 4.0 * self.error * abs(self.c)
         for attempt in range(order.shape[1]):
             start = zeta.copy()
             start[near] = seeds[order[:, attempt]]
@@ -133,7 +137,8 @@ class ExteriorMap:
             better = np.abs(error) < np.abs(residual[todo])
             where = np.flatnonzero(todo)[better]
             zeta[where], residual[where] = trial[better], error[better]
-            todo = np.abs(residual) > _INVERSE_TOL * scale
+            on = (np.abs(zeta) <= 1.0 + 1e-15) & (np.abs(residual) <= boundary)
+            todo = (np.abs(residual) > _INVERSE_TOL * scale) & ~on
             if not np.any(todo):
                 return zeta.reshape(z.shape)[()]
         self._refuse(flat, np.flatnonzero(todo)[0], residual)
@@ -289,7 +294,8 @@ class ConformalMap(ExteriorMap):
 
     def derivative(self, zeta, order: int = 1):
         """The ``order``-th derivative of ``f`` at ``zeta`` (``order = 0``: ``f`` itself), by
-        Horner's rule in ``1/zeta``."""
+        Horner's rule in ``1/zeta^256`` over blocks of 256 coefficients, each block summed
+        by one matrix product with the powers ``1/zeta^r``, ``r < 256``."""
         zeta = np.asarray(zeta, dtype=complex)
         if not (isinstance(order, int) and order >= 0):
             raise ValueError(f"order must be an integer >= 0, got {order!r}")
@@ -297,11 +303,22 @@ class ConformalMap(ExteriorMap):
         for j in range(order):
             factor = factor * (self._powers - j)
         b = self.coefficients * factor  # b_j multiplies zeta^(1 - j - order)
-        w = 1.0 / zeta
-        out = np.zeros(zeta.shape, dtype=complex)
-        for coef in b[:0:-1]:
-            out = out * w + coef
-        out = (out + b[0] * zeta) * w**order
+        blocks = np.zeros(-(-(b.size - 1) // _BLOCK) * _BLOCK, dtype=complex)
+        blocks[: b.size - 1] = b[1:]  # b_(j+1) multiplies w^j, w = 1/zeta
+        blocks = blocks.reshape(-1, _BLOCK).T
+        flat = zeta.ravel()
+        out = np.empty(flat.size, dtype=complex)
+        for start in range(0, flat.size, 4096):
+            w = 1.0 / flat[start : start + 4096]
+            powers = np.empty((w.size, _BLOCK), dtype=complex)
+            powers[:, 0], powers[:, 1:] = 1.0, w[:, None]
+            np.cumprod(powers, axis=1, out=powers)
+            sums, step = powers @ blocks, powers[:, -1] * w
+            part = np.zeros(w.size, dtype=complex)
+            for column in sums.T[::-1]:
+                part = part * step + column
+            out[start : start + 4096] = (part + b[0] / w) * w**order
+        out = out.reshape(zeta.shape)
         return out[()] if out.ndim == 0 else out
 
     def _on_circle(self, n: int) -> np.ndarray:
@@ -324,17 +341,16 @@ class ConformalMap(ExteriorMap):
     @classmethod
     def from_shape(cls, shape: Shape, tol: float = 1e-10) -> ExteriorMap:
         """The exterior map of any shape, to the boundary mismatch ``tol`` (relative to
-        ``shape.size``) where the method reaches it; ``error`` says what was reached.
+        ``shape.size``); ``error`` says what was reached (measured by :func:`_mismatch`).
 
         Ellipse: the closed form. Joukowski and Karman-Trefftz foils: their own map
         (:class:`KarmanTrefftzMap`). Polygons: a Schwarz-Christoffel map
-        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`.
-        Smooth shapes: the Laurent series from the boundary correspondence by Wegmann's
-        method, cut where the dropped tail sums to ``tol/2``. Where Wegmann's iteration
-        itself stalls above ``tol`` (and above the series' tail) at ``2^17`` points, it
-        raises ``ConvergenceError`` naming the shape; where only the tail decays slowly (a
-        corner no factor removes: a cambered NACA section's maximum camber), ``error``
-        exceeds ``tol``.
+        (:class:`SchwarzChristoffelMap`). Other foils (NACA): :class:`TrailingEdgeMap`
+        (its corners opened by Karman-Trefftz factors). Smooth shapes: the Laurent series
+        from the boundary correspondence by Wegmann's method, cut where the dropped tail
+        sums to ``tol/2``. A map whose measured ``error`` exceeds ``tol`` (Wegmann's
+        method at its ``2^18`` points, say) raises ``ConvergenceError`` naming the shape,
+        the mismatch reached and the ``tol`` that would allow it.
         """
         if not isinstance(shape, Shape):
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
@@ -358,6 +374,13 @@ class ConformalMap(ExteriorMap):
             except ConvergenceError as e:
                 raise ConvergenceError(f"{e} for {shape!r}") from None
         out.error = _mismatch(out, shape)
+        if not out.error <= tol:
+            name = repr(shape)
+            name = name if len(name) <= 60 else name[:57] + "..."
+            raise ConvergenceError(
+                f"from_shape({name}): the map's boundary mismatch is {out.error:.1e}, above "
+                f"tol={tol:g} ({type(out).__name__}); raise tol above {out.error:.1e}"
+            )
         return out
 
 
@@ -493,7 +516,8 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
             f = np.exp(1j * t) * np.exp(-1j * big_beta) * (psi + constant)
             step = (np.conj(deta) * (f - eta)).real / np.abs(deta) ** 2
             # damped: S stays increasing and the defect decreases, else the grid is too coarse
-            for alpha in 0.5 ** np.arange(4):
+            # (below tol/10 a full step that fails is the grid's floor: no damping)
+            for alpha in 0.5 ** np.arange(4 if merit > 0.1 * tol else 1):
                 trial = s + alpha * step
                 if np.all(np.diff(trial, append=trial[0] + 1.0) > 0.0):
                     new = curve(trial, t)
@@ -509,7 +533,7 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
         rest = np.abs(a[-n // 8 :]).sum()
         if rest < 0.1 * tol and merit < 0.1 * tol:
             break
-        if n >= 1 << 17:
+        if n >= 1 << 18:
             if merit > max(tol, rest):  # the iteration itself stalled, not the series' tail
                 raise ConvergenceError(
                     f"from_shape: Wegmann's iteration did not converge to tol = {tol:.1e} "
@@ -537,9 +561,9 @@ def _wegmann(curve, size: float, tol: float) -> np.ndarray:
 def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
     """The largest distance from ``f(e^{it})`` (at ``points`` angles off any fitting grid,
     and graded towards the preimages of the arcs' ends) to the shape's boundary, relative to
-    ``shape.size``: Newton on the arc parameter from the nearest point of a dense table of
-    the boundary, and from the 8 nearest where they lie on two parts of the boundary or near
-    an arc's end (near a cusp or a corner the nearest may be on the other side)."""
+    ``shape.size``: Newton on the arc parameter from the nearest two points of a dense table
+    of the boundary, and from the 8 nearest where they lie on two parts of the boundary or
+    near an arc's end (near a cusp or a corner the nearest may be on the other side)."""
     t = TWO_PI * (np.arange(points) + 0.5 / math.pi) / points
     z = fmap(np.exp(1j * t))
     # and graded towards the preimages of the arcs' ends (corners), where the error peaks:
@@ -561,7 +585,9 @@ def _mismatch(fmap: ExteriorMap, shape: Shape, points: int = 4000) -> float:
     table, where = np.concatenate(table), np.concatenate(where)
     _, nearest = cKDTree(np.column_stack([table.real, table.imag])).query(
         np.column_stack([z.real, z.imag]), k=8)  # fmt: skip
-    distance = _distance(shape, z, where[nearest[:, 0]])
+    # from the nearest two: Newton stays where the distance is stationary but not least (the
+    # tip of a nose, where the nearest point of the table may sit exactly)
+    distance = np.minimum(*(_distance(shape, z, where[nearest[:, j]]) for j in (0, 1)))
     # where the 8 nearest lie on two parts of the boundary (a thin part) or near the end of
     # an arc (a corner, a cusp), from all 8
     rows = where[nearest]
@@ -827,48 +853,114 @@ class SchwarzChristoffelMap(ExteriorMap):
         return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
 
 
-# ---- a foil's trailing edge opened by a Karman-Trefftz factor -------------------------------
+# ---- a foil's trailing edge and corners opened by Karman-Trefftz factors ---------------------
+class _Opening:
+    """A Karman-Trefftz factor ``P(w) = s/(u^(1/n) - 1)``, ``u = (w - point)/(w - inner)``,
+    ``s = (inner - point)/n``: it opens the corner at ``point``, of the fluid angle ``n pi``,
+    into a smooth point and keeps infinity, ``P(w) = w + O(1)``. Its cut is the circular arc
+    from ``point``, leaving along ``direction`` (into the body), to ``inner``."""
+
+    def __init__(self, point: complex, inner: complex, exponent: float, direction: complex):
+        self.point, self.inner, self.exponent = complex(point), complex(inner), float(exponent)
+        self.scale = (self.inner - self.point) / self.exponent
+        # on the cut u = (w - point)/(w - inner) has the argument alpha; turned onto u < 0
+        self.alpha = cmath.phase(direction / (self.point - self.inner))
+        self.turn = cmath.phase(-cmath.exp(-1j * self.alpha))
+
+    def cut(self, m: int = 512) -> np.ndarray:
+        """``m - 1`` points of the cut, from ``point`` to ``inner``."""
+        u = np.tan(0.5 * math.pi * np.arange(1, m) / m) * cmath.exp(1j * self.alpha)
+        return (self.point - u * self.inner) / (1.0 - u)
+
+    def open(self, w, offset, dw):
+        """``P(w)`` and ``P'(w) dw`` from ``offset = w - point``."""
+        u = offset / (w - self.inner)
+        n, turn = self.exponent, self.turn
+        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
+        du = (self.point - self.inner) / (w - self.inner) ** 2 * dw
+        dv = v / (n * u) * du
+        return self.scale / (v - 1.0), -self.scale * dv / (v - 1.0) ** 2
+
+    def close(self, Z, dZ, d2Z, order: int):
+        """``Q = P^-1`` at ``Z`` (on the branch of :meth:`open`) and, by the chain rule, the
+        first ``order`` derivatives of ``Q(Z)`` from those ``dZ``, ``d2Z`` of ``Z``."""
+        n, d, s = self.exponent, self.point - self.inner, self.scale
+        v = 1.0 + s / Z
+        u = (v * cmath.exp(1j * self.turn / n)) ** n * cmath.exp(-1j * self.turn)
+        w = self.inner + d / (1.0 - u)
+        if order == 0:
+            return w, None, None
+        z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
+        v_Z, v_ZZ = -s / Z**2, 2.0 * s / Z**3
+        z_Z = z_u * u_v * v_Z
+        if order == 1:
+            return w, z_Z * dZ, None
+        z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
+        return w, z_Z * dZ, z_ZZ * dZ**2 + z_Z * d2Z
+
+    def far(self, a0: complex) -> complex:
+        """``a0`` of ``Q(F)`` from that of ``F`` (``c`` is kept): ``Q(Z) = Z + inner + d (n -
+        1)/(2 n) + O(1/Z)``, ``d = point - inner``."""
+        d, n = self.point - self.inner, self.exponent
+        return a0 + self.inner + d * (n - 1.0) / (2.0 * n)
+
+
 class TrailingEdgeMap(ExteriorMap):
     """The map of a foil with a wedge trailing edge (a NACA section): ``f = Q(F(zeta))``.
 
-    ``P(z) = 1/(u^(1/n) - 1)``, ``u = (z - z_te)/(z - z_in)``, ``n = 2 - tau/pi`` (the
-    Karman-Trefftz factor at the edge), opens the wedge of interior angle ``tau`` into a
-    smooth point and keeps infinity at infinity. ``z_in`` lies half the leading edge's radius
-    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle);
-    the branch cut of ``u^(1/n)`` is the circular arc from the edge along its bisector to
-    ``z_in`` (inside a thin cambered section too). ``F`` is the Laurent map of the opened
-    boundary by Wegmann's method and ``Q = P^-1``, ``Q(Z) = z_in + (z_te - z_in)/(1 - (1 +
-    1/Z)^n)`` on the same branch. The opened boundary is only finitely smooth (a NACA
-    section's leading edge is ``C^1,1``, a cambered one's mean line jumps in curvature):
-    ``error`` says what was reached.
-    """
+    ``P = P_m o ... o P_0`` opens the boundary's corners by Karman-Trefftz factors
+    ``P_k(w) = s_k/(u^(1/n_k) - 1)``, ``u = (w - w_k)/(w - w_k')``, ``n_k pi`` the fluid's
+    angle at the corner ``w_k``, ``s_k = (w_k' - w_k)/n_k``: each turns its corner into a
+    smooth point and keeps infinity, ``P_k(w) = w + O(1)``. ``P_0`` opens the trailing
+    edge, ``w_0'`` half the leading edge's radius
+    inside it (the Joukowski foil's singular point: a thin foil opens into a near circle),
+    its cut the circular arc from the edge along its bisector to ``w_0'`` (inside a thin
+    cambered section too). Then, in the opened plane, every further corner (a cambered NACA
+    section's maximum camber, on both surfaces: the thickness is laid off normal to a mean
+    line whose curvature jumps) has its factor, the cut straight along the corner's bisector
+    to ``w_k'`` half-way across the opened body. ``F`` is the Laurent map of the opened
+    boundary (each arc the share of its parameter that keeps ``|dz/dsigma|`` continuous where
+    arcs meet) by Wegmann's method, to ``tol`` over the largest ``|Q'|`` on the boundary
+    (about 2), and ``Q = P^-1`` (``Q_k(Z) = w_k' + (w_k - w_k')/(1 - (1 + s_k/Z)^n_k)`` on
+    the same branch). The opened boundary is only finitely smooth (a NACA section's leading
+    edge is ``C^1,1``, and so is its maximum camber once opened: its coefficients decay like
+    ``k^-3``)."""
 
     def __init__(self, shape: Shape, tol: float = 1e-10) -> None:
+        from hydrosleigh.flow._boundary import corners
+
         te = shape.trailing_edge
-        self.shape, self.edge, self.exponent = shape, complex(te.point), 2.0 - te.angle / math.pi
+        self.shape, self.edge = shape, complex(te.point)
         lead, radius, inward = _leading_edge(shape, self.edge)
-        # half the leading edge's radius inside it: the Joukowski foil's own singular point,
-        # so that a thin foil opens into a near circle
-        self.inner = complex(lead + 0.5 * radius * inward)
-        # the cut: the circular arc from the edge, along its bisector, to z_in, where
-        # u = (z - z_te)/(z - z_in) has the argument alpha; turned by theta onto u < 0
-        alpha = cmath.phase(-te.direction / (self.edge - self.inner))
-        self.turn = cmath.phase(-cmath.exp(-1j * alpha))
-        u = np.tan(0.5 * math.pi * np.arange(1, 512) / 512) * cmath.exp(1j * alpha)
-        if not np.all(shape.contains((self.edge - u * self.inner) / (1.0 - u))):
+        edge = _Opening(self.edge, lead + 0.5 * radius * inward, 2.0 - te.angle / math.pi,
+                        -te.direction)  # fmt: skip
+        if not np.all(shape.contains(edge.cut())):
             raise ValueError(
                 f"shape: the circular arc from the trailing edge to the leading "
                 f"edge leaves {shape!r}: no branch cut for the edge's factor"
             )
+        self.openings = [edge]
         arcs = shape.arcs
         k = len(arcs)
-        half = self.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+        half = edge.exponent / 2.0  # z - z_te ~ s^2 on a NACA arc: s = x^(n/2), Z ~ x
+        # arc j takes the share length[j] of sigma: |dz/dsigma| is continuous where arcs meet
+        # (a kink in the correspondence there would ripple when it is refined)
+        speed = [abs(np.ravel(arc.evaluate(np.array([0.0, 1.0]))[1])) for arc in arcs]
+        speed[0][1] *= half
+        speed[-1][0] *= half
+        length = np.cumprod([1.0] + [speed[j + 1][0] / speed[j][1] for j in range(k - 1)])
+        length /= length.sum()
+        ends = np.concatenate([[0.0], np.cumsum(length)[:-1]])
 
-        def opened(sigma):
+        def opened(sigma, openings):
+            """The boundary opened by ``openings`` (the edge's first) at ``sigma`` in ``[0,
+            1)``, and its derivative."""
             sigma = np.mod(np.asarray(sigma, dtype=float), 1.0)
-            piece = np.minimum((sigma * k).astype(int), k - 1)
+            piece = np.clip(np.searchsorted(ends, sigma, side="right") - 1, 0, k - 1)
             # 1e-12 off the arcs' ends: at the edge itself P' is a limit 0/0
-            x = np.clip(sigma * k - piece, 1e-12, 1.0 - 1e-12)
+            x = np.clip((sigma - ends[piece]) / length[piece], 1e-12, 1.0 - 1e-12)
             Z, dZ = np.empty(sigma.shape, complex), np.empty(sigma.shape, complex)
             for j, arc in enumerate(arcs):
                 mine = piece == j
@@ -886,66 +978,75 @@ class TrailingEdgeMap(ExteriorMap):
                     offset = arc.relative(1.0 - s, True)
                 else:
                     offset = z - self.edge
-                Z[mine], dZ[mine] = self._opened(z, offset, dz * ds * k)
+                w, dw = z, dz * ds / length[j]
+                for i, factor in enumerate(openings):
+                    w, dw = factor.open(w, offset if i == 0 else w - factor.point, dw)
+                Z[mine], dZ[mine] = w, dw
             return Z, dZ
 
-        self.inner_map = ConformalMap(_wegmann(opened, 1.0, tol))
+        grid = (np.arange(1024 * k) + 0.5) / (1024 * k)
+        for corner in corners(shape):
+            if corner.after == te.arc or abs(corner.angle - math.pi) < 1e-9:
+                continue  # the edge's own, or no corner (a NACA leading edge)
+            polygon = opened(grid, self.openings)[0]
+            before, after = arcs[corner.before], arcs[corner.after]
+            self.openings.append(self._corner(before, after, corner.angle, polygon))
+        # F's mismatch grows by |Q'| = |dz|/|dZ| on the way back
+        dz = opened(grid, [])[1]
+        gain = float(np.max(np.abs(dz) / np.abs(opened(grid, self.openings)[1])))
+        fit = tol / max(1.0, gain)
+        self.inner_map = ConformalMap(_wegmann(lambda s: opened(s, self.openings), shape.size, fit))
 
-    def _opened(self, z, offset, dz):
-        """``P(z)`` and ``P'(z) dz`` from ``offset = z - z_te``."""
-        u = offset / (z - self.inner)
-        n, turn = self.exponent, self.turn
-        v = (u * cmath.exp(1j * turn)) ** (1.0 / n) * cmath.exp(-1j * turn / n)
-        du = (self.edge - self.inner) / (z - self.inner) ** 2 * dz
-        dv = v / (self.exponent * u) * du
-        return 1.0 / (v - 1.0), -dv / (v - 1.0) ** 2
+    def _corner(self, before, after, angle: float, polygon: np.ndarray) -> _Opening:
+        """The factor of the corner where the arc ``before`` ends and ``after`` starts, of the
+        interior ``angle``, in the plane opened so far (its boundary the ``polygon``)."""
+        z, dz, _ = (np.ravel(v)[0] for v in after.evaluate(np.zeros(1)))
+        dz_in = np.ravel(before.evaluate(np.ones(1))[1])[0]
+        bisector = 1j * (dz_in / abs(dz_in) + dz / abs(dz))  # into the body
+        w, dw = z, bisector
+        for factor in self.openings:
+            w, dw = factor.open(w, w - factor.point, dw)
+        direction = dw / abs(dw)
+        # along the bisector to where it leaves the opened body; the cut goes half-way
+        reach = np.ptp(polygon.real) + np.ptp(polygon.imag)
+        ray = w + direction * reach * np.arange(1, 257) / 256
+        inside = _inside_polygon(ray, polygon)
+        across = reach * (np.argmin(inside) + 1) / 256 if not inside.all() else reach
+        if not inside[0]:
+            raise ValueError(f"shape: no branch cut into {self.shape!r} at its corner {z}")
+        return _Opening(w, w + 0.5 * across * direction, 2.0 - angle / math.pi, direction)
 
     def __repr__(self) -> str:
         return f"TrailingEdgeMap({self.shape!r}, error={self.error:.1e})"
 
     @property
     def c(self) -> complex:
-        # z = z_in - D Z/n + D (n - 1)/(2 n) + O(1/Z), D = z_te - z_in
-        return -(self.edge - self.inner) * self.inner_map.c / self.exponent
+        return self.inner_map.c
 
-    @property
+    @cached_property
     def a0(self) -> complex:
-        d, n = self.edge - self.inner, self.exponent
-        return self.inner - d * self.inner_map.a0 / n + d * (n - 1.0) / (2.0 * n)
+        a0 = self.inner_map.a0
+        for factor in reversed(self.openings):
+            a0 = factor.far(a0)
+        return complex(a0)
 
     def derivative(self, zeta, order: int = 1):
         zeta = np.asarray(zeta, dtype=complex)
         if order not in (0, 1, 2):
             raise ValueError(f"order must be 0, 1 or 2, got {order!r}")
         F = self.inner_map
-        Z = F.derivative(zeta, 0)
-        n, d = self.exponent, self.edge - self.inner
-        v, u = self._closed(Z)
-        if order == 0:
-            out = self.inner + d / (1.0 - u)
-        else:
-            z_u, z_uu = d / (1.0 - u) ** 2, 2.0 * d / (1.0 - u) ** 3
-            with np.errstate(divide="ignore", invalid="ignore"):
-                u_v, u_vv = n * u / v, n * (n - 1.0) * u / v**2
-            v_Z, v_ZZ = -1.0 / Z**2, 2.0 / Z**3
-            z_Z = z_u * u_v * v_Z
-            Z1 = F.derivative(zeta, 1)
-            out = z_Z * Z1
-            if order == 2:
-                z_ZZ = z_uu * (u_v * v_Z) ** 2 + z_u * (u_vv * v_Z**2 + u_v * v_ZZ)
-                out = z_ZZ * Z1**2 + z_Z * F.derivative(zeta, 2)
+        w = [F.derivative(zeta, j) for j in range(order + 1)] + [None] * (2 - order)
+        for factor in reversed(self.openings):
+            w = factor.close(*w, order)
+        out = w[order]
         return out[()] if out.ndim == 0 else out
 
     def laurent(self) -> np.ndarray:
         return self._laurent
 
-    def _closed(self, Z):
-        """``v = 1 + 1/Z`` and ``u = v^n`` on the branch of :meth:`_opened`."""
-        n, turn = self.exponent, self.turn
-        v = 1.0 + 1.0 / Z
-        return v, (v * cmath.exp(1j * turn / n)) ** n * cmath.exp(-1j * turn)
-
     @cached_property
     def _laurent(self) -> np.ndarray:
-        u = self._closed(self.inner_map._on_circle(1 << 16))[1]
-        return _laurent_from_samples(self.inner + (self.edge - self.inner) / (1.0 - u))
+        w = self.inner_map._on_circle(1 << 16)
+        for factor in reversed(self.openings):
+            w = factor.close(w, None, None, 0)[0]
+        return _laurent_from_samples(w)
