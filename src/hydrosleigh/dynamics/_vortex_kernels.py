@@ -75,21 +75,31 @@ def _series(b, h, soa, out):
 
 
 @_fast
-def _pair_sum(xk, yk, soa):
-    """``sum_(j != k) w_j / ((zeta_k - zeta_j)(zeta_k - image_j))`` with ``w_j = Gamma_j
-    (zeta_j - image_j)``: the vortices' and their images' terms of vortex ``k`` at once,
-    ``1/P = conj(P) / |P|^2`` (one division a pair), in one branch-free loop that LLVM
-    vectorises; ``|P|^2 + 1e-300`` makes the term ``j = k`` (``P = 0``) an exact 0."""
-    x, y, ix, iy, wr, wi = soa[0], soa[1], soa[2], soa[3], soa[4], soa[5]
-    sr, si = 0.0, 0.0
-    for j in range(x.size):
-        dx, dy = xk - x[j], yk - y[j]
-        ex, ey = xk - ix[j], yk - iy[j]
-        pr, pi = dx * ex - dy * ey, dx * ey + dy * ex
-        g = 1.0 / (pr * pr + pi * pi + 1e-300)
-        sr += g * (wr[j] * pr + wi[j] * pi)
-        si += g * (wi[j] * pr - wr[j] * pi)
-    return complex(sr, si)
+def _pair_sums(x, y, c, sr, si):
+    """Add ``sum_(j != k) c_j / ((zeta_k - zeta_j) w_kj)``, ``w_kj = zeta_k conj(zeta_j) - 1``,
+    to ``sr + i si`` at every vortex ``zeta_k = x_k + i y_k``. With ``c_j = Gamma_j
+    (|zeta_j|^2 - 1)`` the term is vortex ``j``'s and its image's, ``Gamma_j (1/(zeta_k -
+    zeta_j) - 1/(zeta_k - 1/conj(zeta_j)))``. Each unordered pair once: the mirror ``(j, k)``
+    is ``-c_k / ((zeta_k - zeta_j) conj(w_kj))``, of the same modulus, so one division for both
+    (``1/M = conj(M)/|M|^2``), in a loop over ``j > k`` that LLVM vectorises."""
+    n = x.size
+    for k in range(n - 1):
+        xk, yk, ck = x[k], y[k], c[k]
+        xs, ys, cs, rs, js = x[k + 1 :], y[k + 1 :], c[k + 1 :], sr[k + 1 :], si[k + 1 :]
+        ar, ai = 0.0, 0.0
+        for j in range(xs.size):
+            dx, dy = xk - xs[j], yk - ys[j]
+            wr, wi = xk * xs[j] + (yk * ys[j] - 1.0), yk * xs[j] - xk * ys[j]
+            p1, p2, p3, p4 = dx * wr, dy * wi, dx * wi, dy * wr
+            mr, mi = p1 - p2, p3 + p4  # M = (zeta_k - zeta_j) w
+            inv = 1.0 / (mr * mr + mi * mi)
+            t, u = cs[j] * inv, ck * inv
+            ar += t * mr
+            ai -= t * mi
+            rs[j] -= u * (p1 + p2)  # (zeta_k - zeta_j) conj(w) = p1 + p2 + i (p4 - p3)
+            js[j] += u * (p4 - p3)
+        sr[k] += ar
+        si[k] += ai
 
 
 @_jit
@@ -102,19 +112,19 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     v1 = Iinv[1, 0] * y[0] + Iinv[1, 1] * y[1] + Iinv[1, 2] * y[2]
     v2 = Iinv[2, 0] * y[0] + Iinv[2, 1] * y[1] + Iinv[2, 2] * y[2]
     vel = complex(v1, v2)
-    work = np.empty((18, n))  # structure of arrays: zeta, image, w; F, F', F'', S, S'; sums
+    work = np.empty((18, n))  # structure of arrays: zeta, image, c; F, F', F'', S, S'; sums
     soa = work[:6]
     total = kappa
     for k in range(n):
         xk, yk = y[6 + 2 * k], y[7 + 2 * k]
-        r = 1.0 / (xk * xk + yk * yk)
+        r2 = xk * xk + yk * yk
+        r = 1.0 / r2
         soa[0, k], soa[1, k], soa[2, k], soa[3, k] = xk, yk, xk * r, yk * r
-        soa[4, k], soa[5, k] = gam[k] * (xk - xk * r), gam[k] * (yk - yk * r)
+        soa[4, k] = gam[k] * (r2 - 1.0)
+        work[16, k], work[17, k] = 0.0, 0.0
         total += gam[k]
     _series(b, h, soa, work[6:16])
-    for k in range(n):
-        s = _pair_sum(soa[0, k], soa[1, k], soa)
-        work[16, k], work[17, k] = s.real, s.imag
+    _pair_sums(soa[0], soa[1], soa[4], work[16], work[17])
     return _assemble(
         y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque, force, dy
     )
