@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import linear_sum_assignment
 
 from hydrosleigh.dynamics.thomson import thomson_polygon, thomson_spectrum, thomson_stable
 
@@ -30,7 +31,10 @@ def test_the_polygon_is_a_relative_equilibrium(n):
 def test_spectrum_is_hamiltonian():
     """The eigenvalues come in pairs lambda, -lambda (the system is Hamiltonian)."""
     ev = thomson_spectrum(4, 0.5, 2.0)
-    np.testing.assert_allclose(np.sort_complex(ev), np.sort_complex(-ev), atol=1e-6)
+    # matched one to one by distance: sorting would order the real parts of about 1e-10 the
+    # differences leave where the pairs are imaginary, which move with the rounding
+    cost = np.abs(ev[:, None] + ev[None, :])
+    assert cost[linear_sum_assignment(cost)].max() < 1e-6
     assert np.abs(ev.real).max() > 0.1  # this one is unstable
 
 

@@ -112,8 +112,8 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     v1 = Iinv[1, 0] * y[0] + Iinv[1, 1] * y[1] + Iinv[1, 2] * y[2]
     v2 = Iinv[2, 0] * y[0] + Iinv[2, 1] * y[1] + Iinv[2, 2] * y[2]
     vel = complex(v1, v2)
-    work = np.empty((18, n))  # structure of arrays: zeta, image, c; F, F', F'', S, S'; sums
-    soa = work[:6]
+    work = np.empty((17, n))  # structure of arrays: zeta, image, c; F, F', F'', S, S'; sums
+    soa = work[:5]
     total = kappa
     for k in range(n):
         xk, yk = y[6 + 2 * k], y[7 + 2 * k]
@@ -121,10 +121,10 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
         r = 1.0 / r2
         soa[0, k], soa[1, k], soa[2, k], soa[3, k] = xk, yk, xk * r, yk * r
         soa[4, k] = gam[k] * (r2 - 1.0)
-        work[16, k], work[17, k] = 0.0, 0.0
+        work[15, k], work[16, k] = 0.0, 0.0
         total += gam[k]
-    _series(b, h, soa, work[6:16])
-    _pair_sums(soa[0], soa[1], soa[4], work[16], work[17])
+    _series(b, h, soa, work[5:15])
+    _pair_sums(soa[0], soa[1], soa[4], work[15], work[16])
     return _assemble(
         y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque, force, dy
     )
@@ -142,11 +142,11 @@ def _assemble(
         zk = complex(work[0, k], work[1, k])
         image = complex(work[2, k], work[3, k])
         q = np.conj(image)
-        f0, f1 = complex(work[6, k], work[7, k]), complex(work[8, k], work[9, k])
-        f2, s1 = complex(work[10, k], work[11, k]), complex(work[14, k], work[15, k])
+        f0, f1 = complex(work[5, k], work[6, k]), complex(work[7, k], work[8, k])
+        f2, s1 = complex(work[9, k], work[10, k]), complex(work[13, k], work[14, k])
         inv = np.conj(f1) * (1.0 / (f1.real * f1.real + f1.imag * f1.imag))
         r2 = zk.real * zk.real + zk.imag * zk.imag
-        sums = complex(work[16, k], work[17, k]) - gam[k] * np.conj(zk) * (1.0 / (r2 - 1.0))
+        sums = complex(work[15, k], work[16, k]) - gam[k] * np.conj(zk) * (1.0 / (r2 - 1.0))
         w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1 - c) - 1j * omega * s1
              + (total * q + sums - 0.5 * gam[k] * f2 * inv) * _INV_TWO_PI_I)  # fmt: skip
         rel = np.conj(w * inv) - vel - 1j * omega * f0  # dZ/dt in the body frame
