@@ -85,19 +85,19 @@ def _pair_sums(x, y, c, sr, si):
     n = x.size
     for k in range(n - 1):
         xk, yk, ck = x[k], y[k], c[k]
-        xs, ys, cs, rs, js = x[k + 1 :], y[k + 1 :], c[k + 1 :], sr[k + 1 :], si[k + 1 :]
         ar, ai = 0.0, 0.0
-        for j in range(xs.size):
-            dx, dy = xk - xs[j], yk - ys[j]
-            wr, wi = xk * xs[j] + (yk * ys[j] - 1.0), yk * xs[j] - xk * ys[j]
+        for i in range(n - k - 1):
+            j = k + 1 + i  # j > 0 by construction: no wraparound test, so LLVM vectorises
+            dx, dy = xk - x[j], yk - y[j]
+            wr, wi = xk * x[j] + (yk * y[j] - 1.0), yk * x[j] - xk * y[j]
             p1, p2, p3, p4 = dx * wr, dy * wi, dx * wi, dy * wr
             mr, mi = p1 - p2, p3 + p4  # M = (zeta_k - zeta_j) w
             inv = 1.0 / (mr * mr + mi * mi)
-            t, u = cs[j] * inv, ck * inv
+            t, u = c[j] * inv, ck * inv
             ar += t * mr
             ai -= t * mi
-            rs[j] -= u * (p1 + p2)  # (zeta_k - zeta_j) conj(w) = p1 + p2 + i (p4 - p3)
-            js[j] += u * (p4 - p3)
+            sr[j] -= u * (p1 + p2)  # (zeta_k - zeta_j) conj(w) = p1 + p2 + i (p4 - p3)
+            si[j] += u * (p4 - p3)
         sr[k] += ar
         si[k] += ai
 
