@@ -81,13 +81,11 @@ def _pair_sums(x, y, c, sr, si):
     (|zeta_j|^2 - 1)`` the term is vortex ``j``'s and its image's, ``Gamma_j (1/(zeta_k -
     zeta_j) - 1/(zeta_k - 1/conj(zeta_j)))``. Each unordered pair once: the mirror ``(j, k)``
     is ``-c_k / ((zeta_k - zeta_j) conj(w_kj))``, of the same modulus, so one division for both
-    (``1/M = conj(M)/|M|^2``), in a loop over ``j > k`` that LLVM vectorises."""
-    n = x.size
-    for k in range(n - 1):
+    (``1/M = conj(M)/|M|^2``), in a loop over ``j < k`` that LLVM vectorises."""
+    for k in range(1, x.size):
         xk, yk, ck = x[k], y[k], c[k]
         ar, ai = 0.0, 0.0
-        for i in range(n - k - 1):
-            j = k + 1 + i  # j > 0 by construction: no wraparound test, so LLVM vectorises
+        for j in range(k):
             dx, dy = xk - x[j], yk - y[j]
             wr, wi = xk * x[j] + (yk * y[j] - 1.0), yk * x[j] - xk * y[j]
             p1, p2, p3, p4 = dx * wr, dy * wi, dx * wi, dy * wr
