@@ -75,21 +75,29 @@ def _series(b, h, soa, out):
 
 
 @_fast
-def _pair_sum(xk, yk, soa):
-    """``sum_(j != k) w_j / ((zeta_k - zeta_j)(zeta_k - image_j))`` with ``w_j = Gamma_j
-    (zeta_j - image_j)``: the vortices' and their images' terms of vortex ``k`` at once,
-    ``1/P = conj(P) / |P|^2`` (one division a pair), in one branch-free loop that LLVM
-    vectorises; ``|P|^2 + 1e-300`` makes the term ``j = k`` (``P = 0``) an exact 0."""
-    x, y, ix, iy, wr, wi = soa[0], soa[1], soa[2], soa[3], soa[4], soa[5]
-    sr, si = 0.0, 0.0
-    for j in range(x.size):
-        dx, dy = xk - x[j], yk - y[j]
-        ex, ey = xk - ix[j], yk - iy[j]
-        pr, pi = dx * ex - dy * ey, dx * ey + dy * ex
-        g = 1.0 / (pr * pr + pi * pi + 1e-300)
-        sr += g * (wr[j] * pr + wi[j] * pi)
-        si += g * (wi[j] * pr - wr[j] * pi)
-    return complex(sr, si)
+def _pair_sums(x, y, c, sr, si):
+    """Add ``sum_(j != k) c_j / ((zeta_k - zeta_j) w_kj)``, ``w_kj = zeta_k conj(zeta_j) - 1``,
+    to ``sr + i si`` at every vortex ``zeta_k = x_k + i y_k``. With ``c_j = Gamma_j
+    (|zeta_j|^2 - 1)`` the term is vortex ``j``'s and its image's, ``Gamma_j (1/(zeta_k -
+    zeta_j) - 1/(zeta_k - 1/conj(zeta_j)))``. Each unordered pair once: the mirror ``(j, k)``
+    is ``-c_k / ((zeta_k - zeta_j) conj(w_kj))``, of the same modulus, so one division for both
+    (``1/M = conj(M)/|M|^2``), in a loop over ``j < k`` that LLVM vectorises."""
+    for k in range(1, x.size):
+        xk, yk, ck = x[k], y[k], c[k]
+        ar, ai = 0.0, 0.0
+        for j in range(k):
+            dx, dy = xk - x[j], yk - y[j]
+            wr, wi = xk * x[j] + (yk * y[j] - 1.0), yk * x[j] - xk * y[j]
+            p1, p2, p3, p4 = dx * wr, dy * wi, dx * wi, dy * wr
+            mr, mi = p1 - p2, p3 + p4  # M = (zeta_k - zeta_j) w
+            inv = 1.0 / (mr * mr + mi * mi)
+            t, u = c[j] * inv, ck * inv
+            ar += t * mr
+            ai -= t * mi
+            sr[j] -= u * (p1 + p2)  # (zeta_k - zeta_j) conj(w) = p1 + p2 + i (p4 - p3)
+            si[j] += u * (p4 - p3)
+        sr[k] += ar
+        si[k] += ai
 
 
 @_jit
@@ -102,19 +110,19 @@ def field(y, Iinv, rho, kappa, alpha, beta, gam, b, h, fin, torque, force, dy):
     v1 = Iinv[1, 0] * y[0] + Iinv[1, 1] * y[1] + Iinv[1, 2] * y[2]
     v2 = Iinv[2, 0] * y[0] + Iinv[2, 1] * y[1] + Iinv[2, 2] * y[2]
     vel = complex(v1, v2)
-    work = np.empty((18, n))  # structure of arrays: zeta, image, w; F, F', F'', S, S'; sums
-    soa = work[:6]
+    work = np.empty((17, n))  # structure of arrays: zeta, image, c; F, F', F'', S, S'; sums
+    soa = work[:5]
     total = kappa
     for k in range(n):
         xk, yk = y[6 + 2 * k], y[7 + 2 * k]
-        r = 1.0 / (xk * xk + yk * yk)
+        r2 = xk * xk + yk * yk
+        r = 1.0 / r2
         soa[0, k], soa[1, k], soa[2, k], soa[3, k] = xk, yk, xk * r, yk * r
-        soa[4, k], soa[5, k] = gam[k] * (xk - xk * r), gam[k] * (yk - yk * r)
+        soa[4, k] = gam[k] * (r2 - 1.0)
+        work[15, k], work[16, k] = 0.0, 0.0
         total += gam[k]
-    _series(b, h, soa, work[6:16])
-    for k in range(n):
-        s = _pair_sum(soa[0, k], soa[1, k], soa)
-        work[16, k], work[17, k] = s.real, s.imag
+    _series(b, h, soa, work[5:15])
+    _pair_sums(soa[0], soa[1], soa[4], work[15], work[16])
     return _assemble(
         y, work, omega, vel, rho, kappa, alpha, beta, total, gam, b, Iinv, fin, torque, force, dy
     )
@@ -132,11 +140,11 @@ def _assemble(
         zk = complex(work[0, k], work[1, k])
         image = complex(work[2, k], work[3, k])
         q = np.conj(image)
-        f0, f1 = complex(work[6, k], work[7, k]), complex(work[8, k], work[9, k])
-        f2, s1 = complex(work[10, k], work[11, k]), complex(work[14, k], work[15, k])
+        f0, f1 = complex(work[5, k], work[6, k]), complex(work[7, k], work[8, k])
+        f2, s1 = complex(work[9, k], work[10, k]), complex(work[13, k], work[14, k])
         inv = np.conj(f1) * (1.0 / (f1.real * f1.real + f1.imag * f1.imag))
         r2 = zk.real * zk.real + zk.imag * zk.imag
-        sums = complex(work[16, k], work[17, k]) - gam[k] * np.conj(zk) * (1.0 / (r2 - 1.0))
+        sums = complex(work[15, k], work[16, k]) - gam[k] * np.conj(zk) * (1.0 / (r2 - 1.0))
         w = (vel * np.conj(c) * q * q + np.conj(vel) * (f1 - c) - 1j * omega * s1
              + (total * q + sums - 0.5 * gam[k] * f2 * inv) * _INV_TWO_PI_I)  # fmt: skip
         rel = np.conj(w * inv) - vel - 1j * omega * f0  # dZ/dt in the body frame
