@@ -49,6 +49,10 @@ _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _POINT = 3.0  # longest panel, in its distances from the interior point
 _THIN = 0.5  # wedges below this interior angle get blocks of one length on both sides
 _BASE = 12  # panels on the perimeter at least
+# ... and where a corner keeps its levels in the mesh (not compressed): they are most of the
+# first mesh's unknowns, and its plain part of 12 panels is what fails there (Karman-Trefftz
+# 17 deg: 1.8e-10 from the plain panels, so three meshes to 1760 nodes; with 16, two to 1344)
+_BASE_GRADED = 16
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
@@ -241,14 +245,27 @@ def mesh(
     return min(tried.values(), key=lambda m: abs(m.size - nodes))
 
 
+_BASES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
-    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
-    arc with ``breaks`` (``knots``), split by turning."""
+    """Panel ends on each arc: the arc-length share of ``_BASE`` panels (``_BASE_GRADED``
+    with a corner not compressed), or the knots of an arc with ``breaks`` (``knots``), split
+    by turning; found once a shape (every mesh of it starts from them; not to be changed in
+    place)."""
+    kept = _BASES.setdefault(shape, {})
+    if knots not in kept:
+        kept[knots] = _split_arcs(shape, knots)
+    return kept[knots]
+
+
+def _split_arcs(shape: Shape, knots: bool) -> list[np.ndarray]:
     shares = shape._arc_lengths / shape._arc_lengths.sum()
     point = shape.interior_point
+    base = _BASE if all(c.compressed for c in corners(shape)) else _BASE_GRADED
     out = []
     for arc, share in zip(shape.arcs, shares, strict=True):
-        ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
+        ends = np.linspace(0.0, 1.0, max(2, math.ceil(base * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
         out.append(_split(arc, ends, point))

@@ -135,11 +135,12 @@ class Panels:
                 stop = start  # one point: one anchor, or rounding would part the sides
             near_start = first[here, 0]
             anchor[here] = np.where(near_start, start, stop)
-            f, b = here[near_start], here[~near_start]
-            offset[f] = arc.relative(x[f], False)
-            offset[b] = arc.relative(x[b], True)
-            end_offset[f] = arc.relative(ends_x[f], False)
-            end_offset[b] = arc.relative(ends_x[b], True)
+            for rows, at_end in ((here[near_start], False), (here[~near_start], True)):
+                if rows.size:  # the nodes and the ends in one call (the arcs are costly)
+                    both = arc.relative(np.concatenate([x[rows].ravel(), ends_x[rows].ravel()]),
+                                        at_end)  # fmt: skip
+                    offset[rows] = both[: x[rows].size].reshape(-1, x.shape[1])
+                    end_offset[rows] = both[x[rows].size :].reshape(-1, 2)
         shift = (anchor - self.centre) / self.scale
         self.__dict__["s"] = s.ravel()
         return (

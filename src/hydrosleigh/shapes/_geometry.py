@@ -339,28 +339,16 @@ def self_intersects(polygon: np.ndarray) -> bool:
     return bool(np.any((d1 * d2 <= 0.0) & (d3 * d4 <= 0.0)))
 
 
-def _inside_polygon(z: np.ndarray, polygon: np.ndarray, chunk: int = 2048) -> np.ndarray:
+def _inside_polygon(z: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Crossing-number test of the points ``z`` against a closed polygon."""
-    a = polygon
-    b = np.roll(polygon, -1)
-    out = np.empty(z.size, dtype=bool)
-    for start in range(0, z.size, chunk):
-        w = z[start : start + chunk, None]
-        straddle = (a.imag > w.imag) != (b.imag > w.imag)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x_cross = a.real + (w.imag - a.imag) * (b.real - a.real) / (b.imag - a.imag)
-        out[start : start + chunk] = (np.count_nonzero(straddle & (w.real < x_cross), 1) % 2) == 1
-    return out
+    from hydrosleigh.shapes._kernels import inside_polygon
+
+    return inside_polygon(np.ascontiguousarray(z, complex), np.ascontiguousarray(polygon, complex))
 
 
-def _distance_to_polygon(z: np.ndarray, polygon: np.ndarray, chunk: int = 1024) -> np.ndarray:
+def _distance_to_polygon(z: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Distance from each point to the closed polygon's edges."""
-    a = polygon
-    e = np.roll(polygon, -1) - a
-    length2 = np.abs(e) ** 2
-    out = np.empty(z.size)
-    for start in range(0, z.size, chunk):
-        w = z[start : start + chunk, None]
-        t = np.clip(((w - a) * np.conj(e)).real / length2, 0.0, 1.0)
-        out[start : start + chunk] = np.abs(w - a - t * e).min(axis=1)
-    return out
+    from hydrosleigh.shapes._kernels import distance_to_polygon
+
+    return distance_to_polygon(np.ascontiguousarray(z, complex),
+                               np.ascontiguousarray(polygon, complex))  # fmt: skip

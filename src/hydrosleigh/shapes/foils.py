@@ -286,7 +286,8 @@ class Naca4(Shape):
             if (b1 if at_end else b0) == math.pi:  # the trailing edge
                 return self._edge_offset(abs(b1 - b0) * x, upper)
             end = 1.0 if at_end else 0.0
-            return evaluate(end - x if at_end else x)[0] - evaluate(np.array(end))[0]
+            z = evaluate(np.append(end - x if at_end else x, end))[0]  # one call: costly
+            return (z[:-1] - z[-1]).reshape(x.shape)
 
         return Arc(evaluate, relative=relative)
 
