@@ -20,8 +20,15 @@ from hydrosleigh.analysis import state_energy
 from hydrosleigh.dynamics.reduced import energy
 from hydrosleigh.io.config import Config, ConfigError
 from hydrosleigh.io.config import load_config_document as config_from_document
+from hydrosleigh.shapes import Naca4
 from hydrosleigh.sweep.quantities import QUANTITIES, evaluate
-from hydrosleigh.sweep.spec import PARAMETERS, SweepSpec, parse_parameter
+from hydrosleigh.sweep.spec import (
+    PARAMETERS,
+    SECONDS_PER_DESIGN,
+    SHAPE_PARAMETERS,
+    SweepSpec,
+    parse_parameter,
+)
 
 __all__ = [
     "PREFLIGHT_DESIGNS",
@@ -51,7 +58,7 @@ def _with(base, overrides: dict[str, float]) -> dict:
         if not isinstance(tab, dict):
             raise ConfigError(f"[{table}] must be a table, got {type(tab).__name__}")
         if index is None:
-            tab[key] = float(value)
+            tab[key] = _digits(value) if name == "body.digits" else float(value)
             continue
         pair = tab.get(key)
         if not isinstance(pair, list | tuple) or len(pair) != 2:
@@ -60,6 +67,15 @@ def _with(base, overrides: dict[str, float]) -> dict:
         pair[index] = float(value)
         tab[key] = pair
     return doc
+
+
+def _digits(value) -> str:
+    """A NACA code given as a number (``12`` is ``"0012"``) as its four digits."""
+    code = float(value)
+    if not (code.is_integer() and 0 <= code <= 9999):
+        raise ConfigError(f"body.digits must be an integer from 0 to 9999 (a NACA code, 12 is "
+                          f"0012), got {value!r}")  # fmt: skip
+    return f"{int(code):04d}"
 
 
 def design_config(base, overrides: dict[str, float]) -> Config:
@@ -187,9 +203,11 @@ def design_of(dataset) -> Config:
 def preflight(spec: SweepSpec) -> Config:
     """Check the values against the model before any work; return the base configuration.
 
-    Builds the base configuration, then each axis value (or sample bound) alone, then every
-    design of a grid with at most :data:`PREFLIGHT_DESIGNS` designs. An energy fraction needs
-    a direction: ``initial.angle``, or a base state other than ``omega = v1 = 0``.
+    Builds the base configuration, then each axis value (or sample bound) alone (of a NACA
+    code, its section only), then every design of a grid of designs that take at most
+    :data:`PREFLIGHT_DESIGNS` cheap ones' time (a new shape, a flow solve, counts as 100).
+    An energy fraction needs a direction: ``initial.angle``, or a base state other than
+    ``omega = v1 = 0``.
 
     Raises
     ------
@@ -225,11 +243,29 @@ def preflight(spec: SweepSpec) -> Config:
     design = {k: v for k, v in choices.items() if not k.startswith("initial.")}
     for name, options in design.items():
         for value in options:
-            _check_design(spec, {name: value})
-    if spec.sample is None and math.prod(len(v) for v in design.values()) <= PREFLIGHT_DESIGNS:
+            (_check_shape if name in SHAPE_PARAMETERS else _check_design)(spec, {name: value})
+    count = math.prod(len(v) for v in design.values())
+    # one axis of cheap designs: they were built above; new shapes: a flow solve each
+    wanted = len(design) > 1 or any(name in SHAPE_PARAMETERS for name in design)
+    if (spec.sample is None and wanted
+            and count * spec.design_seconds <= PREFLIGHT_DESIGNS * SECONDS_PER_DESIGN):  # fmt: skip
         for combo in itertools.product(*design.values()):
             _check_design(spec, dict(zip(design, combo, strict=True)))
     return base
+
+
+def _check_shape(spec: SweepSpec, overrides: dict[str, float]) -> None:
+    """A design of a new NACA section: its code and its section only (its flow solve is the
+    work of the sweep)."""
+    try:
+        body = _with(spec.base, overrides).get("body")
+        if not isinstance(body, dict) or body.get("shape") != "naca":
+            return _check_design(spec, overrides)  # refused there, by name
+        Naca4(body["digits"], body.get("chord", 1.0))
+    except (TypeError, ValueError) as exc:
+        where = ", ".join(f"{k} = {float(v)!r}" for k, v in overrides.items())
+        raise ValueError(f"{where}: {exc}") from None
+    return None
 
 
 def _check_design(spec: SweepSpec, overrides: dict[str, float]) -> None:

@@ -49,6 +49,7 @@ PARAMETERS: dict[str, tuple[str, str]] = {
     "body.inertia": ("kg m", "moment of inertia of the body about its centre of mass"),
     "body.centre_of_mass[0]": ("m", "centre of mass, major-axis coordinate"),
     "body.centre_of_mass[1]": ("m", "centre of mass, minor-axis coordinate"),
+    "body.digits": ("1", "NACA four-digit code mptt as a number (12 is 0012)"),
     "fin.contact[0]": ("m", "contact point of the fin, major-axis coordinate r"),
     "fin.contact[1]": ("m", "contact point of the fin, minor-axis coordinate s"),
     "fin.angle": ("rad", "fin angle upsilon from the major axis"),
@@ -89,6 +90,11 @@ _COST = {"sleigh": 1, "state": 1, "region": 16, "analysis": 128, "swim": 512}
 second of work on one core."""
 SECONDS_PER_DESIGN = 1e-3
 """About the time to build one design (its configuration and sleigh): measured 1 ms."""
+SHAPE_PARAMETERS = ("body.digits",)
+"""Parameters that change the shape: each design solves its flow."""
+SECONDS_PER_SHAPE = 0.1
+"""About the time to build a design of a new shape: the flow solve of a NACA section
+(measured 0.06 to 0.13 s of CPU time)."""
 
 
 def parse_parameter(name: str) -> tuple[str, str, int | None]:
@@ -274,7 +280,8 @@ class SweepSpec:
     """A sweep: ``base`` (a run-configuration document, the TOML tables as a dict), the
     ``quantities`` to compute, and either a ``grid`` of axes or a random ``sample``.
 
-    ``chunk`` (points per chunk) defaults to :func:`default_chunk`. Validated structurally
+    ``chunk`` (points per chunk) defaults to :func:`default_chunk`, or where the shape is
+    swept to about a second of the designs' flow solves. Validated structurally
     here; :func:`hydrosleigh.sweep.points.preflight` checks the values against the model.
     """
 
@@ -316,7 +323,11 @@ class SweepSpec:
                              "initial.omega or initial.v1 with it")  # fmt: skip
         if self.size > MAX_POINTS:
             raise ValueError(f"the sweep has {self.size} points, more than {MAX_POINTS}")
-        chunk = default_chunk(self.quantities) if self.chunk is None else self.chunk
+        chunk = self.chunk
+        if chunk is None:
+            chunk = default_chunk(self.quantities)
+            if self.design_seconds == SECONDS_PER_SHAPE:  # a second of their flow solves
+                chunk = min(chunk, max(1, round(self.size / (self.designs * SECONDS_PER_SHAPE))))
         if isinstance(chunk, bool) or not isinstance(chunk, int | np.integer):
             raise TypeError(f"chunk must be an integer number of points, got {chunk!r}")
         if chunk < 1:
@@ -353,11 +364,18 @@ class SweepSpec:
             return self.sample.count if swept else 1
         return math.prod(len(a) for a in self.grid if not a.name.startswith("initial."))
 
+    @property
+    def design_seconds(self) -> float:
+        """About the time to build one design: :data:`SECONDS_PER_SHAPE` when the shape is
+        swept, else :data:`SECONDS_PER_DESIGN`."""
+        shaped = any(p in SHAPE_PARAMETERS for p in self.parameters)
+        return SECONDS_PER_SHAPE if shaped else SECONDS_PER_DESIGN
+
     def seconds(self) -> float:
         """About how long the sweep takes on one core (an estimate from the cost of its
         quantities' group and of its designs, to within a factor of a few)."""
         per_point = _COST[self.group_cost()] / 2**16
-        return self.size * per_point + self.designs * SECONDS_PER_DESIGN
+        return self.size * per_point + self.designs * self.design_seconds
 
     @property
     def n_chunks(self) -> int:
