@@ -325,6 +325,9 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
         if c.compressed and 0.0 < c.angle < _THIN:  # a wedge (at a cusp it made things worse)
             x_a, x_b = _balance(shape.arcs, c, x_a, x_b)
         block[i, True], block[i, False] = x_a, x_b
+    # the parameter length of each compressed corner's block (two panels) at an arc's end
+    reserved = {(c.before if at_end else c.after, at_end): 2.0 * block[i, at_end]
+                for i, c in enumerate(cs) if c.compressed for at_end in (True, False)}  # fmt: skip
     arcs, a, b, power = [], [], [], []
     for k in range(len(shape.arcs)):
         ends = refined[k]
@@ -350,6 +353,9 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                         gone = ends.size - 2 if at_end else 1
                         ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
                     after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
+                    # nor into the block of a compressed corner at the arc's other end (an
+                    # aft maximum camber: 1806's first mesh had a block of unequal panels)
+                    after = min(after, 1.0 - reserved.get((k, not at_end), 0.0))
                     grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
                     steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
                 grown = np.union1d(ends, 1.0 - steps if at_end else steps)
