@@ -13,7 +13,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import corners, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import BoundarySolver, corners, mesh, minimum_nodes
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -166,6 +166,25 @@ def test_given_nodes_are_the_nodes_of_the_mesh(shape):
              for n in range(least, 2600, 48)}  # fmt: skip
     assert all(abs(size - n) <= 32 for n, size in sizes.items()), sizes
     assert sum(size == n for n, size in sizes.items()) >= 0.8 * len(sizes), sizes
+
+
+@pytest.mark.parametrize("code", ["0012", "2412", "1806", "2916"])
+def test_a_compressed_corner_has_two_equal_panels_on_either_side(code):
+    """What RCIP takes a block for (its levels halve the inner panels): with the maximum
+    camber aft (1806, 2916) the panels growing from the edge's block ran into the camber
+    corner's, and the first mesh solved to garbage (1806: a change of 1e16, three meshes to
+    1696 nodes)."""
+    shape = Naca4(code)
+    for depth in (0, 1):
+        p = mesh(shape, shape.interior_point, shape.size, refine=depth)
+        for blk in BoundarySolver(p).blocks:
+            k = blk.nodes[:: p.order] // p.order
+            length = p.b[k] - p.a[k]
+            assert p.b[k[0]] == p.a[k[1]] and p.b[k[2]] == p.a[k[3]]
+            assert length[0] == pytest.approx(length[1], rel=1e-9)
+            assert length[2] == pytest.approx(length[3], rel=1e-9)
+    if code == "1806":
+        assert PotentialFlow(shape).nodes < 1200  # 928, measured
 
 
 # ---- 3. the estimate bounds the error ------------------------------------------------------------

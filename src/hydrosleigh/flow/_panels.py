@@ -123,20 +123,25 @@ class Panels:
             here = np.nonzero(self.arc == k)[0]
             if here.size == 0:
                 continue
-            zk, d1, d2 = arc.evaluate(s[here])
+            # the nodes, and the panels' ends or the arc's, in one call (the arcs are costly)
+            extra = ends[here].ravel() if arc.relative is None else np.array([0.0, 1.0])
+            n, rows = here.size * s.shape[1], (here.size, s.shape[1])
+            zk, d1, d2 = arc.evaluate(np.append(s[here], extra))
+            zk, tail = zk[:n].reshape(rows), zk[n:]
+            d1, d2 = d1[:n].reshape(rows), d2[:n].reshape(rows)
             dz[here] = d1 * ds[here]
             d2z[here] = d2 * ds[here] ** 2 + d1 * d2s[here]
             if arc.relative is None:
                 offset[here] = zk
-                end_offset[here] = arc.evaluate(ends[here])[0]
+                end_offset[here] = tail.reshape(-1, 2)
                 continue
-            start, stop = arc.evaluate(np.array([0.0, 1.0]))[0]
+            start, stop = tail
             if self.shape.periodic:
                 stop = start  # one point: one anchor, or rounding would part the sides
             near_start = first[here, 0]
             anchor[here] = np.where(near_start, start, stop)
             for rows, at_end in ((here[near_start], False), (here[~near_start], True)):
-                if rows.size:  # the nodes and the ends in one call (the arcs are costly)
+                if rows.size:  # the nodes and the ends in one call
                     both = arc.relative(np.concatenate([x[rows].ravel(), ends_x[rows].ravel()]),
                                         at_end)  # fmt: skip
                     offset[rows] = both[: x[rows].size].reshape(-1, x.shape[1])
