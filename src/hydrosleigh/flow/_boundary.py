@@ -119,16 +119,17 @@ def _levels(angle: float) -> int:
     ``k pi/angle``, with a coefficient of the order of ``|pi - angle|/pi``; the innermost
     panel's share of the error is about that times its length to the power ``1 + beta``.
     Where the tangent is continuous only the smoothness of the junction is left (a jump of
-    curvature, like ``r^2 log r``)."""
+    curvature, like ``r^2 log r``): the fewest levels (a NACA section's leading edge and
+    maximum camber, measured: 2412, 0012 and 6409 have the same error on their first two
+    meshes with them as with the 9 that ``beta = 2`` and a coefficient of 0.01 would give)."""
     strength = abs(angle - math.pi) / math.pi
     if strength < 1e-3:
-        beta, strength = 2.0, 1e-2
-    else:
-        exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
-        if angle > 0.0:
-            exps += [k * math.pi / angle for k in (1, 2, 3)]
-        exps = [e for e in exps if abs(e - round(e)) > 1e-6]
-        beta = min(exps) if exps else 2.0
+        return 2
+    exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
+    if angle > 0.0:
+        exps += [k * math.pi / angle for k in (1, 2, 3)]
+    exps = [e for e in exps if abs(e - round(e)) > 1e-6]
+    beta = min(exps) if exps else 2.0
     return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
 
 
