@@ -90,11 +90,12 @@ def _level_kernels(local: Panels, levels: int) -> np.ndarray:
     anchor = local.node_anchor.reshape(levels, size)
     offset = local.offset.reshape(levels, size)
     wz = (local.dz * local.weight).reshape(levels, size)
-    d = (anchor[:, None, :] - anchor[:, :, None]) + (offset[:, None, :] - offset[:, :, None])
+    from hydrosleigh.flow._kernels import far
+
+    m = np.empty((levels, size, size), complex)
+    for i in range(levels):  # the Gauss rule, the compiled loop (a third of numpy's time)
+        m[i] = far(anchor[i], offset[i], anchor[i], offset[i], wz[i], True, False)[0]
     idx = np.arange(size)
-    d[:, idx, idx] = 1.0
-    m = wz[:, None, :] / d
-    m[:, idx, idx] = 0.0
     # near pairs within each level (Panels.near_pairs' test, on the level's six panels only)
     mid, half, _ = local.local
     close = np.abs((anchor[:, :, None] - local.anchor.reshape(levels, 1, 6))
@@ -105,7 +106,7 @@ def _level_kernels(local: Panels, levels: int) -> np.ndarray:
     if lev.size:
         rows = lev * size + node
         w = local.near_weights(lev * 6 + col, local.offset[rows], False, local.node_anchor[rows])
-        m[lev[:, None], node[:, None], (col * order)[:, None] + np.arange(order)[None, :]] = w
+        m.reshape(levels * size, 6, order)[rows, col] = w  # a view: basic indexing's speed
     k = m.imag / TWO_PI
     k[:, idx, idx] = (local.weight * (local.d2z / (2.0 * local.dz)).imag).reshape(
         levels, size
