@@ -436,3 +436,27 @@ def test_mass_properties_refuse_bad_density(density):
         assert "density" in str(err)
     else:
         assert isinstance(density, float) and density > 0
+
+
+@given(st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=1, max_size=40),
+       st.integers(3, 30))  # fmt: skip
+def test_point_location_is_the_crossing_number_and_the_edges_distance(points, n):
+    """The compiled point location against the plain numpy formulas, on a star-shaped
+    polygon and at points off it, on its vertices and edges, and NaN."""
+    from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
+
+    rng = np.random.default_rng(n)
+    poly = (1.0 + 0.5 * rng.random(n)) * np.exp(2j * np.pi * np.arange(n) / n)
+    z = np.concatenate([[complex(*p) for p in points], poly, 0.5 * (poly + np.roll(poly, -1)),
+                        [complex(np.nan, 0.0)]])  # fmt: skip
+    a, e = poly, np.roll(poly, -1) - poly
+    t = np.clip(((z[:, None] - a) * np.conj(e)).real / np.abs(e) ** 2, 0.0, 1.0)
+    want = np.abs(z[:, None] - a - t * e).min(axis=1)
+    got = _distance_to_polygon(z, poly)
+    assert np.isnan(got[-1]) and np.allclose(got[:-1], want[:-1], rtol=1e-14, atol=1e-15)
+    b = np.roll(poly, -1)
+    straddle = (a.imag > z.imag[:, None]) != (b.imag > z.imag[:, None])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = a.real + (z.imag[:, None] - a.imag) * (b.real - a.real) / (b.imag - a.imag)
+    inside = np.count_nonzero(straddle & (z.real[:, None] < cross), axis=1) % 2 == 1
+    assert np.array_equal(_inside_polygon(z, poly), inside)

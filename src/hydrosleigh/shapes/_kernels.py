@@ -25,7 +25,7 @@ def distance_to_polygon(z, polygon):
             t = min(1.0, max(0.0, (dx * ex[k] + dy * ey[k]) / (ex[k] * ex[k] + ey[k] * ey[k])))
             dx, dy = dx - t * ex[k], dy - t * ey[k]
             best = min(best, dx * dx + dy * dy)
-        out[i] = np.sqrt(best)
+        out[i] = np.sqrt(best) if z[i] == z[i] else np.nan  # NaN stays NaN, as in numpy
     return out
 
 
