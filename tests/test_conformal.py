@@ -61,6 +61,13 @@ def blob(n: int) -> Outline:
     return Outline(np.c_[2.0 * r * np.cos(t), r * np.sin(t)])
 
 
+def wobbly(n: int) -> Outline:
+    """A measured outline: ``n`` points of a curve with 5- and 9-fold lobes."""
+    t = TWO_PI * np.arange(n) / n
+    r = 1.0 + 0.15 * np.cos(5 * t) + 0.05 * np.sin(9 * t)
+    return Outline(np.c_[r * np.cos(t), 0.7 * r * np.sin(t)])
+
+
 def exterior_points(rng, n=60):
     """Points ``|zeta| > 1``, some within 1e-9 of the circle."""
     radius = 1.0 + np.concatenate([10 ** rng.uniform(-9, -3, n // 3), rng.uniform(0, 3, n)])
@@ -78,9 +85,7 @@ def exterior_points(rng, n=60):
 def test_every_map_reaches_its_tolerance(name, kind):
     m = cmap(name)
     assert isinstance(m, kind)
-    # a cambered NACA section's maximum camber is a corner of 3e-4 rad: its Laurent
-    # coefficients decay like k^-2 and 2^16 of them reach 1.1e-8 (measured)
-    assert m.error < (3e-8 if name == "naca2412" else 1e-10)
+    assert m.error < 1e-10
 
 
 def test_a_measured_outline_of_1000_points_to_1e_10():
@@ -90,6 +95,12 @@ def test_a_measured_outline_of_1000_points_to_1e_10():
     assert 1e-10 < ConformalMap.from_shape(blob(1000), tol=1e-6).error < 1e-5
 
 
+def test_a_wobbly_outline_of_1000_points_to_1e_10():
+    """Its spline's knots leave Laurent coefficients of 1e-14 at k = 32000: Wegmann's method
+    at 2^17 points stopped at 1.5e-10 (and returned it); at 2^18 it reaches 6.9e-12."""
+    assert ConformalMap.from_shape(wobbly(1000), tol=1e-10).error < 1e-10
+
+
 @cache
 def naca(digits: str) -> tuple[TrailingEdgeMap, PotentialFlow]:
     return ConformalMap.from_shape(Naca4(digits)), PotentialFlow(Naca4(digits))
@@ -97,12 +108,11 @@ def naca(digits: str) -> tuple[TrailingEdgeMap, PotentialFlow]:
 
 @pytest.mark.parametrize("digits", ["0001", "0002", "1401", "2401", "4412"])
 def test_thin_and_cambered_naca_sections_against_the_flow_solver(digits):
-    """Thin sections (the leading edge a circle of radius 1.1 t^2) reach 1e-10; a cambered
-    one's maximum camber is a corner (the thickness laid off normal to a mean line whose
-    curvature jumps: 6e-4 rad for 4412), which bounds its map at 4.4e-8 (measured)."""
+    """Thin sections (the leading edge a circle of radius 1.1 t^2) and cambered ones (the
+    maximum camber a corner of 6e-4 rad for 4412, opened by its factor) reach 1e-10."""
     m, f = naca(digits)
     assert isinstance(m, TrailingEdgeMap)
-    assert m.error < (1e-7 if digits == "4412" else 1e-10)
+    assert m.error < 1e-10
     # the two methods agree within their stated errors (the tensor moves with the boundary)
     bound = m.error + f.error
     want = f.added_inertia()

@@ -66,6 +66,10 @@ _TURN = 0.6  # largest turning of the tangent over a panel, radians
 _POINT = 3.0  # longest panel, in its distances from the interior point
 _THIN = 0.5  # wedges below this interior angle get blocks of one length on both sides
 _BASE = 12  # panels on the perimeter at least
+# ... and where a corner keeps its levels in the mesh (not compressed): they are most of the
+# first mesh's unknowns, and its plain part of 12 panels is what fails there (Karman-Trefftz
+# 17 deg: 1.8e-10 from the plain panels, so three meshes to 1760 nodes; with 16, two to 1344)
+_BASE_GRADED = 16
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 
 
@@ -132,16 +136,17 @@ def _levels(angle: float) -> int:
     ``k pi/angle``, with a coefficient of the order of ``|pi - angle|/pi``; the innermost
     panel's share of the error is about that times its length to the power ``1 + beta``.
     Where the tangent is continuous only the smoothness of the junction is left (a jump of
-    curvature, like ``r^2 log r``)."""
+    curvature, like ``r^2 log r``): the fewest levels (a NACA section's leading edge and
+    maximum camber, measured: 2412, 0012 and 6409 have the same error on their first two
+    meshes with them as with the 9 that ``beta = 2`` and a coefficient of 0.01 would give)."""
     strength = abs(angle - math.pi) / math.pi
     if strength < 1e-3:
-        beta, strength = 2.0, 1e-2
-    else:
-        exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
-        if angle > 0.0:
-            exps += [k * math.pi / angle for k in (1, 2, 3)]
-        exps = [e for e in exps if abs(e - round(e)) > 1e-6]
-        beta = min(exps) if exps else 2.0
+        return 2
+    exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
+    if angle > 0.0:
+        exps += [k * math.pi / angle for k in (1, 2, 3)]
+    exps = [e for e in exps if abs(e - round(e)) > 1e-6]
+    beta = min(exps) if exps else 2.0
     return max(2, math.ceil(math.log2(min(strength, 1.0) / _GRADE) / (1.0 + beta)))
 
 
@@ -258,14 +263,27 @@ def mesh(
     return min(tried.values(), key=lambda m: abs(m.size - nodes))
 
 
+_BASES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
-    """Panel ends on each arc: the arc-length share of ``_BASE`` panels, or the knots of an
-    arc with ``breaks`` (``knots``), split by turning."""
+    """Panel ends on each arc: the arc-length share of ``_BASE`` panels (``_BASE_GRADED``
+    with a corner not compressed), or the knots of an arc with ``breaks`` (``knots``), split
+    by turning; found once a shape (every mesh of it starts from them; not to be changed in
+    place)."""
+    kept = _BASES.setdefault(shape, {})
+    if knots not in kept:
+        kept[knots] = _split_arcs(shape, knots)
+    return kept[knots]
+
+
+def _split_arcs(shape: Shape, knots: bool) -> list[np.ndarray]:
     shares = shape._arc_lengths / shape._arc_lengths.sum()
     point = shape.interior_point
+    base = _BASE if all(c.compressed for c in corners(shape)) else _BASE_GRADED
     out = []
     for arc, share in zip(shape.arcs, shares, strict=True):
-        ends = np.linspace(0.0, 1.0, max(2, math.ceil(_BASE * share)) + 1)
+        ends = np.linspace(0.0, 1.0, max(2, math.ceil(base * share)) + 1)
         if arc.breaks and knots:
             ends = np.concatenate([[0.0], arc.breaks, [1.0]])
         out.append(_split(arc, ends, point))
@@ -329,6 +347,9 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
     for i, c in enumerate(cs):
         touching.setdefault(c.after, []).append((i, False))
         touching.setdefault(c.before, []).append((i, True))
+    # the parameter length of each compressed corner's block (two panels) at an arc's end
+    reserved = {(c.before if at_end else c.after, at_end): 2.0 * block[i, at_end]
+                for i, c in enumerate(cs) if c.compressed for at_end in (True, False)}  # fmt: skip
     arcs, a, b, power = [], [], [], []
     for k in range(len(refined)):
         ends = refined[k]
@@ -352,6 +373,9 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
                     gone = ends.size - 2 if at_end else 1
                     ends, warp = np.delete(ends, gone), np.delete(warp, gone - at_end)
                 after = 1.0 - ends[-3 + shorter] if at_end else ends[2 - shorter]
+                # nor into the block of a compressed corner at the arc's other end (an
+                # aft maximum camber: 1806's first mesh had a block of unequal panels)
+                after = min(after, 1.0 - reserved.get((k, not at_end), 0.0))
                 grow = end * 2.0 ** (np.arange(1, 12) / c.vanishing)
                 steps = np.concatenate([steps, grow[grow < after * (1.0 - 1e-9)]])
             grown = np.union1d(ends, 1.0 - steps if at_end else steps)
