@@ -89,11 +89,12 @@ def body(lines: str) -> str:
     return f"[body]\n{lines}\n{FIN}"
 
 
-UNSOLVABLE = [[math.cos(2 * math.pi * k / 300), math.sin(2 * math.pi * k / 300)]
-              for k in range(300)]  # fmt: skip
-"""A polygon of 300 vertices: its coarsest mesh (two panels a side) is past the flow solver's
-memory budget, so it is refused at once, before meshing. (The ten-pointed star that was here
-converges now, to an estimate of 2.6e-11 at 1920 nodes.)"""
+UNSOLVABLE = [[math.cos(2 * math.pi * k / 20_000), math.sin(2 * math.pi * k / 20_000)]
+              for k in range(20_000)]  # fmt: skip
+"""A polygon of 20 000 vertices: its coarsest mesh (two panels a side) is past the flow
+solver's memory budget, so it is refused at once, before meshing. (The ten-pointed star that
+was here converges now, to an estimate of 2.6e-11 at 1920 nodes; so does a polygon of 300
+vertices, and one of 10 000, on the fast multipole path.)"""
 
 
 @contextmanager

@@ -510,7 +510,7 @@ hostile = st.one_of(
         ({"nodes": 64.0}, TypeError, "nodes must be an integer"),
         ({"tol": 0.0}, ValueError, "tol must be > 0"),
         ({"nodes": 200}, ValueError, "nodes must be a multiple of 16"),
-        ({"nodes": 100_000}, ValueError, "GB, beyond the budget"),
+        ({"nodes": 1_000_000}, ValueError, r"GB \(12200000000 bytes\), beyond the budget"),
         ({"max_nodes": 8}, ValueError, "max_nodes must be >="),
     ],
 )

@@ -263,9 +263,10 @@ def test_points_next_to_the_cusp_are_outside():
 
 # ---- 6. many vertices, memory -----------------------------------------------------------------
 def test_requests_beyond_the_memory_budget_are_refused_before_allocating():
-    with pytest.raises(ValueError, match=r"nodes=100000 needs about 400 GB"):
-        PotentialFlow(Ellipse(2.0, 1.0), nodes=100_000)
-    with pytest.raises(ValueError, match="GB, beyond the budget"):
+    # beyond 3072 nodes the fast multipole path: O(N) bytes, 12 200 a node
+    with pytest.raises(ValueError, match=r"nodes=1000000 needs about 12.2 GB \(12200000000 bytes"):
+        PotentialFlow(Ellipse(2.0, 1.0), nodes=1_000_000)
+    with pytest.raises(ValueError, match=r"bytes\), beyond the budget"):
         PotentialFlow(Ellipse(2.0, 1.0), nodes=1_000_000_000)
 
 
@@ -336,10 +337,10 @@ def test_a_polygon_of_many_sides_solves_with_the_defaults():
 
 @pytest.mark.slow
 def test_a_spline_of_more_knots_than_the_budget_holds_crosses_them():
-    """2000 knots need 10 000 unknowns refined: beyond the budget, the panels cross the knots
-    (where the spline is smooth enough for the default tol)."""
+    """2000 knots need 10 000 unknowns refined: beyond a budget of 7168 nodes, the panels
+    cross the knots (where the spline is smooth enough for the default tol)."""
     shape = Outline(ellipse_points(2000))
-    f = PotentialFlow(shape)
+    f = PotentialFlow(shape, max_nodes=7168)
     assert mesh(shape, 0j, 1.0, refine=1).size > f.nodes
     assert f.error < 1e-10
     assert rel(f.added_inertia(), ellipse_added_inertia(2.0, 1.0, 1.0)) < 1e-9

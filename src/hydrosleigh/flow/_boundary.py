@@ -53,11 +53,12 @@ _GMRES = 1e-14
 # beyond this many unknowns no N x N matrix: the fast multipole method's sums and sparse
 # near corrections (flow/_fast.py), GMRES on their products
 _FAST = 3072
-# bytes a coarse and a graded node hold on that path, twice what was measured at the peak of
-# a default solve: 1000-gon 505 MB (48 000 coarse nodes, 304 000 graded; the 32 000 before),
-# ellipse of 1000 points 11 MB (5000 nodes)
-_COARSE_BYTES = 1500
-_GRADED_BYTES = 2000
+# bytes a coarse and a graded node hold on that path, 1.25 times a fit of the peaks (resident
+# memory less the interpreter's) of default solves, both meshes of the estimate alive:
+# 1000-gon 505 MB (48 000 coarse nodes, 304 000 graded; the 32 000 before), 10 000-gon
+# 4.76 GB (480 000, 1 280 000; the 320 000 before)
+_COARSE_BYTES = 12_000
+_GRADED_BYTES = 200
 # targets within this many half chords of a block's inner panels see its graded panels: the
 # weighted density there integrates a kernel only as well as degree 15 interpolates it
 # (a pole at 4 half chords: 2e-15)
@@ -588,9 +589,9 @@ class BoundarySolver:
 
     @cached_property
     def _corner_parts(self):
-        """Per block: its graded panels, their Cauchy matrix on themselves, its four coarse
-        panels and the interpolation from the block's coarse nodes to its graded ones (``P``
-        of the compression)."""
+        """Per block: its graded panels, their Cauchy matrix on themselves and the
+        interpolation from the block's coarse nodes to its graded ones (``P`` of the
+        compression)."""
         p = self.panels
         out = []
         for blk, sec in zip(self.blocks, self._sections[1:], strict=True):
@@ -610,7 +611,7 @@ class BoundarySolver:
                 interp[mine, k * p.order : (k + 1) * p.order] = values[host == k].reshape(
                     -1, p.order
                 )
-            out.append((own, fine_cauchy(blk, own), p.take(coarse), interp))
+            out.append((own, fine_cauchy(blk, own), interp))
         return out
 
     def boundary(self, tilde: np.ndarray, hat: np.ndarray, psi_fine: np.ndarray):
@@ -628,7 +629,7 @@ class BoundarySolver:
         # coarse nodes, interpolated to its graded ones as the compression does
         outside = self._outside(both)
         shared: dict[int, tuple[np.ndarray, list]] = {}
-        for sec, (_, m_own, _, interp), out in zip(
+        for sec, (_, m_own, interp), out in zip(
             sections[1:], self._corner_parts, outside, strict=True
         ):
             rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
@@ -650,14 +651,32 @@ class BoundarySolver:
     def evaluate(self, targets: np.ndarray, hat: np.ndarray, mu_fine: np.ndarray | None):
         """``w``, ``dw/dzeta`` and the winding number of the boundary at points (scaled frame)
         off the boundary; a point on the boundary counts as outside (the limits from the
-        fluid). Points near a corner block see its graded panels."""
+        fluid). Points near a corner block see its graded panels in place of its four coarse
+        ones, whose exact weights are not summed there at all: at a corner they are large, and
+        their difference would lose digits (a cusp's Kutta circulation: 2e-9 dense, 1e-5 on
+        the fast path)."""
         p = self.panels
         m, cols = targets.size, hat.shape[1]
         both = np.column_stack([hat, np.ones(p.size)])
+        near = []  # per block with targets near it: its coarse panels, the targets, its graded
+        if self.blocks and mu_fine is not None:
+            mid, half, _ = p.local
+            for blk, sec, (own, _, _) in zip(
+                self.blocks, self._sections[1:], self._corner_parts, strict=True
+            ):
+                inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
+                centre = p.anchor[inner] + mid[inner]
+                reach = _BLOCK_NEAR * np.abs(half[inner])
+                close = np.nonzero((np.abs(targets[:, None] - centre) < reach).any(axis=1))[0]
+                if close.size:
+                    near.append((blk.nodes[:: p.order] // p.order, close, sec, own))
         if self._fast is not None:
             from hydrosleigh.flow._fast import cauchy_at
 
-            sums = cauchy_at(p, targets, both)
+            leave = (np.concatenate([np.repeat(close, 4) for _, close, _, _ in near] or [[]]),
+                     np.concatenate([np.tile(four, close.size) for four, close, _, _ in near]
+                                    or [[]]))  # fmt: skip
+            sums = cauchy_at(p, targets, both, leave)
         else:
             sums = np.empty((2, m, cols + 1), complex)
             for start in range(0, m, _CHUNK):
@@ -666,32 +685,18 @@ class BoundarySolver:
                 sums[0, sl], sums[1, sl] = c @ both, dc @ both
         w, dw = -sums[0][:, :-1] / TWO_PI, -sums[1][:, :-1] / TWO_PI
         winding = (sums[0][:, -1] / (TWO_PI * 1j)).real
-        if self.blocks and mu_fine is not None:
-            mid, half, _ = p.local
-            for blk, sec, (own, _, four, _) in zip(
-                self.blocks, self._sections[1:], self._corner_parts, strict=True
-            ):
-                inner = blk.nodes[p.order : 3 * p.order : p.order] // p.order
-                centre = p.anchor[inner] + mid[inner]
-                reach = _BLOCK_NEAR * np.abs(half[inner])
-                close = np.nonzero((np.abs(targets[:, None] - centre) < reach).any(axis=1))[0]
-                if close.size == 0:
-                    continue
-                fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
-                # the block's graded panels in place of its four coarse ones
-                a, da = cauchy_matrix(own, targets[close], derivative=True)
-                a, da = a @ mu_fine[fine_rows], da @ mu_fine[fine_rows]
-                if self._fast is None:
-                    # the other panels' sums directly: at a corner the four's own are large,
-                    # and their difference loses digits (a cusp's Kutta circulation: 2e-9)
-                    rest = np.ones(p.count, bool)
-                    rest[blk.nodes[:: p.order] // p.order] = False
-                    b, db = cauchy_matrix(p.take(rest), targets[close], derivative=True)
-                    nodes = np.repeat(rest, p.order)
-                    w[close] = -(a + b @ hat[nodes]) / TWO_PI
-                    dw[close] = -(da + db @ hat[nodes]) / TWO_PI
-                    continue
-                b, db = cauchy_matrix(four, targets[close], derivative=True)
-                w[close] -= (a - b @ hat[blk.nodes]) / TWO_PI
-                dw[close] -= (da - db @ hat[blk.nodes]) / TWO_PI
+        for four, close, sec, own in near:
+            fine_rows = (sec[:, None] * p.order + np.arange(p.order)).ravel()
+            a, da = cauchy_matrix(own, targets[close], derivative=True)
+            if self._fast is not None:  # the four left out of the sums
+                w[close] -= (a @ mu_fine[fine_rows]) / TWO_PI
+                dw[close] -= (da @ mu_fine[fine_rows]) / TWO_PI
+                winding[close] += (a.sum(axis=1) / (TWO_PI * 1j)).real
+                continue
+            rest = np.ones(p.count, bool)
+            rest[four] = False
+            b, db = cauchy_matrix(p.take(rest), targets[close], derivative=True)
+            nodes = np.repeat(rest, p.order)
+            w[close] = -(a @ mu_fine[fine_rows] + b @ hat[nodes]) / TWO_PI
+            dw[close] = -(da @ mu_fine[fine_rows] + db @ hat[nodes]) / TWO_PI
         return w, dw, winding

@@ -122,21 +122,32 @@ class FastSystem(Sums):
         return out, ok
 
 
-def cauchy_at(p: Panels, targets: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def cauchy_at(
+    p: Panels, targets: np.ndarray, y: np.ndarray, leave=None
+) -> tuple[np.ndarray, np.ndarray]:
     """``C y`` and ``C' y`` for the matrices ``(C, C')`` of :func:`_panels.cauchy_matrix` of
     the mesh at points off it (``derivative=True``), without them: the multipole sums and
-    the near panels' corrections."""
+    the near panels' corrections; the pairs ``leave`` (targets, panels) left out (their
+    Gauss terms taken off the sums, their exact weights never computed)."""
     wz = p.dz * p.weight
     q = wz[:, None] * y
     sums, slopes = Plan(p.node_anchor, p.offset, targets)(q, derivative=True)
     rows, cols = p.near_pairs(targets)
+    shape, o = (targets.size, p.size), p.order
+    if leave is not None and len(leave[0]):
+        left = np.asarray(leave[0], int), np.asarray(leave[1], int)
+        keep = ~np.isin(rows * p.count + cols, left[0] * p.count + left[1])
+        rows, cols = rows[keep], cols[keep]
+        r = np.repeat(left[0], o)
+        c = (left[1][:, None] * o + np.arange(o)).ravel()
+        g, inv = _gauss(p, c, targets[r], 0.0)
+        sums -= sparse.csr_matrix((g, (r, c)), shape=shape) @ y
+        slopes -= sparse.csr_matrix((g * inv, (r, c)), shape=shape) @ y
     if rows.size:
-        o = p.order
         w, dw = p.near_weights(cols, targets[rows], True)
         r = np.repeat(rows, o)
         c = (cols[:, None] * o + np.arange(o)).ravel()
         g, inv = _gauss(p, c, targets[r], 0.0)
-        shape = (targets.size, p.size)
         sums += sparse.csr_matrix((w.ravel() - g, (r, c)), shape=shape) @ y
         slopes += sparse.csr_matrix((dw.ravel() - g * inv, (r, c)), shape=shape) @ y
     return sums, slopes

@@ -22,7 +22,16 @@ import numpy as np
 
 from hydrosleigh import _validate as check
 from hydrosleigh.flow import _trapezoid as trapezoid
-from hydrosleigh.flow._boundary import _MANY, ORDER, BoundarySolver, memory, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import (
+    _MANY,
+    ORDER,
+    BoundarySolver,
+    capacity,
+    graded_size,
+    memory,
+    mesh,
+    minimum_nodes,
+)
 from hydrosleigh.flow._panels import _projection
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
 from hydrosleigh.shapes import Shape
@@ -30,7 +39,9 @@ from hydrosleigh.shapes import Shape
 __all__ = ["ConvergenceError", "Field", "PotentialFlow"]
 
 TWO_PI = 2.0 * math.pi
-_MEMORY = 2 * 1024**3  # bytes the solver may hold by default
+# bytes the solver may hold by default: a polygon of 10 000 vertices needs 5.2 GB by the
+# estimate (_boundary.memory; 4.8 GB measured), one of 20 000 is refused
+_MEMORY = 6 * 1024**3
 # the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
 # _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
 _PERIODIC_START = 32
@@ -272,9 +283,12 @@ class PotentialFlow:
     tol
         Target of the error estimate when ``nodes`` is ``None``.
     max_nodes
-        Largest number of coarse nodes tried; ``None``: as many as a memory budget of 2 GiB
-        allows (the solver holds about ``40 N^2`` bytes). A ``nodes`` beyond the budget is
-        refused before anything is allocated; the panels that carry a trapezoidal density
+        Largest number of coarse nodes tried; ``None``: the meshes whose estimated memory
+        (:func:`_boundary.memory`: ``40 N^2`` bytes up to 3072 nodes, the dense matrix; beyond
+        them the fast multipole path, ``O(N)`` in the coarse and the graded nodes) is within
+        a budget of 6 GiB, so that the nodes follow the geometry (a polygon of 10 000 vertices
+        starts at 320 000). A ``nodes`` or a first mesh beyond the budget is refused with the
+        estimate before anything is allocated; the panels that carry a trapezoidal density
         to the fields stay within it too.
 
     Attributes
@@ -308,14 +322,14 @@ class PotentialFlow:
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
         self.shape = shape
         self.tol = check.positive("tol", tol)
-        budget = int(math.sqrt(_MEMORY / memory(1)))
+        budget = capacity(_MEMORY)
         self._trapezoidal = None
         if max_nodes is None:
             # every arc has two panels, four between two corners: refuse before meshing
             least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
             least //= 2 if len(shape.arcs) > _MANY else 1  # then the panels have 8 nodes
             if least > budget:
-                raise ConvergenceError(self._refusal(math.inf, least, budget))
+                raise ConvergenceError(self._refusal(math.inf, least, budget, memory(least)))
         smallest = minimum_nodes(shape)
         if max_nodes is not None:
             budget = check.count("max_nodes", max_nodes, minimum=smallest)
@@ -327,8 +341,9 @@ class PotentialFlow:
                 raise ValueError(f"nodes must be a multiple of {ORDER}, got {nodes}")
             if nodes > budget:
                 raise ValueError(
-                    f"nodes={nodes} needs about {memory(nodes) / 1e9:.3g} GB, beyond the budget "
-                    f"of {budget} nodes ({_MEMORY / 1e9:.3g} GB, or max_nodes)"
+                    f"nodes={nodes} needs about {memory(nodes) / 1e9:.3g} GB ({memory(nodes)} "
+                    f"bytes), beyond the budget of {budget} nodes ({_MEMORY / 1e9:.3g} GB, or "
+                    "max_nodes)"
                 )
             half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
             fine = _resolve(BoundarySolver(mesh(shape, centre, size, nodes)), size, centre)
@@ -351,14 +366,22 @@ class PotentialFlow:
             mesh(shape, centre, size, refine=1).size <= budget
         )
         meshes = (mesh(shape, centre, size, refine=depth, knots=knots) for depth in count())
+
+        def need(p) -> int:  # bytes, from the mesh alone (before its solver allocates)
+            return memory(p.size, graded_size(p))
+
+        def fits(p) -> bool:
+            return p.size <= budget and (max_nodes is not None or need(p) <= _MEMORY)
+
         first = next(meshes)
-        if first.size > budget:
-            raise ConvergenceError(self._refusal(math.inf, first.size, budget))
-        meshes = chain([first], takewhile(lambda p: p.size <= budget, meshes))
+        if not fits(first):
+            raise ConvergenceError(self._refusal(math.inf, first.size, budget, need(first)))
+        meshes = chain([first], takewhile(fits, meshes))
         steps = (_resolve(BoundarySolver(p), size, centre) for p in meshes)
         step, estimate, done = _converge(steps, self.tol, size)
         if not done:
-            raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget))
+            raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget,
+                                                 memory(step[0].nodes)))  # fmt: skip
         self._set(step, estimate)
 
     def _set(self, step, estimate: float) -> None:
@@ -395,15 +418,16 @@ class PotentialFlow:
         return _Density(solver, hat, trapezoid.interpolate(sol.mu, fine),
                         trapezoid.interpolate(sol.w, fine))  # fmt: skip
 
-    def _refusal(self, estimate: float, nodes: int, budget: int) -> str:
+    def _refusal(self, estimate: float, nodes: int, budget: int, need: int) -> str:
         name = repr(self.shape)
         name = name if len(name) <= 60 else name[:57] + "..."
         reached = f"the error estimate is {estimate:.1e}"
         if math.isinf(estimate):
             reached = "no estimate yet"
-        return (f"PotentialFlow({name}): {reached} at {nodes} nodes (about "
-                f"{memory(nodes) / 1e9:.3g} GB), above tol={self.tol:g}, and the next mesh would "
-                f"exceed {budget} nodes; raise max_nodes or tol")  # fmt: skip
+        return (f"PotentialFlow({name}): {reached} at {nodes} nodes (about {need / 1e9:.3g} GB, "
+                f"{need} bytes), above tol={self.tol:g}, and the next mesh would exceed the "
+                f"budget ({budget} nodes, {_MEMORY / 1e9:.3g} GB); raise max_nodes or "
+                "tol")  # fmt: skip
 
     def __repr__(self) -> str:
         return f"PotentialFlow({self.shape!r}, nodes={self.nodes}, error={self.error:.1e})"
