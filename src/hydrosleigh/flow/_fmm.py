@@ -120,6 +120,20 @@ def _shift(ratio, shift, binom, out):
 
 
 @numba.njit(**_OPTIONS)
+def _add_shifted(shift, x, out, up):
+    """``out += shift x`` (``up``: a child's multipole expansion to its parent) or
+    ``out += shift^T x`` (a parent's local expansion to its child), column by column."""
+    p, cols = shift.shape[0], x.shape[1]
+    for m in range(p):
+        for j in range(m + 1):
+            for col in range(cols):
+                if up:
+                    out[m, col] += shift[m, j] * x[j, col]
+                else:
+                    out[j, col] += shift[m, j] * x[m, col]
+
+
+@numba.njit(**_OPTIONS)
 def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_radius,
            t_anchor, t_offset, t_start, t_stop, t_child, t_centre, t_radius,
            far, near, same, derivative, terms):  # fmt: skip
@@ -144,10 +158,7 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
             continue
         for ch in (s_child[k, 0], s_child[k, 1]):
             _shift(s_radius[ch] * scale, (s_centre[ch] - c) * scale, binom, shift)
-            for m in range(p):
-                for j in range(m + 1):
-                    for col in range(cols):
-                        multi[k, m, col] += shift[m, j] * multi[ch, j, col]
+            _add_shifted(shift, multi[ch], multi[k], True)
     local = np.zeros((t_start.size, p, cols), np.complex128)
     a = np.empty((p, cols), np.complex128)
     for i in range(far.shape[0]):
@@ -174,10 +185,7 @@ def _apply(q, s_z, s_anchor, s_offset, s_start, s_stop, s_child, s_centre, s_rad
         scale = 1.0 / r if r > 0.0 else 1.0
         for ch in (t_child[k, 0], t_child[k, 1]):
             _shift(t_radius[ch] * scale, (t_centre[ch] - c) * scale, binom, shift)
-            for m in range(p):
-                for j in range(m + 1):
-                    for col in range(cols):
-                        local[ch, j, col] += shift[m, j] * local[k, m, col]
+            _add_shifted(shift, local[k], local[ch], False)
     rows = t_anchor.size
     out = np.zeros((rows, cols), np.complex128)
     dout = np.zeros((rows if derivative else 0, cols), np.complex128)
