@@ -7,8 +7,9 @@ against an independent reference where one exists (closed form, conformal map,
 Schwarz-Christoffel map; for the Joukowski and Karman-Trefftz foils also the Kutta
 circulation against its closed form); then the solver of ``--base`` (checked out by ``git
 archive`` into a temporary folder and run in a subprocess, so that both are today's code and
-machine) is timed with its defaults and with ``tol=1e-10, max_nodes=4096``. A last section times a
-series of NACA four-digit sections (the work of a sweep over the shape).
+machine) is timed with its defaults and with ``tol=1e-10, max_nodes=4096``. The full run (not
+``--quick``) adds a regular polygon of 10 000 vertices (:data:`BIG`, timed once). A last section
+times a series of NACA four-digit sections (the work of a sweep over the shape).
 
 Timings are medians over repeats (``time.perf_counter``; with ``--cpu`` the process's CPU
 time, ``time.process_time``, steadier when other jobs share the cores, for both solvers); set
@@ -52,6 +53,8 @@ SHAPES = {
     "outline, 1000 points": "Outline(np.c_[2 * np.cos(2 * np.pi * np.arange(1000) / 1000), "
     "np.sin(2 * np.pi * np.arange(1000) / 1000)])",
 }
+# only in the full run (not --quick), timed once: a minute (the fast multipole path)
+BIG = {"regular 10000-gon": "Polygon(np.exp(2j * np.pi * np.arange(10000) / 10000))"}
 _IMPORTS = (
     "import numpy as np\nfrom hydrosleigh.shapes import Ellipse, FourierCurve, JoukowskiFoil, "
     "KarmanTrefftzFoil, Naca4, Outline, Polygon\n"
@@ -105,6 +108,7 @@ def references() -> dict:
         "triangle": ("mass", regular(3, 1.0)),
         "square": ("mass", regular(4, math.sqrt(2.0))),
         "regular 65-gon": ("mass", regular(65, 1.0)),
+        "regular 10000-gon": ("mass", regular(10000, 1.0)),
         "outline, 1000 points": ("tensor", ellipse_added_inertia(2.0, 1.0, 1.0)),
     }
 
@@ -134,7 +138,7 @@ def old_solver(base: str, names: list[str], repeat: int, clock: str) -> dict:
             tar.extractall(folder, filter="data")
         env = dict(os.environ, PYTHONPATH=str(Path(folder) / "src"))
         code = _IMPORTS + _OLD
-        todo = json.dumps({n: SHAPES[n] for n in names})
+        todo = json.dumps({n: {**SHAPES, **BIG}[n] for n in names})
         out = subprocess.run([sys.executable, "-c", code, todo, str(repeat), clock], env=env,
                              check=True, capture_output=True, text=True).stdout  # fmt: skip
     return json.loads(out)
@@ -160,11 +164,17 @@ def main() -> None:
     print(f"   {'shape':24s} {'time':>9s} {'nodes':>6s} {'estimate':>9s} {'error':>9s} "
           f"{'Kutta':>9s}")
     mine = {}
-    for name, text in SHAPES.items():
+    shapes = SHAPES if opts.quick else {**SHAPES, **BIG}
+    for name, text in shapes.items():
         shape = eval(text, namespace)
         try:
-            t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat,
-                            clock=getattr(time, clock))  # fmt: skip
+            if name in BIG:  # one call
+                start = getattr(time, clock)()
+                f = PotentialFlow(shape)
+                t = getattr(time, clock)() - start
+            else:
+                t, _, f = timed(lambda shape=shape: PotentialFlow(shape), repeat,
+                                clock=getattr(time, clock))  # fmt: skip
         except ConvergenceError as exc:
             print(f"   {name:24s} ConvergenceError: {str(exc)[-90:]}")
             continue
@@ -181,8 +191,8 @@ def main() -> None:
         mine[name] = t
         print(f"   {name:24s} {t * 1e3:7.1f}ms {f.nodes:6d} {f.error:9.1e} {err}")
     print(f"\n== the solver of {opts.base}, same shapes, same run")
-    old = old_solver(opts.base, list(SHAPES), repeat, clock)
-    for name in SHAPES:
+    old = old_solver(opts.base, list(shapes), repeat, clock)
+    for name in shapes:
         cells = []
         for label in ("default", "1e-10"):
             t, nodes, info = old[name + "|" + label]

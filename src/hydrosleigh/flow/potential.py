@@ -39,7 +39,7 @@ from hydrosleigh.shapes import Shape
 __all__ = ["ConvergenceError", "Field", "PotentialFlow"]
 
 TWO_PI = 2.0 * math.pi
-# bytes the solver may hold by default: a polygon of 10 000 vertices needs 5.2 GB by the
+# bytes the solver may hold by default: a polygon of 10 000 vertices needs 6.0 GB by the
 # estimate (_boundary.memory; 4.8 GB measured), one of 20 000 is refused
 _MEMORY = 6 * 1024**3
 # the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
