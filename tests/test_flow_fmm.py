@@ -145,6 +145,18 @@ def test_a_first_mesh_past_the_memory_budget_is_refused_with_its_estimate(monkey
     assert not built
 
 
+def test_max_nodes_is_checked_against_the_meshes_that_follow_the_geometry():
+    """Issue 14's reproducer: a 65-gon's automatic meshes have 8-node panels (2080 nodes at
+    least, 4160 with the 16 of ``nodes=``), so ``max_nodes=4096`` solves it (at 3120) and
+    2048 is refused naming the least."""
+    shape = Polygon(np.exp(TWO_PI * 1j * np.arange(65) / 65))
+    assert PotentialFlow(shape, max_nodes=4096).nodes == 3120
+    with pytest.raises(ValueError, match="max_nodes must be >= 2080, got 2048"):
+        PotentialFlow(shape, max_nodes=2048)
+    with pytest.raises(ConvergenceError, match=r"exceed the budget \(2080 nodes\); raise max_"):
+        PotentialFlow(shape, max_nodes=2080)
+
+
 @pytest.mark.parametrize("nodes", [3072, 3088, 50_000])
 def test_the_estimate_is_continuous_in_form_and_bounds_the_capacity(nodes):
     """The dense path's ``40 N^2`` up to ``_FAST``, ``O(N)`` beyond; :func:`_boundary.capacity`

@@ -207,10 +207,11 @@ def _split(arc, ends: np.ndarray, point: complex) -> np.ndarray:
     return ends
 
 
-def minimum_nodes(shape: Shape) -> int:
-    """The fewest nodes of a mesh: two panels an arc and the corners' own."""
+def minimum_nodes(shape: Shape, order: int = ORDER) -> int:
+    """The fewest nodes of a mesh of panels of ``order`` nodes: two panels an arc and the
+    corners' own."""
     base = [np.linspace(0.0, 1.0, 3)] * len(shape.arcs)
-    return _mesh(shape, 0j, 1.0, base, 0).size
+    return _mesh(shape, 0j, 1.0, base, 0, order).size
 
 
 def mesh(

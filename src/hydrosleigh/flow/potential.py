@@ -322,6 +322,7 @@ class PotentialFlow:
             raise TypeError(f"shape must be a hydrosleigh.shapes.Shape, got {type(shape).__name__}")
         self.shape = shape
         self.tol = check.positive("tol", tol)
+        self._explicit = max_nodes is not None
         budget = capacity(_MEMORY)
         self._trapezoidal = None
         if max_nodes is None:
@@ -330,12 +331,14 @@ class PotentialFlow:
             least //= 2 if len(shape.arcs) > _MANY else 1  # then the panels have 8 nodes
             if least > budget:
                 raise ConvergenceError(self._refusal(math.inf, least, budget, memory(least)))
-        smallest = minimum_nodes(shape)
         if max_nodes is not None:
-            budget = check.count("max_nodes", max_nodes, minimum=smallest)
+            # the meshes that follow the geometry: of more than _MANY corners, 8-node panels
+            fewest = minimum_nodes(shape, ORDER // 2 if len(shape.arcs) > _MANY else ORDER)
+            budget = check.count("max_nodes", max_nodes, minimum=fewest)
         self._budget = budget
         size, centre = shape.size, shape.interior_point
         if nodes is not None:
+            smallest = minimum_nodes(shape)  # nodes= spreads panels of ORDER nodes
             nodes = check.count("nodes", nodes, minimum=smallest)
             if nodes % ORDER:
                 raise ValueError(f"nodes must be a multiple of {ORDER}, got {nodes}")
@@ -424,10 +427,10 @@ class PotentialFlow:
         reached = f"the error estimate is {estimate:.1e}"
         if math.isinf(estimate):
             reached = "no estimate yet"
+        limit = f"{budget} nodes" + ("" if self._explicit else f", {_MEMORY / 1e9:.3g} GB")
         return (f"PotentialFlow({name}): {reached} at {nodes} nodes (about {need / 1e9:.3g} GB, "
                 f"{need} bytes), above tol={self.tol:g}, and the next mesh would exceed the "
-                f"budget ({budget} nodes, {_MEMORY / 1e9:.3g} GB); raise max_nodes or "
-                "tol")  # fmt: skip
+                f"budget ({limit}); raise max_nodes or tol")  # fmt: skip
 
     def __repr__(self) -> str:
         return f"PotentialFlow({self.shape!r}, nodes={self.nodes}, error={self.error:.1e})"
