@@ -1,4 +1,4 @@
-"""Chunk functions for the sweep tests that misbehave on purpose (importable by workers)."""
+"""Chunk functions for the sweep tests, most misbehaving on purpose (importable by workers)."""
 
 from __future__ import annotations
 
@@ -62,3 +62,12 @@ class CancelOnce:
             client.cancel(Future(get_worker().get_current_task(), client), force=True)
             time.sleep(5.0)  # cancelled meanwhile: the result is never used
         return compute_chunk(spec, index)
+
+
+def blas_threads(spec, index):
+    """The threads of each BLAS and OpenMP pool loaded in the worker computing chunk
+    ``index`` (numpy's among them), instead of the chunk's values."""
+    import numpy  # noqa: F401  (its BLAS, if the worker has not loaded it yet)
+    from threadpoolctl import threadpool_info
+
+    return {"index": index, "pools": [pool["num_threads"] for pool in threadpool_info()]}

@@ -16,7 +16,7 @@ import pytest
 import xarray as xr
 from hypothesis import given
 from hypothesis import strategies as st
-from sweep_faults import AlwaysDie, CancelOnce, DieOnce
+from sweep_faults import AlwaysDie, CancelOnce, DieOnce, blas_threads
 from typer.testing import CliRunner
 
 import hydrosleigh
@@ -296,6 +296,19 @@ def test_a_cancelled_dask_future_is_submitted_again(tmp_path):
                             compute=CancelOnce(str(tmp_path), 2))  # fmt: skip
     assert (tmp_path / "cancelled-2").exists()
     xr.testing.assert_identical(got.load(), hydrosleigh.sweep(spec))
+
+
+@pytest.mark.parametrize("workers", [1, 2, 3])
+def test_each_worker_process_gets_its_share_of_the_cores_for_blas(workers):
+    """A pool of a thread a core in each of several workers would oversubscribe the cores."""
+    from hydrosleigh.sweep.backends import Processes
+
+    got = {}
+    pool = Processes(workers, retries=0)
+    pool.run(blas_threads, None, range(2 * workers), lambda i, r: got.update({i: r["pools"]}))
+    share = max(1, (os.cpu_count() or 1) // workers)
+    assert sorted(got) == list(range(2 * workers))
+    assert all(pools and max(pools) <= share for pools in got.values()), (share, got)
 
 
 @pytest.mark.slow

@@ -55,30 +55,38 @@ class Serial:
             on_result(index, compute(spec, index))
 
 
-def _worker_loop(conn, compute: Compute, spec) -> None:
-    """A worker process: compute the chunks it is sent until it is sent ``None``."""
-    while (index := conn.recv()) is not None:
-        try:
-            conn.send(("ok", index, compute(spec, index)))
-        except Exception as exc:  # sent back to the client, which raises it
-            conn.send(("error", index, exc))
+def _worker_loop(conn, compute: Compute, spec, threads: int) -> None:
+    """A worker process: compute the chunks it is sent until it is sent ``None``, its BLAS
+    and OpenMP pools limited to ``threads`` (as dask's nanny does for its workers)."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=threads):
+        while (index := conn.recv()) is not None:
+            try:
+                conn.send(("ok", index, compute(spec, index)))
+            except Exception as exc:  # sent back to the client, which raises it
+                conn.send(("error", index, exc))
 
 
 class Processes:
     """A pool of ``workers`` local processes (spawned), each with one chunk at a time.
 
     Unlike :class:`concurrent.futures.ProcessPoolExecutor`, whose pool breaks for good when a
-    worker dies, a dead worker is replaced and only its own chunk is sent again.
+    worker dies, a dead worker is replaced and only its own chunk is sent again. Each worker's
+    BLAS gets its share of the cores: a pool of a thread a core in every worker oversubscribes
+    them (60 NACA sections on two workers, two cores busy with other work: 23 and 46 s so,
+    17 and 14 s with a thread each, measured).
     """
 
     def __init__(self, workers: int, retries: int):
         self.workers, self.retries = workers, retries
+        self.threads = max(1, (os.cpu_count() or 1) // workers)
         self._context = multiprocessing.get_context("spawn")
 
     def _start(self, compute: Compute, spec):
         parent, child = self._context.Pipe()
         process = self._context.Process(
-            target=_worker_loop, args=(child, compute, spec), daemon=True
+            target=_worker_loop, args=(child, compute, spec, self.threads), daemon=True
         )
         process.start()
         child.close()
