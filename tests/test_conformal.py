@@ -12,7 +12,7 @@ from functools import cache
 import numpy as np
 import pytest
 from conformal import ConformalBody
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.special import gamma
 from test_flow import joukowski_map_coefficients
@@ -130,6 +130,7 @@ def test_thin_and_cambered_naca_sections_against_the_flow_solver(digits):
     radii=st.lists(st.floats(0.5, 1.5), min_size=3, max_size=6),
     turn=st.floats(0.0, TWO_PI),
 )
+@example(radii=[1.0, 1.0, 1.0, 1.5, 1.0, 0.5], turn=0.0)  # vertex 5 on the side 4-0
 def test_schwarz_christoffel_maps_of_random_star_polygons(radii, turn):
     """Vertices at equal angles and random radii: the map reaches 1e-10 and the capacity
     lies between the radii of the discs inside and around the polygon."""
@@ -140,6 +141,19 @@ def test_schwarz_christoffel_maps_of_random_star_polygons(radii, turn):
     edges = np.roll(z, -1) - z
     inner = np.min(np.abs((np.conj(edges) * z).imag) / np.abs(edges))  # origin to the sides
     assert inner - 1e-12 <= abs(m.c) <= np.abs(z).max() + 1e-12
+
+
+def test_a_vertex_on_a_straight_side_is_no_corner_of_the_map():
+    """The unit square with its sides' midpoints as vertices too (angle pi there) has the
+    square's map: the parameter problem was singular at those vertices (mu = 0)."""
+    square = np.array([0, 1, 1 + 1j, 1j])
+    both = np.ravel(np.column_stack([square, 0.5 * (square + np.roll(square, -1))]))
+    plain, padded = (ConformalMap.from_shape(Polygon(v)) for v in (square, both))
+    assert padded.error < 1e-10 and padded.vertices.size == 4
+    # the logarithmic capacity of the square, Gamma(1/4)^2 / (4 pi^(3/2)) of its side
+    assert abs(padded.c) == pytest.approx(gamma(0.25) ** 2 / (4 * math.pi**1.5), rel=1e-12)
+    zeta = 1.3 * np.exp(1j * np.linspace(0.0, TWO_PI, 7))
+    np.testing.assert_allclose(padded(zeta), plain(zeta), rtol=0, atol=1e-12)
 
 
 # ---- closed forms against the general paths ---------------------------------------------------

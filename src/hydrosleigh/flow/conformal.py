@@ -668,6 +668,10 @@ def _sums(owner: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
     return np.bincount(owner, values.real, size) + 1j * np.bincount(owner, values.imag, size)
 
 
+# turning angles (radians) below this are a straight side's, not a corner's
+_STRAIGHT = 1e-12
+
+
 class SchwarzChristoffelMap(ExteriorMap):
     """The Schwarz-Christoffel map of the exterior of a polygon,
 
@@ -693,8 +697,11 @@ class SchwarzChristoffelMap(ExteriorMap):
         from scipy.optimize import root
 
         z = np.asarray(vertices, dtype=complex)
-        n = z.size
         turn = np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))
+        # a vertex on the line of its neighbours is no corner (mu = 0 left the parameter
+        # problem singular); one within _STRAIGHT of it moves the sides by less than that
+        corner = np.abs(turn) > _STRAIGHT
+        z, turn, n = z[corner], turn[corner], int(np.count_nonzero(corner))
         self.vertices, self.mu = z, turn / math.pi
         sides = np.abs(np.roll(z, -1) - z)
         want = np.log(sides[1 : n - 2] / sides[0])
