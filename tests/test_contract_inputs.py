@@ -301,6 +301,9 @@ def test_a_body_that_does_not_converge_is_a_failed_run_naming_the_option(tmp_pat
                      "[body] max_nodes", id="budget"),
         pytest.param('shape = "naca"\ndigits = "0012"\nmax_nodes = 16', 2,
                      "[body] max_nodes must be >= 32, got 16", id="max-nodes-16"),
+        # no fixed cap on the nodes: the memory estimate refuses them, before any allocation
+        pytest.param('shape = "naca"\ndigits = "0012"\nnodes = 100000000', 2,
+                     "[body] nodes=100000000 needs about 1.22e+03 GB", id="nodes-1e8"),
         pytest.param(f'shape = "polygon"\nvertices = {UNSOLVABLE}', 1, "[body] tolerance",
                      id="many-vertices"),
         pytest.param('shape = "fourier"\nmodes = [["1", "1.0", "0.0"]]', 2,

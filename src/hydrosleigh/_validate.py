@@ -86,16 +86,18 @@ def complex_number(name: str, value) -> complex:
     return value
 
 
-MAX_NODES = 8192
-"""The most boundary nodes a flow may be solved with: its ``24 N^2`` bytes are 1.6 GB."""
+MAX_NODES = 10**9
+"""More boundary nodes than any memory holds (12 kB a node): refused as a number, before the
+solver's own budget (its memory estimate, before it allocates) is asked."""
 
 
 def nodes(name: str, value) -> int:
     """A number of boundary nodes of the flow solver: an integer in ``[32, MAX_NODES]``."""
     value = count(name, value, minimum=32)
     if value > MAX_NODES:
-        raise ValueError(f"{name} must be <= {MAX_NODES} (the solver takes 24 {name}^2 bytes), "
-                         f"got {value}")  # fmt: skip
+        shown = value if value < 10**20 else f"an integer of {len(str(value))} digits"
+        raise ValueError(f"{name} must be <= {MAX_NODES} (about 12 kB of memory a node), "
+                         f"got {shown}")  # fmt: skip
     return value
 
 

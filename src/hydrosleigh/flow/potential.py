@@ -289,7 +289,8 @@ class PotentialFlow:
         a budget of 6 GiB, so that the nodes follow the geometry (a polygon of 10 000 vertices
         starts at 320 000). A ``nodes`` or a first mesh beyond the budget is refused with the
         estimate before anything is allocated; the panels that carry a trapezoidal density
-        to the fields stay within it too.
+        to the fields stay within it too. A given ``max_nodes`` is a budget of nodes alone:
+        the memory they need is the caller's to allow.
 
     Attributes
     ----------
