@@ -8,6 +8,7 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import example as drawn
 from hypothesis import given
 from hypothesis import strategies as st
 from test_cli import assert_refused, run
@@ -114,12 +115,14 @@ def test_bad_configurations(tmp_path, edit, needle):
 @given(st.sampled_from(["rotor_inertia", "frequency", "kp", "c_omega", "c_v"]),
        st.one_of(st.text(max_size=5), st.booleans(), st.floats(max_value=-1e-3),
                  st.just(math.nan), st.just(math.inf)))  # fmt: skip
+@drawn("rotor_inertia", "\x7f")  # DEL, which a TOML string must escape
 def test_hostile_values_are_refused(name, value):
     """Each of these must be a finite number >= 0 (frequency > 0): the message names it."""
     table = "drag" if name.startswith("c_") else "actuation"
-    literal = (
-        json.dumps(value, ensure_ascii=False) if isinstance(value, str | bool) else repr(value)
-    )
+    literal = (  # a TOML string escapes DEL too (json.dumps leaves it raw)
+        json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
+        if isinstance(value, str | bool) else repr(value)
+    )  # fmt: skip
     literal = {"nan": "nan", "inf": "inf"}.get(literal, literal)
     line = f"{name} = {literal}"
     if re.search(rf"^{name} = .*$", SWIM_EXAMPLE, flags=re.M):

@@ -29,8 +29,8 @@ def to_toml(doc: dict) -> str:
     def value(v) -> str:
         if isinstance(v, bool):
             return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
+        if isinstance(v, str):  # DEL escaped too: TOML refuses it raw, json.dumps leaves it
+            return json.dumps(v).replace("\x7f", "\\u007f")
         if isinstance(v, list):
             return "[" + ", ".join(value(x) for x in v) + "]"
         if isinstance(v, float) and not math.isfinite(v):
