@@ -215,6 +215,10 @@ def test_naca_matches_the_textbook_formula(digits):
         z1 = arc.evaluate(np.clip(s + e, 0, 1))[0] - arc.evaluate(np.clip(s - e, 0, 1))[0]
         dz = arc.evaluate(s)[1][1:-1]
         np.testing.assert_allclose(z1[1:-1] / (2 * e), dz, rtol=1e-6, atol=1e-6)
+        # and the second derivatives, away from the leading edge's sqrt (at s = 0 or 1)
+        inner = s[10:-10]
+        d1 = arc.evaluate(inner + e)[1] - arc.evaluate(inner - e)[1]
+        np.testing.assert_allclose(d1 / (2 * e), arc.evaluate(inner)[2], rtol=1e-5, atol=1e-5)
     te = foil.trailing_edge
     assert te.point == chord
     h = 1e-8
