@@ -45,7 +45,8 @@ def test_the_multipole_sums_match_the_direct_ones(separate):
     bound = _THETA**_TERMS + 1e-14  # and rounding
     assert np.all(np.abs(got - inv @ q) <= bound * (np.abs(inv) @ np.abs(q)))
     assert np.all(np.abs(slope - inv**2 @ q) <= _TERMS * bound * (np.abs(inv) ** 2 @ np.abs(q)))
-    np.testing.assert_array_equal(plan(q[:, 0]), got[:, 0])  # one column as a vector
+    # one column as a vector: the same sums (to rounding, not bit for bit)
+    assert np.all(np.abs(plan(q[:, 0]) - got[:, 0]) <= 1e-14 * (np.abs(inv) @ np.abs(q[:, 0])))
 
 
 # ---- (b) the matrix-free solve against the dense one -------------------------------------------
