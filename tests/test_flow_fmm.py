@@ -154,8 +154,22 @@ def test_max_nodes_is_checked_against_the_meshes_that_follow_the_geometry():
     assert PotentialFlow(shape, max_nodes=4096).nodes == 3120
     with pytest.raises(ValueError, match="max_nodes must be >= 2080, got 2048"):
         PotentialFlow(shape, max_nodes=2048)
-    with pytest.raises(ConvergenceError, match=r"exceed the budget \(2080 nodes\); raise max_"):
+    with pytest.raises(ConvergenceError, match=r"exceed the budget \(2080 nodes, .* GB of memory"):
         PotentialFlow(shape, max_nodes=2080)
+
+
+def test_a_given_max_nodes_stays_within_the_machines_memory(monkeypatch):
+    """A budget of nodes that the memory could not hold is refused by the estimate, not by
+    the out-of-memory killer: here a machine of 100 MB, a 1000-gon and 10^6 nodes allowed."""
+    shape = Polygon(np.exp(TWO_PI * 1j * np.arange(1000) / 1000))
+    monkeypatch.setattr(potential, "_machine_memory", lambda: 1e8)
+    built = []
+    monkeypatch.setattr(potential, "BoundarySolver", lambda p: built.append(p))
+    with pytest.raises(ConvergenceError, match=r"bytes\).* \(1000000 nodes, 0.1 GB of memory"):
+        PotentialFlow(shape, max_nodes=10**6)
+    with pytest.raises(ValueError, match=r"nodes=64000 needs about .* \(0.1 GB, or max_nodes"):
+        PotentialFlow(shape, nodes=64_000, max_nodes=10**6)
+    assert not built
 
 
 @pytest.mark.parametrize("nodes", [3072, 3088, 50_000])

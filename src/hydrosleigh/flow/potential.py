@@ -13,6 +13,7 @@ circulatory flow of unit circulation (counter-clockwise).
 from __future__ import annotations
 
 import math
+import os
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cached_property
@@ -42,6 +43,16 @@ TWO_PI = 2.0 * math.pi
 # bytes the solver may hold by default: a polygon of 10 000 vertices needs 6.0 GB by the
 # estimate (_boundary.memory; 4.8 GB measured), one of 20 000 is refused
 _MEMORY = 6 * 1024**3
+
+
+def _machine_memory() -> float:
+    """Bytes of this machine's physical memory (``inf`` where the system does not say): what
+    a given ``max_nodes`` may use, so that the estimate, not the out-of-memory killer,
+    refuses a mesh no budget of nodes can hold."""
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):
+        return math.inf
 # the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
 # _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
 _PERIODIC_START = 32
@@ -289,8 +300,8 @@ class PotentialFlow:
         a budget of 6 GiB, so that the nodes follow the geometry (a polygon of 10 000 vertices
         starts at 320 000). A ``nodes`` or a first mesh beyond the budget is refused with the
         estimate before anything is allocated; the panels that carry a trapezoidal density
-        to the fields stay within it too. A given ``max_nodes`` is a budget of nodes alone:
-        the memory they need is the caller's to allow.
+        to the fields stay within it too. A given ``max_nodes`` is a budget of nodes, within
+        this machine's physical memory instead of 6 GiB.
 
     Attributes
     ----------
@@ -324,6 +335,7 @@ class PotentialFlow:
         self.shape = shape
         self.tol = check.positive("tol", tol)
         self._explicit = max_nodes is not None
+        self._memory = _machine_memory() if self._explicit else _MEMORY
         budget = capacity(_MEMORY)
         self._trapezoidal = None
         if max_nodes is None:
@@ -343,10 +355,10 @@ class PotentialFlow:
             nodes = check.count("nodes", nodes, minimum=smallest)
             if nodes % ORDER:
                 raise ValueError(f"nodes must be a multiple of {ORDER}, got {nodes}")
-            if nodes > budget:
+            if nodes > budget or memory(nodes) > self._memory:
                 raise ValueError(
                     f"nodes={nodes} needs about {memory(nodes) / 1e9:.3g} GB ({memory(nodes)} "
-                    f"bytes), beyond the budget of {budget} nodes ({_MEMORY / 1e9:.3g} GB, or "
+                    f"bytes), beyond the budget of {budget} nodes ({self._memory / 1e9:.3g} GB, or "
                     "max_nodes)"
                 )
             half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
@@ -375,7 +387,7 @@ class PotentialFlow:
             return memory(p.size, graded_size(p))
 
         def fits(p) -> bool:
-            return p.size <= budget and (max_nodes is not None or need(p) <= _MEMORY)
+            return p.size <= budget and need(p) <= self._memory
 
         first = next(meshes)
         if not fits(first):
@@ -428,7 +440,9 @@ class PotentialFlow:
         reached = f"the error estimate is {estimate:.1e}"
         if math.isinf(estimate):
             reached = "no estimate yet"
-        limit = f"{budget} nodes" + ("" if self._explicit else f", {_MEMORY / 1e9:.3g} GB")
+        limit = f"{budget} nodes"
+        if math.isfinite(self._memory):
+            limit += f", {self._memory / 1e9:.3g} GB" + (" of memory" if self._explicit else "")
         return (f"PotentialFlow({name}): {reached} at {nodes} nodes (about {need / 1e9:.3g} GB, "
                 f"{need} bytes), above tol={self.tol:g}, and the next mesh would exceed the "
                 f"budget ({limit}); raise max_nodes or tol")  # fmt: skip
