@@ -302,8 +302,8 @@ def _kappa(name: str, value) -> float | str:
 
 MAX_POINTS = 20_000
 """The most points a measured outline (``[body] file``) may have: its checks and the flow
-solver's polygon of it grow with the points (``4 n`` of them), and the solver uses at most
-2048 nodes anyway."""
+solver's polygon of it grow with the points (``4 n`` of them), and so do the solver's nodes
+(about five a point: 5000 for 1000 points, on the fast multipole path beyond 3072)."""
 
 MAX_POINTS_BYTES = 100 * MAX_POINTS
 """The largest points file read: 100 bytes a row (two numbers of 17 digits, comments)."""
