@@ -43,6 +43,13 @@ TWO_PI = 2.0 * math.pi
 # bytes the solver may hold by default: a polygon of 10 000 vertices needs 6.0 GB by the
 # estimate (_boundary.memory; 4.8 GB measured), one of 20 000 is refused
 _MEMORY = 6 * 1024**3
+# the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
+# _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
+_PERIODIC_START = 32
+_PERIODIC = 512
+# Legendre coefficients of the carrying panels below this (relative to the largest) are
+# rounding: on smooth shapes they floor at 1e-15 to 4e-15 (measured)
+_ROUNDING = 32 * np.finfo(float).eps
 
 
 def _machine_memory() -> float:
@@ -53,13 +60,6 @@ def _machine_memory() -> float:
         return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
     except (AttributeError, ValueError, OSError):
         return math.inf
-# the trapezoidal rule on smooth periodic arcs: nodes from _PERIODIC_START, doubled up to
-# _PERIODIC (a dense solve of ms; beyond it, panels, which grade towards the curvature)
-_PERIODIC_START = 32
-_PERIODIC = 512
-# Legendre coefficients of the carrying panels below this (relative to the largest) are
-# rounding: on smooth shapes they floor at 1e-15 to 4e-15 (measured)
-_ROUNDING = 32 * np.finfo(float).eps
 
 
 class ConvergenceError(RuntimeError):
