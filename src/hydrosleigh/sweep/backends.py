@@ -73,9 +73,8 @@ class Processes:
 
     Unlike :class:`concurrent.futures.ProcessPoolExecutor`, whose pool breaks for good when a
     worker dies, a dead worker is replaced and only its own chunk is sent again. Each worker's
-    BLAS gets its share of the cores: a pool of a thread a core in every worker oversubscribes
-    them (60 NACA sections on two workers, two cores busy with other work: 23 and 46 s so,
-    17 and 14 s with a thread each, measured).
+    BLAS gets its share of the cores: a pool of a thread a core in every worker would
+    oversubscribe them.
     """
 
     def __init__(self, workers: int, retries: int):
