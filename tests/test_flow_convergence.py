@@ -14,6 +14,7 @@ from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
 from hydrosleigh.flow._boundary import BoundarySolver, corners, mesh, minimum_nodes
+from hydrosleigh.flow.conformal import SchwarzChristoffelMap
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -335,6 +336,27 @@ def test_a_polygon_of_many_sides_solves_with_the_defaults():
     assert f.error < 1e-10 and err <= f.error + 2e-12
 
 
+def star(points: int, depth: float) -> np.ndarray:
+    """The vertices of a star polygon: radii ``1 +- depth`` in turn."""
+    k = np.arange(points)
+    return (1.0 + depth * (-1.0) ** k) * np.exp(2j * np.pi * k / points)
+
+
+@pytest.mark.slow
+def test_a_star_of_many_sharp_points_solves_with_the_defaults():
+    """A 40-point star of 20 and 322 degrees: with 8-node panels (beyond 32 corners) the
+    estimate stalled at 4e-10 on 328 320 nodes; with 16 it bounds the error against
+    ``2 pi |c|^2 - area``, ``c`` the Schwarz-Christoffel capacity (the star's translational
+    added mass, isotropic by its symmetry)."""
+    vertices = star(40, 0.3)
+    f = PotentialFlow(Polygon(vertices))
+    assert mesh(f.shape, 0j, 1.0).order == 16
+    area = 0.5 * np.sum((np.conj(vertices) * np.roll(vertices, -1)).imag)
+    want = TWO_PI * abs(SchwarzChristoffelMap(vertices, tol=1e-12).c) ** 2 - area
+    err = abs(f.added_inertia()[1, 1] - want) / want
+    assert f.error < 1e-10 and err <= f.error + _FLOOR
+
+
 @pytest.mark.slow
 def test_a_spline_of_more_knots_than_the_budget_holds_crosses_them():
     """2000 knots need 10 000 unknowns refined: beyond a budget of 7168 nodes, the panels
@@ -359,13 +381,32 @@ def test_corners_are_compressed_where_the_arcs_are_analytic_up_to_them():
 
 
 def test_gmres_and_lu_give_the_same_solution(monkeypatch):
-    """Beyond ``_DIRECT`` unknowns the system is solved by GMRES to a residual of 1e-14."""
+    """Beyond ``_FAST`` unknowns the system is solved by GMRES on the fast multipole
+    method's products, to 1e-3 of the tolerance (1e-13 by default)."""
     import hydrosleigh.flow._boundary as boundary
 
     shape = Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)])
     direct = PotentialFlow(shape, nodes=576)
-    monkeypatch.setattr(boundary, "_DIRECT", 0)
+    monkeypatch.setattr(boundary, "_FAST", 0)
     iterative = PotentialFlow(shape, nodes=576)
-    assert isinstance(iterative._density.solver._operator, np.ndarray)  # GMRES converged: no LU
-    assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-13
-    assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-13
+    solver = iterative._density.solver
+    assert solver._fast is not None and solver.rtol == 1e-13
+    assert rel(iterative.added_inertia(), direct.added_inertia()) < 1e-12
+    assert abs(iterative.centre_of_circulation - direct.centre_of_circulation) < 1e-12
+
+
+def test_gmres_stops_where_a_restart_no_longer_halves_the_residual(monkeypatch):
+    """A column whose residual cannot reach ``rtol`` (below the products' rounding) ends
+    after the restart that failed to halve it, not after all ``_RESTARTS``."""
+    import hydrosleigh.flow._fast as fast
+
+    p = mesh(Polygon([(0, 0), (2, 0), (1.5, 1), (0.3, 1.4)]), 0j, 1.0, 576)
+    system = fast.FastSystem(p, BoundarySolver(p).blocks)
+    calls = []
+    matvec = system.matvec
+    monkeypatch.setattr(system, "matvec", lambda x: calls.append(1) or matvec(x))
+    rhs = np.real(p.z)[:, None]
+    x, ok = system.solve(rhs, 1e-30)
+    assert not ok and len(calls) < fast._RESTARTS * fast._RESTART
+    residual = np.linalg.norm(rhs[:, 0] - matvec(x[:, 0])) / np.linalg.norm(rhs)
+    assert residual < 1e-13

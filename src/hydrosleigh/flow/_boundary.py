@@ -21,7 +21,6 @@ from functools import cached_property
 import numpy as np
 from numpy.polynomial import legendre
 from scipy.linalg import lu_factor, lu_solve
-from scipy.sparse.linalg import gmres
 
 from hydrosleigh.flow._panels import Panels, _projection, cauchy_matrix
 from hydrosleigh.flow._rcip import _SPARE, Block, compress, fine_cauchy, self_weights
@@ -42,13 +41,14 @@ __all__ = [
 TWO_PI = 2.0 * math.pi
 ORDER = 16
 _LOW = 4  # nodes a panel on a piecewise-cubic arc (between two knots) get first
-_MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)
+_MANY = 32  # with more corners (arcs) than this, panels of ORDER // 2 nodes (see mesh)...
+# ... if none turns by more than this: sharper ones left 8-node panels unconverged (a 12-point
+# star of 91 and 209 degrees: 1e-10 at 960 nodes; of 64 and 236 degrees: refused at 20 000;
+# 16-node panels: 4e-16 at 1152 from 3 to 297 degrees)
+_MILD = math.pi / 4
 _CHUNK = 2048
-# beyond this many unknowns GMRES (a second-kind equation: tens of iterations of O(N^2)), to a
-# relative residual of _GMRES, instead of LU (O(N^3)); measured: the same time at 3120 (the
-# 65-gon), 3.6 against 13 s at 5000 (the outline), twice LU's at 1760 (a graded edge's levels
-# take more iterations)
-_DIRECT = 3072
+# GMRES's relative residual on the fast path, at least (a solve asks for 1e-3 of its
+# tolerance: PotentialFlow)
 _GMRES = 1e-14
 # beyond this many unknowns no N x N matrix: the fast multipole method's sums and sparse
 # near corrections (flow/_fast.py), GMRES on their products
@@ -207,6 +207,16 @@ def _split(arc, ends: np.ndarray, point: complex) -> np.ndarray:
     return ends
 
 
+def panel_order(shape: Shape) -> int:
+    """Nodes a panel of the meshes without ``nodes``: ``ORDER // 2`` beyond ``_MANY`` corners
+    that turn the tangent by ``_MILD`` at most (which halves the unknowns of a polygon of many
+    sides), else ``ORDER``."""
+    cs = corners(shape)
+    if len(cs) > _MANY and all(abs(c.angle - math.pi) <= _MILD for c in cs):
+        return ORDER // 2
+    return ORDER
+
+
 def minimum_nodes(shape: Shape, order: int = ORDER) -> int:
     """The fewest nodes of a mesh of panels of ``order`` nodes: two panels an arc and the
     corners' own."""
@@ -230,8 +240,8 @@ def mesh(
     ``_LOW`` nodes a panel and ``refine`` first raises that order, up to ``ORDER``
     (``knots=False``: panels across the knots, for splines of more knots than the budget
     holds). With
-    more than ``_MANY`` corners (each holds four panels) the panels have ``ORDER // 2``
-    nodes, which halves the unknowns of a polygon of many sides. At a
+    more than ``_MANY`` corners, all mild (each holds four panels), the panels have
+    ``ORDER // 2`` nodes (:func:`panel_order`). At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
     :attr:`Corner.warped`)."""
@@ -240,8 +250,8 @@ def mesh(
     if nodes is None and knots and any(arc.breaks for arc in shape.arcs):
         raised = min(refine, ORDER - _LOW)
         order, refine = _LOW + raised, refine - raised
-    elif nodes is None and len(shape.arcs) > _MANY:
-        order = ORDER // 2
+    elif nodes is None:
+        order = panel_order(shape)
     if nodes is None:
         return _mesh(shape, centre, scale, base, refine, order)
     # the corners' own panels follow their neighbours (two at a time at a thin corner):
@@ -450,6 +460,7 @@ class BoundarySolver:
     factored once."""
 
     panels: Panels
+    rtol: float = _GMRES  # GMRES's relative residual beyond ``_FAST`` unknowns
 
     @cached_property
     def cauchy(self) -> np.ndarray:
@@ -497,12 +508,9 @@ class BoundarySolver:
         return parts
 
     @cached_property
-    def _operator(self):
-        """The system: up to ``_DIRECT`` unknowns LU factors of its transpose (Fortran order
-        as LAPACK wants it: no copy), beyond it the matrix itself for GMRES."""
+    def _factors(self):
+        """LU factors of the system's transpose (Fortran order as LAPACK wants it: no copy)."""
         a = system(self.panels, self.cauchy, self.blocks)
-        if a.shape[0] > _DIRECT:
-            return a
         return lu_factor(a.T, overwrite_a=True, check_finite=False)
 
     def solve(self, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -510,20 +518,9 @@ class BoundarySolver:
         and the weighted density (the density itself away from the corners)."""
         if self._fast is not None:
             # not converged in its iterations: the estimate of the next mesh judges it
-            tilde = self._fast.solve(2.0 * psi, _GMRES)[0]
+            tilde = self._fast.solve(2.0 * psi, self.rtol)[0]
             return tilde, self._fast.compressed(tilde)
-        op = self._operator
-        if isinstance(op, np.ndarray):
-            tilde = np.empty(psi.shape)
-            for k in range(psi.shape[1]):
-                tilde[:, k], info = gmres(op, 2.0 * psi[:, k], rtol=_GMRES, atol=0.0,
-                                          restart=200, maxiter=20)  # fmt: skip
-                if info:  # not converged: the direct solve after all
-                    self.__dict__["_operator"] = lu_factor(op.T, overwrite_a=True,
-                                                           check_finite=False)  # fmt: skip
-                    return self.solve(psi)
-        else:
-            tilde = lu_solve(op, 2.0 * psi, trans=1, check_finite=False)
+        tilde = lu_solve(self._factors, 2.0 * psi, trans=1, check_finite=False)
         hat = tilde.copy()
         for blk in self.blocks:
             hat[blk.nodes] = blk.R @ tilde[blk.nodes]

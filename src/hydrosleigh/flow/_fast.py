@@ -25,6 +25,7 @@ __all__ = ["FastSystem", "Sums", "cauchy_at"]
 
 TWO_PI = 2.0 * math.pi
 _RESTART = 40  # GMRES's Krylov vectors: N x _RESTART doubles
+_RESTARTS = 20  # at most, a column
 
 
 def _gauss(p: Panels, cols: np.ndarray, anchor, offset) -> tuple[np.ndarray, np.ndarray]:
@@ -110,14 +111,25 @@ class FastSystem(Sums):
     def solve(self, rhs: np.ndarray, rtol: float) -> tuple[np.ndarray, bool]:
         """GMRES on each column of ``rhs`` to the relative residual ``rtol`` (one column at a
         time: the columns together, as one block-diagonal system, took three times the
-        iterations, measured); whether every column got there."""
+        iterations, measured); whether every column got there. A column stops early when a
+        restart no longer halves its residual: the products' rounding is its floor (a
+        400-point star: 2e-12 in 40 iterations, then restarts without end towards 1e-14)."""
         n = rhs.shape[0]
         op = LinearOperator((n, n), matvec=self.matvec, dtype=float)
-        out = np.empty(rhs.shape)
+        out = np.zeros(rhs.shape)
         ok = True
         for k in range(rhs.shape[1]):
-            out[:, k], info = gmres(op, rhs[:, k], rtol=rtol, atol=0.0, restart=_RESTART,
-                                    maxiter=20)  # fmt: skip
+            b, x, last = rhs[:, k], out[:, k], math.inf
+            scale = float(np.linalg.norm(b)) or 1.0
+            for _ in range(_RESTARTS):
+                x, info = gmres(op, b, x0=x, rtol=rtol, atol=0.0, restart=_RESTART, maxiter=1)
+                if info == 0:
+                    break
+                residual = float(np.linalg.norm(b - self.matvec(x))) / scale
+                if residual > 0.5 * last:
+                    break
+                last = residual
+            out[:, k] = x
             ok &= info == 0
         return out, ok
 

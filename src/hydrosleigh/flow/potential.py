@@ -24,7 +24,7 @@ import numpy as np
 from hydrosleigh import _validate as check
 from hydrosleigh.flow import _trapezoid as trapezoid
 from hydrosleigh.flow._boundary import (
-    _MANY,
+    _GMRES,
     ORDER,
     BoundarySolver,
     capacity,
@@ -32,6 +32,7 @@ from hydrosleigh.flow._boundary import (
     memory,
     mesh,
     minimum_nodes,
+    panel_order,
 )
 from hydrosleigh.flow._panels import _projection
 from hydrosleigh.se2 import change_of_frame, change_of_frame_circulation
@@ -341,12 +342,12 @@ class PotentialFlow:
         if max_nodes is None:
             # every arc has two panels, four between two corners: refuse before meshing
             least = ORDER * (2 if shape.periodic else 4) * len(shape.arcs)
-            least //= 2 if len(shape.arcs) > _MANY else 1  # then the panels have 8 nodes
+            least = least * panel_order(shape) // ORDER
             if least > budget:
                 raise ConvergenceError(self._refusal(math.inf, least, budget, memory(least)))
         if max_nodes is not None:
-            # the meshes that follow the geometry: of more than _MANY corners, 8-node panels
-            fewest = minimum_nodes(shape, ORDER // 2 if len(shape.arcs) > _MANY else ORDER)
+            # the meshes that follow the geometry
+            fewest = minimum_nodes(shape, panel_order(shape))
             budget = check.count("max_nodes", max_nodes, minimum=fewest)
         self._budget = budget
         size, centre = shape.size, shape.interior_point
@@ -362,8 +363,8 @@ class PotentialFlow:
                     "max_nodes)"
                 )
             half = max(smallest, ORDER * ((nodes // ORDER + smallest // ORDER) // 2))
-            fine = _resolve(BoundarySolver(mesh(shape, centre, size, nodes)), size, centre)
-            coarse = _resolve(BoundarySolver(mesh(shape, centre, size, half)), size, centre)
+            fine = _resolve(self._solver(mesh(shape, centre, size, nodes)), size, centre)
+            coarse = _resolve(self._solver(mesh(shape, centre, size, half)), size, centre)
             self._set(fine, _difference(fine[0], coarse[0], size))
             return
         if _smooth(shape):
@@ -393,12 +394,16 @@ class PotentialFlow:
         if not fits(first):
             raise ConvergenceError(self._refusal(math.inf, first.size, budget, need(first)))
         meshes = chain([first], takewhile(fits, meshes))
-        steps = (_resolve(BoundarySolver(p), size, centre) for p in meshes)
+        steps = (_resolve(self._solver(p), size, centre) for p in meshes)
         step, estimate, done = _converge(steps, self.tol, size)
         if not done:
             raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget,
                                                  memory(step[0].nodes)))  # fmt: skip
         self._set(step, estimate)
+
+    def _solver(self, panels) -> BoundarySolver:
+        """The solver of a mesh, its iterations (many unknowns) to 1e-3 of ``tol``."""
+        return BoundarySolver(panels, max(_GMRES, 1e-3 * self.tol))
 
     def _set(self, step, estimate: float) -> None:
         """Keep a resolution and its solution (a density on panels, or the trapezoidal one,
@@ -429,7 +434,7 @@ class PotentialFlow:
                     or 2 * panels.size > self._budget):  # fmt: skip
                 break
             panels, previous = mesh(self.shape, centre, size, refine=depth), tail
-        solver = BoundarySolver(panels)
+        solver = self._solver(panels)
         fine = solver.fine.s
         return _Density(solver, hat, trapezoid.interpolate(sol.mu, fine),
                         trapezoid.interpolate(sol.w, fine))  # fmt: skip
