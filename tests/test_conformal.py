@@ -14,11 +14,16 @@ import pytest
 from conformal import ConformalBody
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
-from scipy.special import gamma
+from scipy.special import gamma, zeta
 from test_flow import joukowski_map_coefficients
 
-from hydrosleigh.flow import ConformalMap, PotentialFlow
-from hydrosleigh.flow.conformal import KarmanTrefftzMap, SchwarzChristoffelMap, TrailingEdgeMap
+from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
+from hydrosleigh.flow.conformal import (
+    KarmanTrefftzMap,
+    SchwarzChristoffelMap,
+    TrailingEdgeMap,
+    _series_tail,
+)
 from hydrosleigh.shapes import (
     Ellipse,
     FourierCurve,
@@ -218,15 +223,44 @@ def test_logarithmic_capacities():
 
 
 # ---- Kirchhoff potentials and added inertia ---------------------------------------------------
-@pytest.mark.parametrize(
-    "name", ["ellipse", "fourier", "joukowski", "kt", "square", "pentagon", "naca0012"]
-)
+@pytest.mark.parametrize("name", ["ellipse", "fourier", "joukowski", "kt", "square", "naca0012"])
 def test_added_inertia_against_the_flow_solver(name):
     got, want = cmap(name).added_inertia(1.3), flow(name).added_inertia(1.3)
-    # at a reflex corner (mu < 0) the Laurent coefficients decay like k^-(2 + mu): 4096 of
-    # them give the pentagon's tensor to 3e-4 (measured); convex corners converge fast
-    tol = {"kt": 1e-8, "square": 1e-9, "pentagon": 1e-3}.get(name, 1e-10)
-    assert np.abs(got - want).max() <= tol * np.abs(want).max()
+    assert np.abs(got - want).max() <= 1e-10 * np.abs(want).max()
+
+
+def test_the_map_refuses_an_added_inertia_its_series_cannot_sum():
+    """At a reflex corner (mu < 0) the Laurent coefficients decay like k^-(2 + mu): the
+    pentagon's notch left 3e-4 of its tensor out at 4096 terms, 7.5e-5 at 32768 (measured):
+    a ``ConvergenceError`` that names the solver, not a tensor wrong in the fourth digit."""
+    with pytest.raises(ConvergenceError, match=r"leaves out .* PotentialFlow\(shape\)"):
+        cmap("pentagon").added_inertia()
+
+
+def test_a_polygon_maps_translational_block_is_its_closed_form():
+    """``pi (2|c|^2 -+ 2 Re(c a_1)) - area`` and ``-2 pi Im(c a_1)``: the series' sum on a
+    convex quadrilateral (where it converges) and the flow solver's on a 12-point star with
+    reflex corners of 191 degrees (where the series alone errs by 2e-9)."""
+    quad = SchwarzChristoffelMap([0, 2, 1.5 + 1j, 0.3 + 1.4j])
+    exact = quad.added_inertia()
+    area, quad.area = quad.area, None
+    quad.__dict__.pop("_kirchhoff", None)
+    np.testing.assert_allclose(exact, quad.added_inertia(), rtol=0, atol=1e-12 * area)
+    k = np.arange(12)
+    star = (1.0 + 0.1 * (-1.0) ** k) * np.exp(2j * np.pi * k / 12)
+    want = PotentialFlow(Polygon(star)).added_inertia()
+    got = SchwarzChristoffelMap(star).added_inertia()
+    assert np.abs(got - want).max() <= 1e-10 * np.abs(want).max()
+
+
+@pytest.mark.parametrize("power", [2.5, 3.0, 4.0])
+def test_the_series_tail_follows_the_power_law_of_its_last_octaves(power):
+    n = np.arange(1, 4097, dtype=float)
+    terms = np.vstack([n**-power, np.zeros_like(n), np.ones_like(n)])
+    tail = _series_tail(terms)
+    true = zeta(power, 4097.0)  # Hurwitz: sum of k^-power from k = 4097
+    assert 0.5 * true < tail[0] < 2.0 * true
+    assert tail[1] == 0.0 and tail[2] == np.inf
 
 
 def test_added_inertia_against_the_sampled_reference():

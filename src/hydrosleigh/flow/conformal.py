@@ -22,7 +22,7 @@ from scipy.spatial import cKDTree
 
 from hydrosleigh.flow.potential import ConvergenceError
 from hydrosleigh.shapes import Ellipse, KarmanTrefftzFoil, Polygon, Shape
-from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon
+from hydrosleigh.shapes._geometry import _distance_to_polygon, _inside_polygon, signed_area
 
 __all__ = [
     "ConformalMap",
@@ -36,6 +36,7 @@ TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
 _FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
 _BLOCK = 256  # coefficients summed at a time by ConformalMap.derivative
+_TAIL = 1e-10  # the largest share of the added inertia a map's series may leave out
 
 
 def _points(name: str, z) -> np.ndarray:
@@ -62,9 +63,13 @@ class ExteriorMap:
         The largest distance between ``f(e^{it})`` and the body's boundary, relative to the
         body's size (``shape.size``), measured at points between those the map was fitted on;
         0 for a map given by its coefficients (it is its own body).
+    area
+        The body's area where the map knows it exactly (a polygon's), else ``None``.
     """
 
     error: float = 0.0
+    area: float | None = None  # the body's area where known exactly (a polygon's)
+    _truncated = True  # laurent() cuts an infinite series (not a map given by coefficients)
 
     @property
     def c(self) -> complex:
@@ -215,10 +220,14 @@ class ExteriorMap:
         return np.conj(dw / self.derivative(zeta, 1) + strength * self.routh(zeta))
 
     # ---- Kirchhoff potentials and added inertia ----------------------------------------------
+    def _inertia_series(self) -> np.ndarray:
+        """The Laurent coefficients the Kirchhoff potentials are summed from."""
+        return self.laurent()
+
     @cached_property
     def _kirchhoff(self) -> np.ndarray:
         """Rows ``e`` (modes omega, v1, v2) of ``w = sum_{n>=1} e[n] zeta^-n``."""
-        a = self.laurent()
+        a = self._inertia_series()
         c, tail = a[0], a[2:]
         m = a.size
         e = np.zeros((3, m), dtype=complex)
@@ -253,10 +262,36 @@ class ExteriorMap:
 
     def added_inertia(self, rho: float = 1.0) -> np.ndarray:
         """The 3x3 added-inertia tensor (order omega, v1, v2) in the shape frame:
-        ``-rho oint phi_i dpsi_j = pi rho sum_n n Re(e_i[n] conj(e_j[n]))``."""
+        ``-rho oint phi_i dpsi_j = pi rho sum_n n Re(e_i[n] conj(e_j[n]))``; where the body's
+        ``area`` is known exactly (a polygon's) the translational block in closed form,
+        ``pi (2|c|^2 -+ 2 Re(c a_1)) - area`` and ``-2 pi Im(c a_1)`` (the series' sum
+        ``sum_n n |a_n|^2 = |c|^2 - area/pi``). A ``ConvergenceError`` where the sum's
+        terms beyond :meth:`laurent`'s, extrapolated from the power law of its last two
+        octaves, exceed ``_TAIL`` of the entries: a polygon's reflex corner of interior angle
+        ``(2 - mu) pi`` leaves coefficients like ``k^-(2 + mu)`` (a 40-point star of 322
+        degrees: 2% short at 4096 terms)."""
         e = self._kirchhoff
         n = np.arange(e.shape[1])
-        return math.pi * rho * ((e * n) @ np.conj(e).T).real
+        tensor = math.pi * ((e * n) @ np.conj(e).T).real
+        terms = n * np.abs(e) ** 2
+        if self.area is not None:
+            c, a1 = self.c, self.laurent()[2]
+            q = 2.0 * math.pi * c * a1
+            mean = 2.0 * math.pi * abs(c) ** 2 - self.area
+            tensor[1:, 1:] = [[mean - q.real, -q.imag], [-q.imag, mean + q.real]]
+            terms[1:] = 0.0
+        if self._truncated:
+            # entries scaled by diag(|c|^2, |c|, |c|), relative to the largest: the flow
+            # solver's measure of its error (PotentialFlow.error)
+            scale = abs(self.c) ** np.array([2.0, 1.0, 1.0])
+            root = np.sqrt(math.pi * _series_tail(terms)) / scale  # Cauchy-Schwarz per pair
+            share = float(np.max(root) ** 2 / np.max(np.abs(tensor / np.outer(scale, scale))))
+            if not share <= _TAIL:
+                raise ConvergenceError(
+                    f"{self!r}: the added inertia's series leaves out {share:.1e} of the "
+                    f"tensor after {e.shape[1]} terms (its coefficients decay too slowly, as "
+                    "at a reflex corner); PotentialFlow(shape).added_inertia() solves for it")
+        return rho * tensor
 
 
 class ConformalMap(ExteriorMap):
@@ -265,6 +300,8 @@ class ConformalMap(ExteriorMap):
 
     ``|c|`` is the body's logarithmic capacity, ``a0`` its conformal centre.
     """
+
+    _truncated = False  # the map is its series: its body's added inertia is the sum
 
     def __init__(self, coefficients, error: float = 0.0) -> None:
         a = np.asarray(coefficients, dtype=complex).ravel()
@@ -398,6 +435,21 @@ def _leading_edge(shape: Shape, edge: complex) -> tuple[complex, float, complex]
     z, dz, d2z = (complex(np.ravel(v)[0]) for v in arc.evaluate(np.array([s])))
     curvature = (np.conj(dz) * d2z).imag / abs(dz) ** 3
     return z, 1.0 / abs(curvature), 1j * dz / abs(dz)
+
+
+def _series_tail(terms: np.ndarray) -> np.ndarray:
+    """Per row of positive ``terms``, the sum of those beyond the last, extrapolated from the
+    power law of the last two octaves (the ratio ``r`` of their sums: ``r/(1 - r)`` times
+    the last one's; infinite where they do not fall); 0 where the last octave is at the
+    rounding of the squares."""
+    size = terms.shape[1]
+    last, before = terms[:, size // 2 :].sum(1), terms[:, size // 4 : size // 2].sum(1)
+    out = np.zeros(terms.shape[0])
+    live = last > 1e-20 * terms.sum(1)
+    ratio = last[live] / np.maximum(before[live], np.finfo(float).tiny)
+    with np.errstate(divide="ignore"):
+        out[live] = np.where(ratio < 1.0, last[live] * ratio / (1.0 - ratio), np.inf)
+    return out
 
 
 def _laurent_from_samples(values: np.ndarray) -> np.ndarray:
@@ -703,6 +755,7 @@ class SchwarzChristoffelMap(ExteriorMap):
         corner = np.abs(turn) > _STRAIGHT
         z, turn, n = z[corner], turn[corner], int(np.count_nonzero(corner))
         self.vertices, self.mu = z, turn / math.pi
+        self.area = float(signed_area(z))
         sides = np.abs(np.roll(z, -1) - z)
         want = np.log(sides[1 : n - 2] / sides[0])
 
@@ -853,11 +906,16 @@ class SchwarzChristoffelMap(ExteriorMap):
         out = out.reshape(zeta.shape)
         return out[()] if out.ndim == 0 else out
 
-    def laurent(self) -> np.ndarray:
-        """The first 4096 Laurent coefficients (they decay like ``k^-(2 + min mu)``)."""
-        b = self._series(4096)
+    def laurent(self, terms: int = 4096) -> np.ndarray:
+        """The first ``terms`` Laurent coefficients (they decay like ``k^-(2 + min mu)``)."""
+        b = self._series(terms)
         k = np.arange(1, b.size - 1)
         return np.concatenate([[self._c, self.a0], -self._c * b[2:] / k])
+
+    def _inertia_series(self) -> np.ndarray:
+        # eight times as many: at an acute corner (mu = 0.25) the sum's tail falls like
+        # N^-2.5, 4e-10 of the tensor at 4096 terms (0.28 s for 32768)
+        return self.laurent(32768)
 
 
 # ---- a foil's trailing edge and corners opened by Karman-Trefftz factors ---------------------
