@@ -148,6 +148,27 @@ def test_schwarz_christoffel_maps_of_random_star_polygons(radii, turn):
     assert inner - 1e-12 <= abs(m.c) <= np.abs(z).max() + 1e-12
 
 
+def jittered_star(seed: int, trials: int, low: float, high: float) -> np.ndarray:
+    """The last of ``trials`` random star polygons: 3 to 48 vertices at jittered angles,
+    radii uniform in ``[low, high]``."""
+    rng = np.random.default_rng(seed)
+    for _ in range(trials):
+        n = int(rng.integers(3, 49))
+        angles = TWO_PI * (np.arange(n) + rng.uniform(-0.3, 0.3, n)) / n
+        z = rng.uniform(low, high, n) * np.exp(1j * angles)
+    return z
+
+
+@pytest.mark.slow
+def test_a_crowded_parameter_problem_is_refused_by_name():
+    """A random star of 42 vertices with narrow channels between its points: the root
+    finder stepped to prevertex gaps below the floating-point range (a numpy error about
+    negative repeats came out); now its steps back off, and where neither start converges
+    a ``ValueError`` names ``vertices``."""
+    with pytest.raises(ValueError, match=r"^vertices: the Schwarz-Christoffel parameter"):
+        SchwarzChristoffelMap(Polygon(jittered_star(1, 9, 0.5, 1.5)).vertices, tol=1e-12)
+
+
 def test_a_vertex_on_a_straight_side_is_no_corner_of_the_map():
     """The unit square with its sides' midpoints as vertices too (angle pi there) has the
     square's map: the parameter problem was singular at those vertices (mu = 0)."""

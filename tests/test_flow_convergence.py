@@ -9,6 +9,8 @@ import math
 import numpy as np
 import pytest
 from conformal import ConformalBody
+from hypothesis import assume, example, given, settings
+from hypothesis import strategies as st
 from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
@@ -355,6 +357,37 @@ def test_a_star_of_many_sharp_points_solves_with_the_defaults():
     want = TWO_PI * abs(SchwarzChristoffelMap(vertices, tol=1e-12).c) ** 2 - area
     err = abs(f.added_inertia()[1, 1] - want) / want
     assert f.error < 1e-10 and err <= f.error + _FLOOR
+
+
+# rounding at an acute corner's deep levels: a random triangle of 43, 58 and 79 degrees scatters
+# by 2e-12 to 8e-12 between meshes of 544 to 3072 nodes (estimates 1e-12 to 1.1e-11)
+_SCATTER = 1e-11
+
+
+@pytest.mark.slow
+@settings(max_examples=6, deadline=None)
+@given(
+    radii=st.lists(st.floats(0.6, 1.4), min_size=3, max_size=24),
+    jitter=st.lists(st.floats(-0.3, 0.3), min_size=24, max_size=24),
+)
+@example(radii=[1.3, 0.7] * 6, jitter=[0.0] * 24)  # a 12-point star of 54 and 247 degrees
+@example(radii=[0.866, 1.375, 0.628], jitter=[0.0] * 24)  # near the triangle above
+def test_random_polygons_converge_by_default_within_their_estimate(radii, jitter):
+    """Star polygons of random radii at jittered angles: the default solve converges and its
+    estimate bounds the error of the translational trace ``m11 + m22 = 4 pi |c|^2 - 2
+    area`` (any body), ``c`` from the Schwarz-Christoffel map (an independent method)."""
+    n = len(radii)
+    z = np.array(radii) * np.exp(1j * TWO_PI * (np.arange(n) + np.array(jitter[:n])) / n)
+    try:
+        shape = Polygon(z)
+    except ValueError:  # a vertex on the line of its neighbours, ... : not this test's
+        assume(False)
+    sc = SchwarzChristoffelMap(shape.vertices, tol=1e-12)
+    f = PotentialFlow(shape)
+    tensor = f.added_inertia()
+    want = 4.0 * math.pi * abs(sc.c) ** 2 - 2.0 * sc.area
+    err = abs(tensor[1, 1] + tensor[2, 2] - want) / want
+    assert f.error < 1e-10 and err <= f.error + _SCATTER, (err, f.error)
 
 
 @pytest.mark.slow

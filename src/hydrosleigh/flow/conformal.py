@@ -36,6 +36,7 @@ TWO_PI = 2.0 * math.pi
 _INVERSE_TOL = 1e-12  # |f(zeta) - z| <= this * (|c| + |z - a0|) after inverse
 _FAR = 4.0  # where |z - a0| > _FAR |c| the Newton start (z - a0)/c is good
 _BLOCK = 256  # coefficients summed at a time by ConformalMap.derivative
+_CROWDED = 1e-200  # prevertex gaps below this are merged (Schwarz-Christoffel's crowding)
 _TAIL = 1e-10  # the largest share of the added inertia a map's series may leave out
 
 
@@ -761,15 +762,24 @@ class SchwarzChristoffelMap(ExteriorMap):
 
         def residual(y):
             t = self._angles(y)
+            if not np.diff(t).min(initial=math.inf) > _CROWDED:
+                # a step past the gaps' floating-point range (prevertices merged): a
+                # large residual makes the root finder step back
+                return np.full(n - 1, 1e3)
             zeta = np.exp(1j * t)
             s = np.sum(self.mu * zeta)
             side = np.abs(self._sides(t))
             return np.concatenate([[s.real, s.imag], np.log(side[1 : n - 2] / side[0]) - want])
 
-        sol = root(residual, np.zeros(n - 1), method="hybr", options={"xtol": 1e-15})
-        self.angles = self._angles(sol.x)
+        # from equal gaps, else from gaps in proportion to the sides (each start fails on
+        # some random stars of 27 to 48 vertices where the other converges; measured)
+        for start in (np.zeros(n - 1), np.log(sides[:-1] / sides[-1])):
+            y = root(residual, start, method="hybr", options={"xtol": 1e-15}).x
+            self.parameter_residual = float(np.abs(residual(y)).max())
+            if self.parameter_residual < max(tol, 1e-8):
+                break
+        self.angles = self._angles(y)
         self.prevertices = np.exp(1j * self.angles)
-        self.parameter_residual = float(np.abs(residual(sol.x)).max())
         if not self.parameter_residual < max(tol, 1e-8):
             raise ValueError(
                 f"vertices: the Schwarz-Christoffel parameter problem did not converge "
