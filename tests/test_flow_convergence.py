@@ -372,6 +372,18 @@ _SCATTER = 1e-11
 )
 @example(radii=[1.3, 0.7] * 6, jitter=[0.0] * 24)  # a 12-point star of 54 and 247 degrees
 @example(radii=[0.866, 1.375, 0.628], jitter=[0.0] * 24)  # near the triangle above
+# found by CI: the Schwarz-Christoffel root finder stepped to a last gap of -9e-16
+@example(
+    radii=[1.4, 1.1, 0.6117561008635937, 0.7708500856702957, 1.0401285990776918,
+           1.1453079524685266, 1.073839174687519, 0.7719238767956842, 1.4, 0.9700243814172418,
+           1.0335349092279917, 1.1703228165959545, 1.1189391502610633, 0.829961378858042,
+           0.6001521554685141, 1.0810181933839285, 0.8774103294331088, 1.1126719470138013,
+           0.874616306672609, 0.7383871541004485, 0.99999, 1.4],
+    jitter=[0.0] * 5 + [-0.030073968824143482, 0.0, -0.3, 0.0, -0.14800783704432594,
+                        0.16257511579092326, 0.08264865785686465, 0.0, -0.22611038881746842,
+                        0.13913102554145085, 0.02260394777939817, -0.260148662806442]
+    + [0.0] * 4 + [0.3, 0.0, 0.0],
+)  # fmt: skip
 def test_random_polygons_converge_by_default_within_their_estimate(radii, jitter):
     """Star polygons of random radii at jittered angles: the default solve converges and its
     estimate bounds the error of the translational trace ``m11 + m22 = 4 pi |c|^2 - 2

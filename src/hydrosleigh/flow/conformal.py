@@ -762,7 +762,7 @@ class SchwarzChristoffelMap(ExteriorMap):
 
         def residual(y):
             t = self._angles(y)
-            if not np.diff(t).min(initial=math.inf) > _CROWDED:
+            if not np.diff(t, append=TWO_PI).min() > _CROWDED:
                 # a step past the gaps' floating-point range (prevertices merged): a
                 # large residual makes the root finder step back
                 return np.full(n - 1, 1e3)
