@@ -16,6 +16,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.special import gamma, zeta
 from test_flow import joukowski_map_coefficients
+from test_flow_convergence import star
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
 from hydrosleigh.flow.conformal import (
@@ -267,10 +268,9 @@ def test_a_polygon_maps_translational_block_is_its_closed_form():
     area, quad.area = quad.area, None
     quad.__dict__.pop("_kirchhoff", None)
     np.testing.assert_allclose(exact, quad.added_inertia(), rtol=0, atol=1e-12 * area)
-    k = np.arange(12)
-    star = (1.0 + 0.1 * (-1.0) ** k) * np.exp(2j * np.pi * k / 12)
-    want = PotentialFlow(Polygon(star)).added_inertia()
-    got = SchwarzChristoffelMap(star).added_inertia()
+    vertices = star(12, 0.1)
+    want = PotentialFlow(Polygon(vertices)).added_inertia()
+    got = SchwarzChristoffelMap(vertices).added_inertia()
     assert np.abs(got - want).max() <= 1e-10 * np.abs(want).max()
 
 

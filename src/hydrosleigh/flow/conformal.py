@@ -276,7 +276,8 @@ class ExteriorMap:
         tensor = math.pi * ((e * n) @ np.conj(e).T).real
         terms = n * np.abs(e) ** 2
         if self.area is not None:
-            c, a1 = self.c, self.laurent()[2]
+            c = self.c
+            a1 = e[1, 1] + np.conj(c)  # e_1[1] = a_1 - conj(c) (_kirchhoff)
             q = 2.0 * math.pi * c * a1
             mean = 2.0 * math.pi * abs(c) ** 2 - self.area
             tensor[1:, 1:] = [[mean - q.real, -q.imag], [-q.imag, mean + q.real]]
