@@ -15,7 +15,7 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import BoundarySolver, corners, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import BoundarySolver, corners, grade, mesh, minimum_nodes
 from hydrosleigh.flow.conformal import SchwarzChristoffelMap
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
@@ -81,6 +81,39 @@ def test_thin_naca_sections_converge_at_the_defaults(digits):
         assert ref.error < 1e-11
         tensor, centre, floor = ref.added_inertia(), ref.centre_of_circulation, ref.error
     assert scaled_error(shape, f, tensor, centre) <= f.error + floor
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("digits", ["9112", "9937"])
+def test_naca_corners_where_compression_stalls_are_graded(digits):
+    """The maximum camber at a tenth of the chord from an edge: compressed, the lower
+    surface's corner (37 degrees on 9112) left the estimate falling by 1.6 (9112) and 2.4
+    (9937) times a refinement, 1e-8 and 1e-10 at 12 000 nodes; the solve grades it then and
+    converges, within its estimate of a solve on a different mesh (``nodes``: panels spread by
+    arc length, no conformal map holds these sections)."""
+    shape = Naca4(digits)
+    f = PotentialFlow(shape)
+    assert f.error < f.tol == 1e-10
+    assert not all(c.compressed for c in corners(shape))
+    assert corners(shape)[0].compressed  # the trailing edge
+    ref = PotentialFlow(shape, nodes=4096)
+    assert ref.error < 1e-11
+    err = scaled_error(shape, f, ref.added_inertia(), ref.centre_of_circulation)
+    assert err <= f.error + ref.error + _FLOOR
+
+
+def test_graded_and_compressed_camber_corners_agree():
+    """Where compression converges at a camber corner (NACA 3131: 34 degrees) the graded
+    levels of :func:`_boundary.grade` give the same solution, to the estimates: two
+    discretisations of one corner."""
+    compressed = PotentialFlow(Naca4("3131"))
+    shape = Naca4("3131")
+    grade(shape)
+    graded = PotentialFlow(shape)
+    assert [c.compressed for c in corners(shape)] == [True, False, True, False]
+    err = scaled_error(shape, graded, compressed.added_inertia(),
+                       compressed.centre_of_circulation)  # fmt: skip
+    assert err <= graded.error + compressed.error + _FLOOR
 
 
 @pytest.mark.slow

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -31,6 +31,8 @@ __all__ = [
     "BoundarySolver",
     "capacity",
     "corners",
+    "gradable",
+    "grade",
     "graded_size",
     "memory",
     "mesh",
@@ -72,6 +74,7 @@ _BASE = 12  # panels on the perimeter at least
 # 17 deg: 1.8e-10 from the plain panels, so three meshes to 1760 nodes; with 16, two to 1344)
 _BASE_GRADED = 16
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
+_CONTINUOUS = 1e-3  # |angle - pi|/pi below this: a junction of continuous tangent
 
 
 @dataclass(frozen=True)
@@ -141,7 +144,7 @@ def _levels(angle: float) -> int:
     maximum camber, measured: 2412, 0012 and 6409 have the same error on their first two
     meshes with them as with the 9 that ``beta = 2`` and a coefficient of 0.01 would give)."""
     strength = abs(angle - math.pi) / math.pi
-    if strength < 1e-3:
+    if strength < _CONTINUOUS:
         return 2
     exps = [k * math.pi / (2 * math.pi - angle) for k in (1, 2, 3)]
     if angle > 0.0:
@@ -156,10 +159,41 @@ _CORNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 def corners(shape: Shape) -> list[Corner]:
     """The corners of the boundary (a cusp of a periodic arc counts as one); found once a
-    shape (every mesh and solver of it asks)."""
+    shape (every mesh and solver of it asks), and changed only by :func:`grade`."""
     if shape not in _CORNERS:
         _CORNERS[shape] = _corners(shape)
     return _CORNERS[shape]
+
+
+def _gradable(shape: Shape, c: Corner) -> bool:
+    """A compressed corner of a turning tangent between two curved arcs, neither of whose
+    ``z'`` vanishes there: a NACA section's maximum camber, where the thickness times the
+    jump of the mean line's curvature turns the tangent (37 degrees on 9112's lower
+    surface)."""
+    if not c.compressed or c.vanishing > 1.5:
+        return False
+    if abs(c.angle - math.pi) / math.pi < _CONTINUOUS:
+        return False
+    arcs = shape.arcs
+    ends = (arcs[c.before].evaluate(np.array([1.0]))[2], arcs[c.after].evaluate(np.array([0.0]))[2])
+    return all(np.abs(d2z).max() > 0.0 for d2z in ends)
+
+
+def gradable(shape: Shape) -> bool:
+    """Whether :func:`grade` would change a corner of ``shape``."""
+    return any(_gradable(shape, c) for c in corners(shape))
+
+
+def grade(shape: Shape) -> None:
+    """Resolve the corners of :func:`_gradable` by levels in the mesh from now on, not by
+    compression. There RCIP can fail: NACA 9112, 7115, 9937 and 6137 (maximum camber at a
+    tenth of the chord from an edge, or 37% thick) stalled at estimates of 1e-10 to 2e-7 at
+    12 000 nodes, their estimates falling by 1.0 to 1.7 times a refinement; graded they
+    converge at 2000 to 3000 nodes (measured; docs/fluid.md). A solve that stalls calls it
+    (:class:`PotentialFlow`)."""
+    _CORNERS[shape] = [replace(c, compressed=False) if _gradable(shape, c) else c
+                       for c in corners(shape)]  # fmt: skip
+    _BASES.pop(shape, None)  # its base mesh follows the corners (_BASE_GRADED)
 
 
 def _corners(shape: Shape) -> list[Corner]:

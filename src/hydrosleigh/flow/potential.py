@@ -28,6 +28,8 @@ from hydrosleigh.flow._boundary import (
     ORDER,
     BoundarySolver,
     capacity,
+    gradable,
+    grade,
     graded_size,
     memory,
     mesh,
@@ -217,6 +219,13 @@ def _hopeless(estimates: list[float], tol: float, left: int) -> bool:
     return math.log(estimates[-1]) + slope * (2 ** (left + 1) - 2) > math.log(tol)
 
 
+def _stalled(estimates: list[float]) -> bool:
+    """Whether panel estimates fall by less than four times a refinement: on resolved panels
+    the error falls by thousands (a corner that compression fails to resolve: by 1.0 to 2.4,
+    measured)."""
+    return len(estimates) >= 2 and estimates[-1] > 0.25 * estimates[-2]
+
+
 _LARGEST = 1e100  # parameters beyond this would overflow in squares (pressure, tensors)
 
 
@@ -382,7 +391,6 @@ class PotentialFlow:
         knots = not any(arc.breaks for arc in shape.arcs) or (
             mesh(shape, centre, size, refine=1).size <= budget
         )
-        meshes = (mesh(shape, centre, size, refine=depth, knots=knots) for depth in count())
 
         def need(p) -> int:  # bytes, from the mesh alone (before its solver allocates)
             return memory(p.size, graded_size(p))
@@ -390,12 +398,21 @@ class PotentialFlow:
         def fits(p) -> bool:
             return p.size <= budget and need(p) <= self._memory
 
-        first = next(meshes)
-        if not fits(first):
-            raise ConvergenceError(self._refusal(math.inf, first.size, budget, need(first)))
-        meshes = chain([first], takewhile(fits, meshes))
-        steps = (_resolve(self._solver(p), size, centre) for p in meshes)
-        step, estimate, done = _converge(steps, self.tol, size)
+        def refine(hopeless=None):
+            meshes = (mesh(shape, centre, size, refine=depth, knots=knots) for depth in count())
+            first = next(meshes)
+            if not fits(first):
+                raise ConvergenceError(self._refusal(math.inf, first.size, budget, need(first)))
+            meshes = chain([first], takewhile(fits, meshes))
+            steps = (_resolve(self._solver(p), size, centre) for p in meshes)
+            return _converge(steps, self.tol, size, hopeless)
+
+        # compression can fail at some corners (_boundary.grade): where it stalls or runs
+        # out of nodes, they are graded in the mesh instead
+        step, estimate, done = refine(_stalled if gradable(shape) else None)
+        if not done and gradable(shape):
+            grade(shape)
+            step, estimate, done = refine()
         if not done:
             raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget,
                                                  memory(step[0].nodes)))  # fmt: skip

@@ -9,6 +9,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -198,57 +199,25 @@ class Naca4(Shape):
         object.__setattr__(self, "chord", check.length("chord", self.chord))
         self._check_boundary()
 
-    @property
+    @cached_property
     def _parameters(self) -> tuple[float, float, float]:
         m, p, t = int(self.digits[0]) / 100, int(self.digits[1]) / 10, int(self.digits[2:]) / 100
         return (m, p, t) if m > 0.0 else (0.0, 0.0, t)
 
-    def _mean_line(self, x, front: bool):
-        """``y_c``, its slope and its curvature term on one side of ``x = p``."""
-        m, p, _ = self._parameters
-        if m == 0.0:
-            zero = np.zeros_like(x)
-            return zero, zero, zero
-        k = m / p**2 if front else m / (1.0 - p) ** 2
-        # front x (2 p - x), back (1 - x)(x + 1 - 2 p): both exactly 0 at their ends
-        yc = x * (2.0 * p - x) if front else (1.0 - x) * (x + 1.0 - 2.0 * p)
-        return k * yc, 2.0 * k * (p - x), np.full_like(x, -2.0 * k)
-
     def _surface(self, beta, upper: bool, front: bool, eps=None):
         """Point of a surface and its first two derivatives in ``beta``; ``eps = pi - beta``
-        when given (near the trailing edge), for the sines without cancellation."""
-        _, _, t = self._parameters
-        a0, a1, a2, a3, a4 = _THICKNESS
-        if eps is None:
-            cos_b, sin_b = np.cos(beta), np.sin(beta)
-            sin_h, cos_h = np.sin(0.5 * beta), np.cos(0.5 * beta)
-        else:
-            cos_b, sin_b = -np.cos(eps), np.sin(eps)
-            sin_h, cos_h = np.cos(0.5 * eps), np.sin(0.5 * eps)
-        x, x1, x2 = sin_h**2, 0.5 * sin_b, 0.5 * cos_b  # x = (1 - cos)/2 exactly
-        r, r1, r2 = sin_h, 0.5 * cos_h, -0.25 * sin_h
-        dpoly = a1 + 2 * a2 * x + 3 * a3 * x**2 + 4 * a4 * x**3
-        d2poly = 2 * a2 + 6 * a3 * x + 12 * a4 * x**2
-        # the coefficients sum to 0 (the sharp edge): written so that yt(1) = 0 exactly
-        yt = 5 * t * (a0 * (r - 1.0) + a1 * (x - 1.0) + a2 * (x**2 - 1.0) + a3 * (x**3 - 1.0)
-                      + a4 * (x**4 - 1.0))  # fmt: skip
-        yt1 = 5 * t * (a0 * r1 + dpoly * x1)
-        yt2 = 5 * t * (a0 * r2 + d2poly * x1 * x1 + dpoly * x2)
-        yc, g, g1 = self._mean_line(x, front)
-        theta_x = g1 / (1 + g * g)
-        theta_xx = -2 * g * g1 * g1 / (1 + g * g) ** 2
-        th1 = theta_x * x1
-        th2 = theta_xx * x1 * x1 + theta_x * x2
-        # unit normal (-sin theta, cos theta) = i exp(i theta) of the mean line and its derivatives
-        normal = (-g + 1j) / np.sqrt(1 + g * g)
-        n1 = 1j * th1 * normal
-        n2 = (1j * th2 - th1 * th1) * normal
-        sign = 1.0 if upper else -1.0
-        z = x + 1j * yc + sign * yt * normal
-        z1 = x1 + 1j * g * x1 + sign * (yt1 * normal + yt * n1)
-        z2 = x2 + 1j * (g1 * x1 * x1 + g * x2) + sign * (yt2 * normal + 2 * yt1 * n1 + yt * n2)
-        c = self.chord
-        return c * z, c * z1, c * z2
+        when given (near the trailing edge), for the sines without cancellation. The
+        thickness is written so that ``yt(1) = 0`` exactly (its coefficients sum to 0: the
+        sharp edge); the unit normal of the mean line is ``(-sin theta, cos theta)``
+        (compiled: :func:`_kernels.naca_surface`)."""
+        from hydrosleigh.shapes._kernels import naca_surface
+
+        beta = np.asarray(beta, dtype=float)
+        edge = eps is not None
+        flat = np.ravel(eps if edge else beta).astype(float)
+        z, z1, z2 = naca_surface(beta.ravel(), flat, edge, upper, front, *self._parameters,
+                                 np.array(_THICKNESS))  # fmt: skip
+        return tuple(self.chord * v.reshape(beta.shape) for v in (z, z1, z2))
 
     def _edge_offset(self, eps, upper: bool) -> np.ndarray:
         """``z - z_te`` at ``beta = pi - eps`` on the back of a surface, without cancellation:
@@ -263,9 +232,10 @@ class Naca4(Shape):
                   e * (e * (6.0 - e * (4.0 - e)) - 4.0)]  # fmt: skip
         yt = 5 * t * (-a0 * e / (1.0 + np.sqrt(x)) + a1 * powers[0] + a2 * powers[1]
                       + a3 * powers[2] + a4 * powers[3])  # fmt: skip
-        yc, g, _ = self._mean_line(x, False)
-        if m > 0.0:
-            yc = m / (1.0 - p) ** 2 * e * (2.0 * (1.0 - p) - e)
+        yc = g = np.zeros_like(e)
+        if m > 0.0:  # the back of the mean line, k (1 - x)(x + 1 - 2 p), in e = 1 - x
+            k = m / (1.0 - p) ** 2
+            yc, g = k * e * (2.0 * (1.0 - p) - e), 2.0 * k * (p - x)
         normal = (-g + 1j) / np.sqrt(1 + g * g)
         sign = 1.0 if upper else -1.0
         return self.chord * (-e + 1j * yc + sign * yt * normal)
