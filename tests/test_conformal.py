@@ -18,7 +18,7 @@ from scipy.special import gamma, zeta
 from test_flow import joukowski_map_coefficients
 from test_flow_convergence import star
 
-from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
+from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow, conformal
 from hydrosleigh.flow.conformal import (
     KarmanTrefftzMap,
     SchwarzChristoffelMap,
@@ -149,25 +149,21 @@ def test_schwarz_christoffel_maps_of_random_star_polygons(radii, turn):
     assert inner - 1e-12 <= abs(m.c) <= np.abs(z).max() + 1e-12
 
 
-def jittered_star(seed: int, trials: int, low: float, high: float) -> np.ndarray:
-    """The last of ``trials`` random star polygons: 3 to 48 vertices at jittered angles,
-    radii uniform in ``[low, high]``."""
-    rng = np.random.default_rng(seed)
-    for _ in range(trials):
-        n = int(rng.integers(3, 49))
-        angles = TWO_PI * (np.arange(n) + rng.uniform(-0.3, 0.3, n)) / n
-        z = rng.uniform(low, high, n) * np.exp(1j * angles)
-    return z
-
-
-@pytest.mark.slow
-def test_a_crowded_parameter_problem_is_refused_by_name():
-    """A random star of 42 vertices with narrow channels between its points: the root
-    finder stepped to prevertex gaps below the floating-point range (a numpy error about
-    negative repeats came out); now its steps back off, and where neither start converges
-    a ``ValueError`` names ``vertices``."""
+def test_a_crowded_parameter_problem_is_refused_by_name(monkeypatch):
+    """A unit square with a slot 0.001 wide and 0.9 deep: the prevertices in the slot crowd
+    below the floating-point range (gaps of about exp(-2800)). The root finder stepped to
+    merged prevertices (a random star of 42 vertices raised a numpy error about negative
+    repeats; this one warns of an invalid division, an error here, without the guard); now
+    such steps back off, and where neither start converges a ``ValueError`` names
+    ``vertices`` (in 0.5 s; the star took 20 to 46 s)."""
+    w = 1e-3
+    slot = [0, 1, 1 + 1j, 0.5 + w / 2 + 1j, 0.5 + w / 2 + 0.1j, 0.5 - w / 2 + 0.1j,
+            0.5 - w / 2 + 1j, 1j]  # fmt: skip
     with pytest.raises(ValueError, match=r"^vertices: the Schwarz-Christoffel parameter"):
-        SchwarzChristoffelMap(Polygon(jittered_star(1, 9, 0.5, 1.5)).vertices, tol=1e-12)
+        SchwarzChristoffelMap(Polygon(slot).vertices, tol=1e-12)
+    monkeypatch.setattr(conformal, "_CROWDED", -math.inf)  # the guard is what holds
+    with pytest.raises((RuntimeWarning, ValueError), match="invalid value|negative"):
+        SchwarzChristoffelMap(Polygon(slot).vertices, tol=1e-12)
 
 
 def test_a_vertex_on_a_straight_side_is_no_corner_of_the_map():
