@@ -162,7 +162,7 @@ def test_a_crowded_parameter_problem_is_refused_by_name(monkeypatch):
     with pytest.raises(ValueError, match=r"^vertices: the Schwarz-Christoffel parameter"):
         SchwarzChristoffelMap(Polygon(slot).vertices, tol=1e-12)
     monkeypatch.setattr(conformal, "_CROWDED", -math.inf)  # the guard is what holds
-    with pytest.raises((RuntimeWarning, ValueError), match="invalid value|negative"):
+    with pytest.raises((RuntimeWarning, ValueError), match=r"invalid value|negative"):
         SchwarzChristoffelMap(Polygon(slot).vertices, tol=1e-12)
 
 

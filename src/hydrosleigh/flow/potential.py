@@ -297,10 +297,14 @@ class PotentialFlow:
         Number of coarse boundary nodes (a multiple of 16, at least the corners' own): the
         panels away from the corners are spread by arc length (where the corners' own panels,
         which follow their neighbours, allow no mesh of exactly that many, the nearest: at
-        most 32 nodes off). ``None`` starts from panels
+        most 32 nodes off; the corners as the shape has them: compressed, or graded in the
+        mesh once a default solve of it found compression stalling there, see
+        :func:`_boundary.grade`). ``None`` starts from panels
         that follow the arc length and the turning of the tangent and splits every panel
         until the error estimate is below ``tol`` (or, on a smooth periodic shape, doubles
-        the trapezoidal nodes).
+        the trapezoidal nodes); where a corner between curved arcs is compressed and the
+        estimate stalls (falls by less than four times a refinement) or the budget runs out,
+        it grades those corners in the mesh and starts again.
     tol
         Target of the error estimate when ``nodes`` is ``None``.
     max_nodes
