@@ -26,6 +26,13 @@ settings.register_profile("ci", parent=settings.get_profile("hydrosleigh"), dera
 settings.load_profile("ci" if os.environ.get("CI") else "hydrosleigh")  # CI: reproducible
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The tests marked ``slow`` first (a stable sort): pytest-xdist hands tests to its workers
+    in this order, so the long ones start early and the short ones fill the workers' tails
+    (longest first: the usual rule for packing jobs on a few machines)."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture(autouse=True)
 def _mpmath_precision_restored():
     """Each test leaves mpmath's working precision as it found it: a reference that sets
