@@ -15,13 +15,12 @@ import math
 
 import numpy as np
 from scipy import sparse
-from scipy.sparse.linalg import LinearOperator, gmres
 
 from hydrosleigh.flow._fmm import Plan
 from hydrosleigh.flow._panels import Panels
 from hydrosleigh.flow._rcip import Block, self_weights
 
-__all__ = ["FastSystem", "Sums", "cauchy_at"]
+__all__ = ["FastSystem", "Sums", "cauchy_at", "gmres"]
 
 TWO_PI = 2.0 * math.pi
 _RESTART = 40  # GMRES's Krylov vectors: N x _RESTART doubles
@@ -103,35 +102,88 @@ class FastSystem(Sums):
         return self.__matmul__(y, self._outside)
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
-        """The system applied to ``x``."""
+        """The system applied to ``x`` (a vector, or vectors as columns)."""
         y = self.compressed(x)
         k = -self.outside(y).imag / math.pi
-        return x + k + self._diagonal * y + 2.0 * (self.panels.arclength @ y)
+        diagonal = self._diagonal.reshape(-1, *(1,) * (y.ndim - 1))
+        return x + k + diagonal * y + 2.0 * (self.panels.arclength @ y)
 
     def solve(self, rhs: np.ndarray, rtol: float) -> tuple[np.ndarray, bool]:
-        """GMRES on each column of ``rhs`` to the relative residual ``rtol`` (one column at a
-        time: the columns together, as one block-diagonal system, took three times the
-        iterations, measured); whether every column got there. A column stops early when a
-        restart no longer halves its residual: the products' rounding is its floor (a
-        400-point star: 2e-12 in 40 iterations, then restarts without end towards 1e-14)."""
-        n = rhs.shape[0]
-        op = LinearOperator((n, n), matvec=self.matvec, dtype=float)
-        out = np.zeros(rhs.shape)
-        ok = True
-        for k in range(rhs.shape[1]):
-            b, x, last = rhs[:, k], out[:, k], math.inf
-            scale = float(np.linalg.norm(b)) or 1.0
-            for _ in range(_RESTARTS):
-                x, info = gmres(op, b, x0=x, rtol=rtol, atol=0.0, restart=_RESTART, maxiter=1)
-                if info == 0:
-                    break
-                residual = float(np.linalg.norm(b - self.matvec(x))) / scale
-                if residual > 0.5 * last:
-                    break
-                last = residual
-            out[:, k] = x
-            ok &= info == 0
-        return out, ok
+        """The system solved for every column of ``rhs`` by :func:`gmres` to the relative
+        residual ``rtol``; whether every column got there."""
+        x, ok = gmres(self.matvec, rhs, rtol)
+        return x, bool(ok.all())
+
+
+def gmres(apply, rhs: np.ndarray, rtol: float, restart: int = _RESTART,
+          cycles: int = _RESTARTS) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """GMRES on the columns of ``rhs`` together: a Krylov space, Hessenberg matrix and Givens
+    rotations of its own for each column, and one product ``apply`` (columns in, columns out)
+    a step for all of them (the multipole sums take four columns in 1.8 times the time of
+    one; one block-diagonal system instead took three times the iterations, measured).
+    Restarted every ``restart`` steps, at most ``cycles`` times; a column stops when its true
+    residual, relative to its right-hand side, is below ``rtol`` or when a cycle no longer
+    halves it: the products' rounding is its floor (a 400-point star: 2e-12 in 40 steps,
+    then restarts without end towards 1e-14). Returns the solution and, per column, whether
+    it got to ``rtol``."""
+    x = np.zeros(rhs.shape)
+    scale = np.linalg.norm(rhs, axis=0)
+    scale[scale == 0.0] = 1.0
+    residual, last = rhs.copy(), np.full(rhs.shape[1], math.inf)
+    active = np.ones(rhs.shape[1], bool)
+    for cycle in range(cycles + 1):
+        if cycle:
+            residual = rhs - apply(x)
+        error = np.linalg.norm(residual, axis=0) / scale
+        active &= (error > rtol) & (error <= 0.5 * last)
+        if cycle == cycles or not active.any():
+            break
+        last = error
+        cols = np.nonzero(active)[0]
+        x[:, cols] += _cycle(apply, residual[:, cols], rtol * scale[cols], restart)
+    return x, error <= rtol
+
+
+def _cycle(apply, r: np.ndarray, goal: np.ndarray, steps: int) -> np.ndarray:
+    """The correction from one cycle of GMRES from the residuals ``r`` (columns), each column
+    ending at the step where its residual estimate is below ``goal`` (absolute) or its
+    Krylov space is exhausted; the others go on, up to ``steps``."""
+    n, c = r.shape
+    beta = np.linalg.norm(r, axis=0)
+    v = np.zeros((steps + 1, n, c))
+    v[0] = r / np.where(beta > 0.0, beta, 1.0)
+    h = np.zeros((steps + 1, steps, c))
+    cs, sn = np.zeros((steps, c)), np.zeros((steps, c))
+    g = np.zeros((steps + 1, c))
+    g[0] = beta
+    end = np.where(beta > 0.0, steps, 0)  # per column: the steps it takes
+    for j in range(steps):
+        w = apply(v[j])
+        for i in range(j + 1):  # modified Gram-Schmidt
+            h[i, j] = np.einsum("nc,nc->c", v[i], w)
+            w -= h[i, j] * v[i]
+        h[j + 1, j] = np.linalg.norm(w, axis=0)
+        v[j + 1] = w / np.where(h[j + 1, j] > 0.0, h[j + 1, j], 1.0)
+        for i in range(j):  # the earlier rotations on the new column
+            a, b = h[i, j].copy(), h[i + 1, j].copy()
+            h[i, j], h[i + 1, j] = cs[i] * a + sn[i] * b, cs[i] * b - sn[i] * a
+        a, b = h[j, j], h[j + 1, j]
+        d = np.hypot(a, b)
+        safe = np.where(d > 0.0, d, 1.0)
+        cs[j], sn[j] = np.where(d > 0.0, a / safe, 1.0), b / safe
+        h[j, j], h[j + 1, j] = d, 0.0
+        g[j + 1], g[j] = -sn[j] * g[j], cs[j] * g[j]
+        done = (end == steps) & ((np.abs(g[j + 1]) <= goal) | (d == 0.0))
+        end[done] = j + 1
+        if not (end == steps).any() or j + 1 == steps:
+            break
+    k = int(end.max())
+    y = np.zeros((k, c))
+    for i in range(k - 1, -1, -1):  # back substitution, each column within its own steps
+        mine = i < end
+        rest = np.einsum("jc,jc->c", h[i, i + 1 : k], y[i + 1 : k])
+        y[i] = np.where(mine, (g[i] - rest) / np.where(mine & (h[i, i] != 0.0), h[i, i], 1.0), 0.0)
+    return np.einsum("knc,kc->nc", v[:k], y)
 
 
 def cauchy_at(
