@@ -15,8 +15,9 @@ from scipy.special import gamma
 from test_flow import joukowski_map_coefficients, kutta_translation, rel
 
 from hydrosleigh.flow import ConformalMap, ConvergenceError, PotentialFlow
-from hydrosleigh.flow._boundary import BoundarySolver, corners, grade, mesh, minimum_nodes
+from hydrosleigh.flow._boundary import BoundarySolver, corners, mesh, minimum_nodes
 from hydrosleigh.flow.conformal import SchwarzChristoffelMap
+from hydrosleigh.flow.potential import _difference, _resolve
 from hydrosleigh.model import ellipse_added_inertia
 from hydrosleigh.shapes import Ellipse, JoukowskiFoil, KarmanTrefftzFoil, Naca4, Outline, Polygon
 
@@ -83,23 +84,37 @@ def test_thin_naca_sections_converge_at_the_defaults(digits):
     assert scaled_error(shape, f, tensor, centre) <= f.error + floor
 
 
+def graded_solution(shape, nodes: int):
+    """The solve on a mesh of ``nodes`` spread by arc length with the camber corners graded
+    (``corners(shape, graded=True)``): a discretisation the default meshes do not use."""
+    size, centre = shape.size, shape.interior_point
+    return _resolve(BoundarySolver(mesh(shape, centre, size, nodes, graded=True)), size, centre)[0]
+
+
+def against(f: PotentialFlow, ref) -> float:
+    """The difference of a solve from a resolution, in the terms of its estimate."""
+    tensor = np.abs(f._res.scaled - ref.scaled).max() / np.abs(ref.scaled).max()
+    return max(tensor, abs(f.centre_of_circulation - ref.centre) / f.shape.size)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("digits", ["9112", "9937"])
 def test_naca_corners_where_compression_stalls_are_graded(digits):
     """The maximum camber at a tenth of the chord from an edge: compressed, the lower
     surface's corner (37 degrees on 9112) left the estimate falling by 1.6 (9112) and 2.4
-    (9937) times a refinement, 1e-8 and 1e-10 at 12 000 nodes; the solve grades it then and
-    converges, within its estimate of a solve on a different mesh (``nodes``: panels spread by
-    arc length, no conformal map holds these sections)."""
+    (9937) times a refinement, 1e-8 and 1e-10 at 12 000 nodes; the solve starts again with it
+    graded and converges, within its estimate of solves on other meshes (``nodes``: panels
+    spread by arc length; no conformal map holds these sections)."""
     shape = Naca4(digits)
     f = PotentialFlow(shape)
     assert f.error < f.tol == 1e-10
-    assert not all(c.compressed for c in corners(shape))
-    assert corners(shape)[0].compressed  # the trailing edge
-    ref = PotentialFlow(shape, nodes=4096)
-    assert ref.error < 1e-11
-    err = scaled_error(shape, f, ref.added_inertia(), ref.centre_of_circulation)
-    assert err <= f.error + ref.error + _FLOOR
+    assert f._density.solver.panels.graded
+    assert corners(shape, graded=True)[0].compressed  # the trailing edge
+    assert all(c.compressed for c in corners(shape))  # the shape's own corners unchanged
+    fine, coarse = graded_solution(shape, 4096), graded_solution(shape, 3072)
+    ref_error = _difference(fine, coarse, shape.size)
+    assert ref_error < 1e-11
+    assert against(f, fine) <= f.error + ref_error + _FLOOR
 
 
 @pytest.mark.slow
@@ -114,18 +129,32 @@ def test_random_cambered_naca_sections_converge_by_default(camber, position, thi
     assert np.all(np.isfinite(f.added_inertia()))
 
 
+def test_a_budget_too_small_is_no_stall():
+    """Running out of nodes grades nothing: NACA 3131 at ``max_nodes=600`` is refused at its
+    compressed first mesh (448 nodes), NACA 9112 at 1500 with its one estimate; at 2100 its
+    estimates stall, but the graded solve gets no estimate within the budget (1648 nodes,
+    then 2112), so the compressed refusal stands. At an unreachable ``tol`` the estimates
+    scatter near rounding, below ``_STALL``: 3131 is refused at the budget, not graded."""
+    cases = [("3131", {"max_nodes": 600}, r"no estimate yet at 448 nodes"),
+             ("9112", {"max_nodes": 1500}, r"estimate is \d\.\de-07 at 1088 nodes"),
+             ("9112", {"max_nodes": 2100}, r"estimate is \d\.\de-08 at 2016 nodes"),
+             ("3131", {"max_nodes": 8000, "tol": 1e-15}, r"e-1\d at 4768 nodes")]  # fmt: skip
+    for digits, options, where in cases:
+        with pytest.raises(ConvergenceError, match=where):
+            PotentialFlow(Naca4(digits), **options)
+
+
+@pytest.mark.slow
 def test_graded_and_compressed_camber_corners_agree():
     """Where compression converges at a camber corner (NACA 3131: 34 degrees) the graded
-    levels of :func:`_boundary.grade` give the same solution, to the estimates: two
-    discretisations of one corner."""
-    compressed = PotentialFlow(Naca4("3131"))
+    corners give the same solution, to the estimates: two discretisations of one corner."""
     shape = Naca4("3131")
-    grade(shape)
-    graded = PotentialFlow(shape)
-    assert [c.compressed for c in corners(shape)] == [True, False, True, False]
-    err = scaled_error(shape, graded, compressed.added_inertia(),
-                       compressed.centre_of_circulation)  # fmt: skip
-    assert err <= graded.error + compressed.error + _FLOOR
+    compressed = PotentialFlow(shape)
+    assert not compressed._density.solver.panels.graded
+    assert [c.compressed for c in corners(shape, graded=True)] == [True, False, True, False]
+    fine, coarse = graded_solution(shape, 3072), graded_solution(shape, 2048)
+    ref_error = _difference(fine, coarse, shape.size)
+    assert against(compressed, fine) <= compressed.error + ref_error + _FLOOR
 
 
 @pytest.mark.slow
@@ -155,8 +184,9 @@ def test_deep_corner_levels_change_nothing(monkeypatch):
     base = PotentialFlow(shape, nodes=1024)
     plain = boundary.corners
 
-    def deeper(s):
-        return [dataclasses.replace(c, levels=36) if c.angle < 1.0 else c for c in plain(s)]
+    def deeper(s, graded=False):
+        return [dataclasses.replace(c, levels=36) if c.angle < 1.0 else c
+                for c in plain(s, graded)]  # fmt: skip
 
     monkeypatch.setattr(boundary, "corners", deeper)
     deep = PotentialFlow(shape, nodes=1024)

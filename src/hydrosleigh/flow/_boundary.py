@@ -32,7 +32,6 @@ __all__ = [
     "capacity",
     "corners",
     "gradable",
-    "grade",
     "graded_size",
     "memory",
     "mesh",
@@ -75,6 +74,7 @@ _BASE = 12  # panels on the perimeter at least
 _BASE_GRADED = 16
 _GRADE = 1e-10  # (length of the panel at a corner)^(1 + exponent) of the singularity
 _CONTINUOUS = 1e-3  # |angle - pi|/pi below this: a junction of continuous tangent
+_CURVED = 1e-6  # curvature times the size above this: a curved arc (a side: 0 to rounding)
 
 
 @dataclass(frozen=True)
@@ -157,15 +157,24 @@ def _levels(angle: float) -> int:
 _CORNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def corners(shape: Shape) -> list[Corner]:
+def corners(shape: Shape, graded: bool = False) -> list[Corner]:
     """The corners of the boundary (a cusp of a periodic arc counts as one); found once a
-    shape (every mesh and solver of it asks), and changed only by :func:`grade`."""
-    if shape not in _CORNERS:
-        _CORNERS[shape] = _corners(shape)
-    return _CORNERS[shape]
+    shape (every mesh and solver of it asks). ``graded``: with the corners of
+    :func:`_gradable` resolved by levels in the mesh instead of compressed (where RCIP can
+    fail: NACA 9112, 7115, 9937 and 6137, maximum camber at a tenth of the chord from an edge
+    or 37% thick, stalled at estimates of 1e-10 to 2e-7 at 12 000 nodes, falling by 1.0 to
+    2.4 times a refinement; graded they converge at 2000 to 3000 nodes; docs/fluid.md)."""
+    kept = _CORNERS.setdefault(shape, {})
+    if False not in kept:
+        kept[False] = _corners(shape)
+    if graded and True not in kept:
+        arcs = shape.arcs  # built once: a property that makes them
+        kept[True] = [replace(c, compressed=False) if _gradable(arcs, c, shape.size) else c
+                      for c in kept[False]]  # fmt: skip
+    return kept[graded]
 
 
-def _gradable(shape: Shape, c: Corner) -> bool:
+def _gradable(arcs, c: Corner, size: float) -> bool:
     """A compressed corner of a turning tangent between two curved arcs, neither of whose
     ``z'`` vanishes there: a NACA section's maximum camber, where the thickness times the
     jump of the mean line's curvature turns the tangent (37 degrees on 9112's lower
@@ -174,26 +183,17 @@ def _gradable(shape: Shape, c: Corner) -> bool:
         return False
     if abs(c.angle - math.pi) / math.pi < _CONTINUOUS:
         return False
-    arcs = shape.arcs
-    ends = (arcs[c.before].evaluate(np.array([1.0]))[2], arcs[c.after].evaluate(np.array([0.0]))[2])
-    return all(np.abs(d2z).max() > 0.0 for d2z in ends)
+    for arc, end in ((arcs[c.before], 1.0), (arcs[c.after], 0.0)):
+        _, d1, d2 = arc.evaluate(np.array([end]))
+        d1, d2 = complex(d1[0]) / size, complex(d2[0]) / size  # the curvature times the size
+        if not abs((d1.conjugate() * d2).imag) > _CURVED * abs(d1) ** 3:
+            return False
+    return True
 
 
 def gradable(shape: Shape) -> bool:
-    """Whether :func:`grade` would change a corner of ``shape``."""
-    return any(_gradable(shape, c) for c in corners(shape))
-
-
-def grade(shape: Shape) -> None:
-    """Resolve the corners of :func:`_gradable` by levels in the mesh from now on, not by
-    compression. There RCIP can fail: NACA 9112, 7115, 9937 and 6137 (maximum camber at a
-    tenth of the chord from an edge, or 37% thick) stalled at estimates of 1e-10 to 2e-7 at
-    12 000 nodes, their estimates falling by 1.0 to 1.7 times a refinement; graded they
-    converge at 2000 to 3000 nodes (measured; docs/fluid.md). A solve that stalls calls it
-    (:class:`PotentialFlow`)."""
-    _CORNERS[shape] = [replace(c, compressed=False) if _gradable(shape, c) else c
-                       for c in corners(shape)]  # fmt: skip
-    _BASES.pop(shape, None)  # its base mesh follows the corners (_BASE_GRADED)
+    """Whether ``corners(shape, graded=True)`` differ from the corners."""
+    return corners(shape, graded=True) != corners(shape)
 
 
 def _corners(shape: Shape) -> list[Corner]:
@@ -251,11 +251,11 @@ def panel_order(shape: Shape) -> int:
     return ORDER
 
 
-def minimum_nodes(shape: Shape, order: int = ORDER) -> int:
+def minimum_nodes(shape: Shape, order: int = ORDER, graded: bool = False) -> int:
     """The fewest nodes of a mesh of panels of ``order`` nodes: two panels an arc and the
-    corners' own."""
+    corners' own (``graded``: see :func:`corners`)."""
     base = [np.linspace(0.0, 1.0, 3)] * len(shape.arcs)
-    return _mesh(shape, 0j, 1.0, base, 0, order).size
+    return _mesh(shape, 0j, 1.0, base, 0, order, graded).size
 
 
 def mesh(
@@ -265,6 +265,7 @@ def mesh(
     nodes: int | None = None,
     refine: int = 0,
     knots: bool = True,
+    graded: bool = False,
 ) -> Panels:
     """The coarse mesh: panels following arc length and the turning of the tangent (with
     ``nodes``, the longest of them split until there are that many nodes; if they are more,
@@ -278,8 +279,8 @@ def mesh(
     ``ORDER // 2`` nodes (:func:`panel_order`). At a
     compressed corner the two panels next to it on either side have the same length; at a
     thin one the panels halve towards it (uniformly in ``x^q`` where ``z - z_corner ~ s^q``,
-    :attr:`Corner.warped`)."""
-    base = _base(shape, knots)
+    :attr:`Corner.warped`). ``graded``: the corners of ``corners(shape, graded=True)``."""
+    base = _base(shape, knots, graded)
     order = ORDER
     if nodes is None and knots and any(arc.breaks for arc in shape.arcs):
         raised = min(refine, ORDER - _LOW)
@@ -287,18 +288,18 @@ def mesh(
     elif nodes is None:
         order = panel_order(shape)
     if nodes is None:
-        return _mesh(shape, centre, scale, base, refine, order)
+        return _mesh(shape, centre, scale, base, refine, order, graded)
     # the corners' own panels follow their neighbours (two at a time at a thin corner):
     # correct the count of plain panels, and keep the closest mesh if none is exact
     shares = shape._arc_lengths / shape._arc_lengths.sum()
-    total = nodes // ORDER - (minimum_nodes(shape) // ORDER - 2 * len(base))
+    total = nodes // ORDER - (minimum_nodes(shape, graded=graded) // ORDER - 2 * len(base))
     tried: dict[int, Panels] = {}
     for _ in range(6):
         if sum(e.size - 1 for e in base) <= total:
             ends = _grow(shape, base, total)
         else:
             ends = [np.linspace(0.0, 1.0, n + 1) for n in _largest_remainder(total, shares, 2)]
-        tried[total] = _mesh(shape, centre, scale, ends, refine, order)
+        tried[total] = _mesh(shape, centre, scale, ends, refine, order, graded)
         miss = (nodes - tried[total].size) // ORDER
         if miss == 0:
             break
@@ -312,21 +313,21 @@ def mesh(
 _BASES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _base(shape: Shape, knots: bool = True) -> list[np.ndarray]:
+def _base(shape: Shape, knots: bool = True, graded: bool = False) -> list[np.ndarray]:
     """Panel ends on each arc: the arc-length share of ``_BASE`` panels (``_BASE_GRADED``
     with a corner not compressed), or the knots of an arc with ``breaks`` (``knots``), split
     by turning; found once a shape (every mesh of it starts from them; not to be changed in
     place)."""
     kept = _BASES.setdefault(shape, {})
-    if knots not in kept:
-        kept[knots] = _split_arcs(shape, knots)
-    return kept[knots]
+    if (knots, graded) not in kept:
+        kept[knots, graded] = _split_arcs(shape, knots, graded)
+    return kept[knots, graded]
 
 
-def _split_arcs(shape: Shape, knots: bool) -> list[np.ndarray]:
+def _split_arcs(shape: Shape, knots: bool, graded: bool) -> list[np.ndarray]:
     shares = shape._arc_lengths / shape._arc_lengths.sum()
     point = shape.interior_point
-    base = _BASE if all(c.compressed for c in corners(shape)) else _BASE_GRADED
+    base = _BASE if all(c.compressed for c in corners(shape, graded)) else _BASE_GRADED
     out = []
     for arc, share in zip(shape.arcs, shares, strict=True):
         ends = np.linspace(0.0, 1.0, max(2, math.ceil(base * share)) + 1)
@@ -376,8 +377,8 @@ def _balance(arcs, c: Corner, x_a: float, x_b: float) -> tuple[float, float]:
     return x_a, x_b
 
 
-def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
-    cs = corners(shape)
+def _mesh(shape, centre, scale, base, refine, order=ORDER, graded=False) -> Panels:
+    cs = corners(shape, graded)
     refined = []
     for ends in base:
         for _ in range(refine):
@@ -434,7 +435,7 @@ def _mesh(shape, centre, scale, base, refine, order=ORDER) -> Panels:
         b.append(ends[1:])
         power.append(warp)
     return Panels(shape, np.concatenate(arcs), np.concatenate(a), np.concatenate(b), order,
-                  centre, scale, refine, np.concatenate(power))  # fmt: skip
+                  centre, scale, refine, np.concatenate(power), graded)  # fmt: skip
 
 
 def memory(nodes: int, graded: int | None = None) -> int:
@@ -460,7 +461,8 @@ def graded_size(p: Panels) -> int:
     """Nodes of the graded mesh of ``p`` (:attr:`BoundarySolver.fine`) from its corners'
     levels, before any block is computed: each compressed corner's four coarse panels
     become two times its levels and two (:func:`_rcip.compress`)."""
-    blocks = [max(2, c.levels + _SPARE - p.depth) for c in corners(p.shape) if c.compressed]
+    blocks = [max(2, c.levels + _SPARE - p.depth) for c in corners(p.shape, p.graded)
+              if c.compressed]  # fmt: skip
     return p.size + p.order * sum(2 * (levels + 2) - 4 for levels in blocks)
 
 
@@ -509,7 +511,7 @@ class BoundarySolver:
         arcs = np.arange(int(p.arc.max()) + 1)
         first = np.searchsorted(p.arc, arcs, side="left")
         last = np.searchsorted(p.arc, arcs, side="right") - 1
-        for c in corners(p.shape):
+        for c in corners(p.shape, p.graded):
             if not c.compressed:
                 continue
             panels = [last[c.before] - 1, last[c.before], first[c.after], first[c.after] + 1]

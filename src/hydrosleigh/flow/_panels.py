@@ -79,6 +79,7 @@ class Panels:
     scale: float
     depth: int = 0  # levels the corners get beyond their own (a refined mesh)
     power: np.ndarray | None = None  # per panel: nodes uniform in x^power (x from its arc end)
+    graded: bool = False  # the mesh of ``corners(shape, graded=True)`` (flow/_boundary.py)
 
     def take(self, keep: np.ndarray) -> Panels:
         """The panels ``keep`` (a mask or indices), their nodes and the near-panel data
@@ -87,7 +88,7 @@ class Panels:
         idx = np.nonzero(keep)[0] if keep.dtype == bool else keep  # not O(count) per call
         out = Panels(self.shape, self.arc[idx], self.a[idx], self.b[idx], self.order,
                      self.centre, self.scale, self.depth,
-                     None if self.power is None else self.power[idx])  # fmt: skip
+                     None if self.power is None else self.power[idx], self.graded)  # fmt: skip
         nodes = (idx[:, None] * self.order + np.arange(self.order)).ravel()
         shift, offset, dz, d2z, weight, ends = self._nodes
         out.__dict__["_nodes"] = (shift[idx], offset[idx], dz[nodes], d2z[nodes],

@@ -292,7 +292,8 @@ class ExteriorMap:
                 raise ConvergenceError(
                     f"{self!r}: the added inertia's series leaves out {share:.1e} of the "
                     f"tensor after {e.shape[1]} terms (its coefficients decay too slowly, as "
-                    "at a reflex corner); PotentialFlow(shape).added_inertia() solves for it")
+                    "at a reflex corner); PotentialFlow(shape).added_inertia() solves for it"
+                )
         return rho * tensor
 
 

@@ -29,7 +29,6 @@ from hydrosleigh.flow._boundary import (
     BoundarySolver,
     capacity,
     gradable,
-    grade,
     graded_size,
     memory,
     mesh,
@@ -220,10 +219,13 @@ def _hopeless(estimates: list[float], tol: float, left: int) -> bool:
 
 
 def _stalled(estimates: list[float]) -> bool:
-    """Whether panel estimates fall by less than four times a refinement: on resolved panels
-    the error falls by thousands (a corner that compression fails to resolve: by 1.0 to 2.4,
-    measured)."""
-    return len(estimates) >= 2 and estimates[-1] > 0.25 * estimates[-2]
+    """Whether panel estimates fall by less than four times a refinement above ``_STALL``: on
+    resolved panels the error falls by thousands (a corner that compression fails to resolve:
+    by 1.0 to 2.4, measured), and near rounding it scatters."""
+    return len(estimates) >= 2 and _STALL < estimates[-1] > 0.25 * estimates[-2]
+
+
+_STALL = 1e-11  # above the estimates' rounding floor on panels (1e-13 to 1e-12 measured)
 
 
 _LARGEST = 1e100  # parameters beyond this would overflow in squares (pressure, tensors)
@@ -297,14 +299,13 @@ class PotentialFlow:
         Number of coarse boundary nodes (a multiple of 16, at least the corners' own): the
         panels away from the corners are spread by arc length (where the corners' own panels,
         which follow their neighbours, allow no mesh of exactly that many, the nearest: at
-        most 32 nodes off; the corners as the shape has them: compressed, or graded in the
-        mesh once a default solve of it found compression stalling there, see
-        :func:`_boundary.grade`). ``None`` starts from panels
+        most 32 nodes off; the corners compressed). ``None`` starts from panels
         that follow the arc length and the turning of the tangent and splits every panel
         until the error estimate is below ``tol`` (or, on a smooth periodic shape, doubles
         the trapezoidal nodes); where a corner between curved arcs is compressed and the
-        estimate stalls (falls by less than four times a refinement) or the budget runs out,
-        it grades those corners in the mesh and starts again.
+        estimate stalls (above 1e-11, it falls by less than four times a refinement), it
+        starts again with those corners graded in the mesh (:func:`_boundary.corners`), and
+        keeps that solve if it converges or gets a lower estimate.
     tol
         Target of the error estimate when ``nodes`` is ``None``.
     max_nodes
@@ -391,10 +392,6 @@ class PotentialFlow:
             if done:
                 self._set(step, estimate)
                 return
-        # a spline's knot panels while their first refinement fits the budget
-        knots = not any(arc.breaks for arc in shape.arcs) or (
-            mesh(shape, centre, size, refine=1).size <= budget
-        )
 
         def need(p) -> int:  # bytes, from the mesh alone (before its solver allocates)
             return memory(p.size, graded_size(p))
@@ -402,8 +399,13 @@ class PotentialFlow:
         def fits(p) -> bool:
             return p.size <= budget and need(p) <= self._memory
 
-        def refine(hopeless=None):
-            meshes = (mesh(shape, centre, size, refine=depth, knots=knots) for depth in count())
+        def refine(graded=False, hopeless=None):
+            # a spline's knot panels while their first refinement fits the budget
+            knots = not any(arc.breaks for arc in shape.arcs) or (
+                mesh(shape, centre, size, refine=1, graded=graded).size <= budget
+            )
+            meshes = (mesh(shape, centre, size, refine=depth, knots=knots, graded=graded)
+                      for depth in count())  # fmt: skip
             first = next(meshes)
             if not fits(first):
                 raise ConvergenceError(self._refusal(math.inf, first.size, budget, need(first)))
@@ -411,12 +413,22 @@ class PotentialFlow:
             steps = (_resolve(self._solver(p), size, centre) for p in meshes)
             return _converge(steps, self.tol, size, hopeless)
 
-        # compression can fail at some corners (_boundary.grade): where it stalls or runs
-        # out of nodes, they are graded in the mesh instead
-        step, estimate, done = refine(_stalled if gradable(shape) else None)
-        if not done and gradable(shape):
-            grade(shape)
-            step, estimate, done = refine()
+        # compression can fail at some corners (_boundary.corners): where the estimates stall
+        # well above rounding, the solve starts again with them graded in the mesh
+        stalls: list[bool] = []
+
+        def stalled(history) -> bool:
+            stalls.append(_stalled(history))
+            return stalls[-1]
+
+        step, estimate, done = refine(hopeless=stalled if gradable(shape) else None)
+        if not done and any(stalls):
+            try:
+                again = refine(graded=True)
+            except ConvergenceError:  # its first mesh past the budget: the first one's refusal
+                again = None
+            if again is not None and (again[2] or again[1] < estimate):
+                step, estimate, done = again
         if not done:
             raise ConvergenceError(self._refusal(estimate, step[0].nodes, budget,
                                                  memory(step[0].nodes)))  # fmt: skip

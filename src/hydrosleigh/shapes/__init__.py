@@ -1,4 +1,5 @@
-"""Planar bodies as closed counter-clockwise chains of smooth arcs (numpy only).
+"""Planar bodies as closed counter-clockwise chains of smooth arcs (numpy; numba for the
+compiled loops of point location and the NACA surface).
 
 Every shape gives its arcs (``z(s)``, ``z'(s)``, ``z''(s)`` on ``s`` in ``[0, 1]``, joined at
 corners), its area, centroid and second moments, the mass properties of a uniform body, points

@@ -1,5 +1,6 @@
-"""Compiled loops of the shapes' point location (numba, imported on first use by
-:mod:`hydrosleigh.shapes._geometry`)."""
+"""Compiled loops of the shapes: point location (imported on first use by
+:mod:`hydrosleigh.shapes._geometry`) and the NACA surface (by :mod:`hydrosleigh.shapes.foils`);
+numba."""
 
 from __future__ import annotations
 

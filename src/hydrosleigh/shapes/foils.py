@@ -159,6 +159,7 @@ class JoukowskiFoil(KarmanTrefftzFoil):
 
 # ---- NACA four-digit sections ----------------------------------------------------------------
 _THICKNESS = (0.2969, -0.1260, -0.3516, 0.2843, -0.1036)  # sharp trailing edge
+_THICKNESS_ARRAY = np.array(_THICKNESS)  # the compiled surface's
 
 
 @dataclass(frozen=True, eq=False)
@@ -214,9 +215,9 @@ class Naca4(Shape):
 
         beta = np.asarray(beta, dtype=float)
         edge = eps is not None
-        flat = np.ravel(eps if edge else beta).astype(float)
+        flat = np.ravel(np.asarray(eps, dtype=float)) if edge else beta.ravel()
         z, z1, z2 = naca_surface(beta.ravel(), flat, edge, upper, front, *self._parameters,
-                                 np.array(_THICKNESS))  # fmt: skip
+                                 _THICKNESS_ARRAY)  # fmt: skip
         return tuple(self.chord * v.reshape(beta.shape) for v in (z, z1, z2))
 
     def _edge_offset(self, eps, upper: bool) -> np.ndarray:
