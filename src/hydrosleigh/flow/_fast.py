@@ -147,23 +147,26 @@ def gmres(apply, rhs: np.ndarray, rtol: float, restart: int = _RESTART,
 def _cycle(apply, r: np.ndarray, goal: np.ndarray, steps: int) -> np.ndarray:
     """The correction from one cycle of GMRES from the residuals ``r`` (columns), each column
     ending at the step where its residual estimate is below ``goal`` (absolute) or its
-    Krylov space is exhausted; the others go on, up to ``steps``."""
+    Krylov space is exhausted, the product taking only the columns still going (a sharp
+    star's columns took 10 to 84 steps), up to ``steps``."""
     n, c = r.shape
     beta = np.linalg.norm(r, axis=0)
-    v = np.zeros((steps + 1, n, c))
-    v[0] = r / np.where(beta > 0.0, beta, 1.0)
+    v = np.zeros((steps + 1, c, n))  # each column's Krylov vectors contiguous
+    v[0] = (r / np.where(beta > 0.0, beta, 1.0)).T
     h = np.zeros((steps + 1, steps, c))
     cs, sn = np.zeros((steps, c)), np.zeros((steps, c))
     g = np.zeros((steps + 1, c))
     g[0] = beta
     end = np.where(beta > 0.0, steps, 0)  # per column: the steps it takes
     for j in range(steps):
-        w = apply(v[j])
-        for i in range(j + 1):  # modified Gram-Schmidt
-            h[i, j] = np.einsum("nc,nc->c", v[i], w)
-            w -= h[i, j] * v[i]
-        h[j + 1, j] = np.linalg.norm(w, axis=0)
-        v[j + 1] = w / np.where(h[j + 1, j] > 0.0, h[j + 1, j], 1.0)
+        live = np.nonzero(end == steps)[0]
+        w = np.ascontiguousarray(apply(v[j, live].T).T)
+        for k, col in enumerate(live):  # modified Gram-Schmidt
+            for i in range(j + 1):
+                h[i, j, col] = v[i, col] @ w[k]
+                w[k] -= h[i, j, col] * v[i, col]
+        h[j + 1, j, live] = np.linalg.norm(w, axis=1)
+        v[j + 1, live] = w / np.where(h[j + 1, j, live] > 0.0, h[j + 1, j, live], 1.0)[:, None]
         for i in range(j):  # the earlier rotations on the new column
             a, b = h[i, j].copy(), h[i + 1, j].copy()
             h[i, j], h[i + 1, j] = cs[i] * a + sn[i] * b, cs[i] * b - sn[i] * a
@@ -183,7 +186,7 @@ def _cycle(apply, r: np.ndarray, goal: np.ndarray, steps: int) -> np.ndarray:
         mine = i < end
         rest = np.einsum("jc,jc->c", h[i, i + 1 : k], y[i + 1 : k])
         y[i] = np.where(mine, (g[i] - rest) / np.where(mine & (h[i, i] != 0.0), h[i, i], 1.0), 0.0)
-    return np.einsum("knc,kc->nc", v[:k], y)
+    return np.einsum("kcn,kc->nc", v[:k], y)
 
 
 def cauchy_at(
