@@ -147,8 +147,8 @@ def gmres(apply, rhs: np.ndarray, rtol: float, restart: int = _RESTART,
 def _cycle(apply, r: np.ndarray, goal: np.ndarray, steps: int) -> np.ndarray:
     """The correction from one cycle of GMRES from the residuals ``r`` (columns), each column
     ending at the step where its residual estimate is below ``goal`` (absolute) or its
-    Krylov space is exhausted, the product taking only the columns still going (a sharp
-    star's columns took 10 to 84 steps), up to ``steps``."""
+    Krylov space is exhausted, the product taking only the columns still going (on a sharp
+    star they end at very different steps), up to ``steps``."""
     n, c = r.shape
     beta = np.linalg.norm(r, axis=0)
     v = np.zeros((steps + 1, c, n))  # each column's Krylov vectors contiguous
