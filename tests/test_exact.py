@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from cases import SIGN_CASES, case_id, numerical, sleigh_for, tolerance_units
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from hydrosleigh import Sleigh, State, simulate
@@ -58,6 +58,8 @@ def _signed(zero: bool = True):
     factor=st.one_of(st.floats(0.01, 5.0), st.sampled_from([1 - 1e-9, 1.0, 1 + 1e-9])),
     angle=st.floats(-math.pi, math.pi),
 )  # fmt: skip
+# found by a local run: DOP853 off by 6.5e-8 next to the equilibria (tests/cases.numerical)
+@example(J=0.3125, M=0.3125, L2r=-0.875, L1=1.0, Z=-1.0, alpha=0.0, factor=4.0, angle=0.0)
 def test_closed_form_random_parameters(J, M, L2r, L1, Z, alpha, factor, angle):
     sleigh = Sleigh(J=J, M=M, L1=L1, L2=L2r * math.sqrt(J * M), Z=Z, rho=1.0, alpha=alpha)
     h = factor * sleigh.h0 if 0 < sleigh.h0 < math.inf else factor / 4
